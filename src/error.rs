@@ -1,0 +1,126 @@
+//! Error types of the library. The library never prints and never exits: every failure is
+//! returned as an [`Error`] that names what was wrong, the offending value and what is allowed.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in trackdyn.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A model or scenario parameter is outside its allowed range.
+    #[error("invalid value for `{key}`: {value} ({allowed}){}", line_suffix(*.line))]
+    InvalidParameter {
+        /// Dotted key path, e.g. `pad.stiffness`.
+        key: String,
+        /// The value as given.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+        /// 1-based line of the scenario file where the key stands, if known.
+        line: Option<usize>,
+    },
+    /// A required parameter is missing.
+    #[error("missing key `{key}`: {allowed}")]
+    MissingParameter {
+        /// Dotted key path.
+        key: String,
+        /// What must be given.
+        allowed: String,
+    },
+    /// The scenario file is not valid TOML or does not follow the schema
+    /// (unknown key, wrong type); the message carries line and column.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with line and column.
+        message: String,
+    },
+    /// A scenario error located in a file.
+    #[error("{path}: {source}")]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        #[source]
+        source: Box<Error>,
+    },
+    /// An output file exists and `--force` was not given.
+    #[error("output file {0} exists: pass --force to replace it")]
+    OutputExists(PathBuf),
+    /// Input/output failure.
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A numerical failure (singular system, blow-up).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+    /// Output writing failed (HDF5, plot, JSON).
+    #[error("output: {0}")]
+    Output(String),
+}
+
+fn line_suffix(line: Option<usize>) -> String {
+    match line {
+        Some(l) => format!(" at line {l}"),
+        None => String::new(),
+    }
+}
+
+impl Error {
+    /// Shorthand for an [`Error::InvalidParameter`] without a line.
+    pub fn invalid(key: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
+        Error::InvalidParameter {
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+            line: None,
+        }
+    }
+
+    /// True when the error is the user's input (exit code 2) rather than a failure of the
+    /// program or of the machine.
+    pub fn is_input_error(&self) -> bool {
+        match self {
+            Error::InvalidParameter { .. }
+            | Error::MissingParameter { .. }
+            | Error::Parse { .. }
+            | Error::OutputExists(_) => true,
+            Error::InFile { source, .. } => source.is_input_error(),
+            _ => false,
+        }
+    }
+}
+
+/// Result alias of the crate.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that `value` is finite and strictly positive.
+pub fn require_positive(key: &str, value: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            value,
+            &format!("must be a finite number > 0 {unit}"),
+        ))
+    }
+}
+
+/// Checks that `value` is finite and not negative.
+pub fn require_non_negative(key: &str, value: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            value,
+            &format!("must be a finite number >= 0 {unit}"),
+        ))
+    }
+}

@@ -1,0 +1,35 @@
+//! # trackdyn — railway track dynamics
+//!
+//! Vertical dynamics of a ballasted railway track: one rail (Euler-Bernoulli or Timoshenko
+//! beam) on periodically spaced supports, each a rail pad in series with half a sleeper on
+//! half its ballast bed (the half-track model of the source paper, "On influence of pad
+//! features on dynamics of a railway track").
+//!
+//! Two solvers check each other:
+//! - [`floquet`]: the infinite periodic track in the frequency domain — dispersion relation,
+//!   passing and stopping bands, band-edge modes, Floquet wave shapes, exact point and transfer
+//!   receptance and dynamic stiffness, pad-stiffness studies;
+//! - the time-domain finite-element simulator of a long finite track (Newmark-beta).
+//!
+//! Conventions: SI units inside, frequencies in Hz at the interface, time dependence
+//! `exp(+i w t)`, force and displacement positive downward (into the track), receptance
+//! `H = w / F` [m/N], dynamic stiffness `1 / H` [N/m].
+//!
+//! ```
+//! use trackdyn::{floquet, track::Track};
+//! let track = Track::paper_table1();
+//! // Point receptance above a sleeper at 100 Hz [m/N]:
+//! let h = floquet::Receptance::new(&track).point(100.0, 0.0).unwrap();
+//! assert!(h.norm() > 0.0);
+//! ```
+
+pub mod error;
+pub mod floquet;
+pub mod timedomain;
+pub mod output;
+pub mod scenario;
+pub mod support;
+pub mod track;
+
+pub use error::{Error, Result};
+pub use num_complex::Complex64 as C64;

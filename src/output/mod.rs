@@ -1,0 +1,5 @@
+//! Everything that touches files or the terminal's output format: atomic writes, plots,
+//! JSON/text tables and (time domain) HDF5. Solvers never call into this module.
+
+pub mod atomic;
+pub mod plot;

@@ -1,0 +1,378 @@
+//! Scenario files (TOML): the schema, its parsing and its checks.
+//!
+//! A scenario holds the track tables `[rail]`, `[pad]`, `[sleeper]`, `[ballast]` (see the
+//! README for every key, unit and default). Unknown keys are errors; every value is checked and
+//! an error names the key, the value, what is allowed and the file's line.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::track::{Ballast, BeamTheory, Pad, Rail, Sleeper, Track};
+
+/// The `[rail]` table as written in a scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RailTable {
+    /// `"euler-bernoulli"` or `"timoshenko"`.
+    pub beam: BeamKind,
+    /// Young's modulus [Pa].
+    pub youngs_modulus: f64,
+    /// Second moment of area [m^4].
+    pub second_moment: f64,
+    /// Mass per unit length [kg/m].
+    pub mass_per_length: f64,
+    /// Viscous damping per unit length [N s/m^2]; default 0.
+    #[serde(default)]
+    pub damping_per_length: f64,
+    /// Hysteretic loss factor on E and G [-]; default 0 (frequency domain only).
+    #[serde(default)]
+    pub loss_factor: f64,
+    /// Shear modulus [Pa]; Timoshenko only.
+    pub shear_modulus: Option<f64>,
+    /// Shear coefficient [-]; Timoshenko only.
+    pub shear_coefficient: Option<f64>,
+    /// Cross-section area [m^2]; Timoshenko only.
+    pub area: Option<f64>,
+}
+
+/// The beam theory key of `[rail]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BeamKind {
+    /// Euler-Bernoulli beam.
+    EulerBernoulli,
+    /// Timoshenko beam.
+    Timoshenko,
+}
+
+/// The `[pad]` table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PadTable {
+    /// Pad stiffness [N/m].
+    pub stiffness: f64,
+    /// Pad viscous damping [N s/m].
+    pub damping: f64,
+    /// Hysteretic loss factor [-]; default 0.
+    #[serde(default)]
+    pub loss_factor: f64,
+}
+
+/// The `[sleeper]` table: `spacing` and either `mass` or `mass_per_length` with `length`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeperTable {
+    /// Sleeper spacing [m].
+    pub spacing: f64,
+    /// Mass of the whole sleeper [kg].
+    pub mass: Option<f64>,
+    /// Sleeper mass per unit length [kg/m] (with `length`).
+    pub mass_per_length: Option<f64>,
+    /// Sleeper length [m].
+    pub length: Option<f64>,
+}
+
+/// The `[ballast]` table: under the whole sleeper, or per length of sleeper.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallastTable {
+    /// Stiffness under the whole sleeper [N/m].
+    pub stiffness: Option<f64>,
+    /// Viscous damping under the whole sleeper [N s/m].
+    pub damping: Option<f64>,
+    /// Stiffness per unit length of sleeper [N/m^2].
+    pub stiffness_per_length: Option<f64>,
+    /// Viscous damping per unit length of sleeper [N s/m^2].
+    pub damping_per_length: Option<f64>,
+    /// Hysteretic loss factor [-]; default 0.
+    #[serde(default)]
+    pub loss_factor: f64,
+}
+
+/// The track part of a scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackTables {
+    /// `[rail]`.
+    pub rail: RailTable,
+    /// `[pad]`.
+    pub pad: PadTable,
+    /// `[sleeper]`.
+    pub sleeper: SleeperTable,
+    /// `[ballast]`.
+    pub ballast: BallastTable,
+}
+
+/// A parsed and checked scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The file's text, kept for provenance (written into result files).
+    pub text: String,
+    /// The track.
+    pub track: Track,
+}
+
+impl Scenario {
+    /// Reads, parses and checks a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            context: format!("cannot read scenario {}", path.display()),
+            source,
+        })?;
+        Self::from_str(&text, path)
+    }
+
+    /// Parses and checks scenario text; `path` is used in messages only.
+    pub fn from_str(text: &str, path: &Path) -> Result<Self> {
+        let tables: TrackTables = toml::from_str(text).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let track = tables
+            .to_track()
+            .map_err(|e| locate(e, text))
+            .map_err(|e| Error::InFile {
+                path: path.to_path_buf(),
+                source: Box::new(e),
+            })?;
+        Ok(Scenario {
+            path: path.to_path_buf(),
+            text: text.to_string(),
+            track,
+        })
+    }
+}
+
+impl TrackTables {
+    /// Builds and checks the track.
+    pub fn to_track(&self) -> Result<Track> {
+        let r = &self.rail;
+        let beam = match r.beam {
+            BeamKind::EulerBernoulli => {
+                for (key, value) in [
+                    ("rail.shear_modulus", r.shear_modulus),
+                    ("rail.shear_coefficient", r.shear_coefficient),
+                    ("rail.area", r.area),
+                ] {
+                    if let Some(v) = value {
+                        return Err(Error::invalid(
+                            key,
+                            v,
+                            "only a Timoshenko rail (beam = \"timoshenko\") takes shear data",
+                        ));
+                    }
+                }
+                BeamTheory::EulerBernoulli
+            }
+            BeamKind::Timoshenko => {
+                let need = |key: &str, v: Option<f64>, unit: &str| {
+                    v.ok_or_else(|| Error::MissingParameter {
+                        key: key.to_string(),
+                        allowed: format!(
+                            "a Timoshenko rail needs shear_modulus, shear_coefficient and area; give {key} {unit}"
+                        ),
+                    })
+                };
+                BeamTheory::Timoshenko {
+                    shear_modulus: need("rail.shear_modulus", r.shear_modulus, "[Pa]")?,
+                    shear_coefficient: need("rail.shear_coefficient", r.shear_coefficient, "[-]")?,
+                    area: need("rail.area", r.area, "[m^2]")?,
+                }
+            }
+        };
+        let rail = Rail {
+            beam,
+            youngs_modulus: r.youngs_modulus,
+            second_moment: r.second_moment,
+            mass_per_length: r.mass_per_length,
+            damping_per_length: r.damping_per_length,
+            loss_factor: r.loss_factor,
+        };
+        rail.validate()?;
+        let pad = Pad {
+            stiffness: self.pad.stiffness,
+            damping: self.pad.damping,
+            loss_factor: self.pad.loss_factor,
+        };
+        pad.validate()?;
+
+        let s = &self.sleeper;
+        if let Some(length) = s.length {
+            crate::error::require_positive("sleeper.length", length, "[m]")?;
+        }
+        let mass = match (s.mass, s.mass_per_length, s.length) {
+            (Some(_), Some(v), _) => {
+                return Err(Error::invalid(
+                    "sleeper.mass_per_length",
+                    v,
+                    "give either sleeper.mass or sleeper.mass_per_length with sleeper.length, not both",
+                ))
+            }
+            (Some(m), None, _) => m,
+            (None, Some(mpl), Some(len)) => {
+                crate::error::require_positive("sleeper.mass_per_length", mpl, "[kg/m]")?;
+                mpl * len
+            }
+            (None, Some(_), None) => {
+                return Err(Error::MissingParameter {
+                    key: "sleeper.length".into(),
+                    allowed: "sleeper.mass_per_length needs sleeper.length [m]".into(),
+                })
+            }
+            (None, None, _) => {
+                return Err(Error::MissingParameter {
+                    key: "sleeper.mass".into(),
+                    allowed: "give sleeper.mass [kg] (whole sleeper) or sleeper.mass_per_length [kg/m] with sleeper.length [m]".into(),
+                })
+            }
+        };
+        let sleeper = Sleeper {
+            spacing: s.spacing,
+            mass,
+            length: s.length,
+        };
+        sleeper.validate()?;
+
+        let b = &self.ballast;
+        let per_length = |key: &str, v: f64, unit: &str| -> Result<f64> {
+            crate::error::require_non_negative(key, v, unit)?;
+            s.length.map(|len| v * len).ok_or_else(|| Error::MissingParameter {
+                key: "sleeper.length".into(),
+                allowed: format!("{key} needs sleeper.length [m]"),
+            })
+        };
+        let either = |whole_key: &str,
+                      whole: Option<f64>,
+                      pl_key: &str,
+                      pl: Option<f64>,
+                      unit: &str,
+                      pl_unit: &str|
+         -> Result<f64> {
+            match (whole, pl) {
+                (Some(_), Some(v)) => Err(Error::invalid(
+                    pl_key,
+                    v,
+                    &format!("give either {whole_key} or {pl_key}, not both"),
+                )),
+                (Some(v), None) => Ok(v),
+                (None, Some(v)) => per_length(pl_key, v, pl_unit),
+                (None, None) => Err(Error::MissingParameter {
+                    key: whole_key.into(),
+                    allowed: format!(
+                        "give {whole_key} {unit} (whole sleeper) or {pl_key} {pl_unit}"
+                    ),
+                }),
+            }
+        };
+        let ballast = Ballast {
+            stiffness: either(
+                "ballast.stiffness",
+                b.stiffness,
+                "ballast.stiffness_per_length",
+                b.stiffness_per_length,
+                "[N/m]",
+                "[N/m^2]",
+            )?,
+            damping: either(
+                "ballast.damping",
+                b.damping,
+                "ballast.damping_per_length",
+                b.damping_per_length,
+                "[N s/m]",
+                "[N s/m^2]",
+            )?,
+            loss_factor: b.loss_factor,
+        };
+        let stiffness_key = if b.stiffness.is_some() {
+            "ballast.stiffness"
+        } else {
+            "ballast.stiffness_per_length"
+        };
+        if !(ballast.stiffness.is_finite() && ballast.stiffness > 0.0) {
+            return Err(Error::invalid(
+                stiffness_key,
+                b.stiffness.or(b.stiffness_per_length).unwrap_or(f64::NAN),
+                "must be a finite number > 0",
+            ));
+        }
+        ballast.validate()?;
+        Track::new(rail, pad, sleeper, ballast)
+    }
+}
+
+/// Adds the line of the offending key (found in the scenario text) to an error.
+pub fn locate(error: Error, text: &str) -> Error {
+    match error {
+        Error::InvalidParameter {
+            key,
+            value,
+            allowed,
+            line: None,
+        } => {
+            let line = find_key_line(text, &key);
+            Error::InvalidParameter {
+                key,
+                value,
+                allowed,
+                line,
+            }
+        }
+        other => other,
+    }
+}
+
+/// 1-based line of `table.key` (dotted path; the last part is the key, the rest the table
+/// header) in TOML text, if it can be found by a plain scan of `[table]` headers and
+/// `key = value` lines. Array-of-tables headers (`[[load]]`) match the first such table
+/// unless the path carries an index (`load[1].force`).
+pub fn find_key_line(text: &str, dotted: &str) -> Option<usize> {
+    let (table, key) = match dotted.rsplit_once('.') {
+        Some((t, k)) => (t, k),
+        None => ("", dotted),
+    };
+    let (table_name, index) = match table.split_once('[') {
+        Some((name, rest)) => (name, rest.trim_end_matches(']').parse::<usize>().ok()),
+        None => (table, None),
+    };
+    let mut in_table = table_name.is_empty();
+    let mut seen = 0usize;
+    for (n, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.starts_with('[') {
+            let name = line.trim_start_matches('[').split(']').next().unwrap_or("").trim();
+            in_table = name == table_name;
+            if in_table && line.starts_with("[[") {
+                in_table = index.map_or(seen == 0, |i| i == seen);
+                seen += 1;
+            }
+            continue;
+        }
+        if in_table {
+            if let Some((k, _)) = line.split_once('=') {
+                if k.trim() == key {
+                    return Some(n + 1);
+                }
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_lines_of_keys_in_tables() {
+        let text = "[rail]\nbeam = \"x\"\n\n[pad]\nstiffness = 1\n[[load]]\nforce=1\n[[load]]\nforce = 2\n";
+        assert_eq!(find_key_line(text, "pad.stiffness"), Some(5));
+        assert_eq!(find_key_line(text, "rail.beam"), Some(2));
+        assert_eq!(find_key_line(text, "load.force"), Some(7));
+        assert_eq!(find_key_line(text, "load[1].force"), Some(9));
+        assert_eq!(find_key_line(text, "pad.damping"), None);
+    }
+}

@@ -1,0 +1,99 @@
+//! Time-domain finite-element simulation of a long but finite track (Newmark-beta).
+//!
+//! This file fixes the interface between the simulator (which produces results step by step)
+//! and the writers (HDF5, plots) that consume them: the simulator calls a [`Recorder`]; it never
+//! touches files itself. Memory does not grow with the number of steps: each call hands over
+//! one row, which the recorder streams to disk.
+
+use crate::error::Result;
+
+/// What the user asked to record (`[output]` table of a run scenario).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSettings {
+    /// Result file (HDF5) [path].
+    pub file: std::path::PathBuf,
+    /// Probe positions along the rail [m] (x = 0 at the middle sleeper).
+    pub probes: Vec<f64>,
+    /// Record every n-th time step (>= 1).
+    pub every: usize,
+    /// Snapshot times [s], ascending; each is taken at the first step at or after it.
+    pub snapshot_times: Vec<f64>,
+}
+
+/// Static description of what will be recorded, given to [`Recorder::begin`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordLayout {
+    /// Probe positions [m].
+    pub probe_x: Vec<f64>,
+    /// Position [m] of the sleeper nearest each probe.
+    pub probe_sleeper_x: Vec<f64>,
+    /// Rail node positions [m] (snapshot abscissae).
+    pub rail_x: Vec<f64>,
+    /// Sleeper positions [m].
+    pub sleeper_x: Vec<f64>,
+    /// Number of loads.
+    pub load_count: usize,
+    /// Number of probe rows that will be written (steps / every, plus the initial row).
+    pub expected_rows: usize,
+    /// Number of snapshots that will be written.
+    pub expected_snapshots: usize,
+    /// Time step [s].
+    pub time_step: f64,
+    /// The scenario file's text (provenance attribute).
+    pub scenario_text: String,
+}
+
+/// One recorded row at one instant. Slices are indexed like [`RecordLayout`].
+#[derive(Debug, Clone, Copy)]
+pub struct ProbeRow<'a> {
+    /// Time [s].
+    pub time: f64,
+    /// Force of each load [N], positive downward.
+    pub load_force: &'a [f64],
+    /// Position of each load [m].
+    pub load_position: &'a [f64],
+    /// Rail displacement at each probe [m], positive downward.
+    pub rail_displacement: &'a [f64],
+    /// Rail velocity at each probe [m/s].
+    pub rail_velocity: &'a [f64],
+    /// Displacement of the sleeper nearest each probe [m].
+    pub sleeper_displacement: &'a [f64],
+    /// Force in the pad of that sleeper [N], positive in compression.
+    pub pad_force: &'a [f64],
+    /// Force in the ballast under that sleeper [N], positive in compression.
+    pub ballast_force: &'a [f64],
+}
+
+/// A snapshot of the whole track at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct Snapshot<'a> {
+    /// Time [s].
+    pub time: f64,
+    /// Rail displacement at every rail node [m].
+    pub rail_displacement: &'a [f64],
+    /// Displacement of every sleeper [m].
+    pub sleeper_displacement: &'a [f64],
+}
+
+/// Consumer of simulation results (HDF5 writer, in-memory collector in tests, ...).
+pub trait Recorder {
+    /// Called once before the first row.
+    fn begin(&mut self, layout: &RecordLayout) -> Result<()>;
+    /// Called for the initial state and then every `every`-th step.
+    fn probe_row(&mut self, row: &ProbeRow<'_>) -> Result<()>;
+    /// Called at each snapshot time.
+    fn snapshot(&mut self, snapshot: &Snapshot<'_>) -> Result<()>;
+    /// Called once after the last step, with the run's summary.
+    fn finish(&mut self, summary: &RunSummary) -> Result<()>;
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Number of time steps taken.
+    pub steps: usize,
+    /// Wall-clock time of the stepping [s].
+    pub wall_time: f64,
+    /// Largest absolute rail displacement seen at any probe row or snapshot [m].
+    pub max_rail_displacement: f64,
+}
