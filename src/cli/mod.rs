@@ -1,6 +1,85 @@
 //! Command-line interface (clap): parse, call the library, print, exit code.
-//! Exit codes: 0 success, 1 failure (numerical, I/O, failed validation), 2 bad input.
+//! Exit codes: 0 success, 1 failure (numerical, I/O, a failed validation), 2 bad input.
+
+use clap::{Parser, Subcommand};
+
+pub mod floquet;
+pub mod run;
+pub mod validate;
+
+/// Railway track dynamics: Floquet solver of the infinite periodic track and time-domain
+/// finite-element simulator of a finite track.
+#[derive(Debug, Parser)]
+#[command(name = "trackdyn", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Passing and stopping bands of the undamped track, band edges and their modes.
+    Bands(floquet::BandsArgs),
+    /// Propagation constants lambda of both Floquet waves over a frequency range.
+    Dispersion(floquet::DispersionArgs),
+    /// Point or transfer receptance and dynamic stiffness of the infinite track.
+    Receptance(floquet::ReceptanceArgs),
+    /// Floquet wave shape (rail and sleepers) at one frequency, at t = 0, T/8, T/4, 3T/8.
+    Wave(floquet::WaveArgs),
+    /// Dynamic stiffness above a sleeper for a list of pad stiffnesses (paper Fig. 4).
+    PadStudy(floquet::PadStudyArgs),
+    /// Time-domain simulation of a run scenario (impulse, harmonic or moving loads).
+    Run(run::RunArgs),
+    /// Reproduce the paper's numbers and cross-check the solvers; writes a report.
+    Validate(validate::ValidateArgs),
+}
+
+/// An error of the command line: the message and the exit code.
+#[derive(Debug)]
+pub struct Failure {
+    pub message: String,
+    pub code: i32,
+}
+
+impl From<trackdyn::Error> for Failure {
+    fn from(e: trackdyn::Error) -> Self {
+        let code = if e.is_input_error() { 2 } else { 1 };
+        Failure { message: e.to_string(), code }
+    }
+}
+
+impl Failure {
+    /// A bad-input failure (exit code 2).
+    pub fn input(message: impl Into<String>) -> Self {
+        Failure { message: message.into(), code: 2 }
+    }
+}
+
+pub type CliResult = std::result::Result<(), Failure>;
 
 pub fn main() -> i32 {
-    0
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        Command::Bands(a) => floquet::bands(a),
+        Command::Dispersion(a) => floquet::dispersion(a),
+        Command::Receptance(a) => floquet::receptance(a),
+        Command::Wave(a) => floquet::wave(a),
+        Command::PadStudy(a) => floquet::pad_study(a),
+        Command::Run(a) => run::execute(a),
+        Command::Validate(a) => validate::execute(a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            f.code
+        }
+    }
 }
