@@ -25,10 +25,10 @@
 
 pub mod error;
 pub mod floquet;
-pub mod timedomain;
 pub mod output;
 pub mod scenario;
 pub mod support;
+pub mod timedomain;
 pub mod track;
 
 pub use error::{Error, Result};

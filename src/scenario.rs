@@ -240,10 +240,12 @@ impl TrackTables {
         let b = &self.ballast;
         let per_length = |key: &str, v: f64, unit: &str| -> Result<f64> {
             crate::error::require_non_negative(key, v, unit)?;
-            s.length.map(|len| v * len).ok_or_else(|| Error::MissingParameter {
-                key: "sleeper.length".into(),
-                allowed: format!("{key} needs sleeper.length [m]"),
-            })
+            s.length
+                .map(|len| v * len)
+                .ok_or_else(|| Error::MissingParameter {
+                    key: "sleeper.length".into(),
+                    allowed: format!("{key} needs sleeper.length [m]"),
+                })
         };
         let either = |whole_key: &str,
                       whole: Option<f64>,
@@ -343,7 +345,12 @@ pub fn find_key_line(text: &str, dotted: &str) -> Option<usize> {
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.starts_with('[') {
-            let name = line.trim_start_matches('[').split(']').next().unwrap_or("").trim();
+            let name = line
+                .trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim();
             in_table = name == table_name;
             if in_table && line.starts_with("[[") {
                 in_table = index.map_or(seen == 0, |i| i == seen);

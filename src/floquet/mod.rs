@@ -1,1 +1,95 @@
-pub struct Receptance;
+//! Frequency-domain solver of the **infinite periodic track** (Floquet theory).
+//!
+//! - [`cell`]: the cell transfer matrix and the propagation constants `lambda` of the two
+//!   Floquet waves (any beam), with the branch choice documented there;
+//! - [`closed_form`]: the paper's dispersion relation (3.11) for Euler-Bernoulli rails;
+//! - [`bands`]: passing and stopping bands, band edges by root finding, Table 3 modes;
+//! - [`shapes`]: Floquet wave shapes of rail and sleepers (Fig. 2);
+//! - [`receptance`]: exact point and transfer receptance by the wave method;
+//! - [`bloch`]: the same receptance by Brillouin-zone integration (independent check);
+//! - [`dispersion`] and [`pad_study`]: frequency sweeps, in parallel with rayon.
+
+pub mod bands;
+pub mod beam;
+pub mod bloch;
+pub mod cell;
+pub mod closed_form;
+pub mod receptance;
+pub mod shapes;
+pub mod waves;
+
+use num_complex::Complex64 as C64;
+use rayon::prelude::*;
+
+pub use bands::{bands, BandEdge, Bands, Phase};
+pub use cell::{decay_db_per_m, Cell};
+pub use receptance::{LoadedTrack, Receptance, ReceptanceSweep};
+pub use shapes::{wave_shape, WaveShape};
+
+use crate::error::{Error, Result};
+use crate::track::Track;
+
+/// Propagation constants of both waves over a frequency sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dispersion {
+    /// Frequencies [Hz].
+    pub frequency_hz: Vec<f64>,
+    /// `lambda` [1/m] of wave 0 (least attenuated) and wave 1 at each frequency.
+    pub lambda: [Vec<C64>; 2],
+}
+
+/// Propagation constants at one frequency [Hz], least attenuated first (see [`cell`]).
+pub fn propagation_constants(track: &Track, frequency_hz: f64) -> Result<[C64; 2]> {
+    receptance::check_frequency(frequency_hz)?;
+    Ok(Cell::new(track, frequency_hz).propagation_constants())
+}
+
+/// Propagation constants over `frequencies_hz`, in parallel.
+pub fn dispersion(track: &Track, frequencies_hz: &[f64]) -> Result<Dispersion> {
+    if let Some(&bad) = frequencies_hz
+        .iter()
+        .find(|f| !(f.is_finite() && **f >= 0.0))
+    {
+        return Err(Error::invalid(
+            "frequency",
+            bad,
+            "must be a finite frequency >= 0 [Hz]",
+        ));
+    }
+    let pairs: Vec<[C64; 2]> = frequencies_hz
+        .par_iter()
+        .map(|&f| Cell::new(track, f).propagation_constants())
+        .collect();
+    Ok(Dispersion {
+        frequency_hz: frequencies_hz.to_vec(),
+        lambda: [
+            pairs.iter().map(|p| p[0]).collect(),
+            pairs.iter().map(|p| p[1]).collect(),
+        ],
+    })
+}
+
+/// Dynamic stiffness `1/H` [N/m] at `force_x` [m] over `frequencies_hz` for each pad
+/// stiffness [N/m] (the paper's Fig. 4), computed in parallel over all (pad, frequency) pairs.
+/// Row `i` belongs to `pad_stiffnesses[i]`.
+pub fn pad_study(
+    track: &Track,
+    pad_stiffnesses: &[f64],
+    frequencies_hz: &[f64],
+    force_x: f64,
+) -> Result<Vec<Vec<C64>>> {
+    let tracks: Vec<Track> = pad_stiffnesses
+        .iter()
+        .map(|&k| track.with_pad_stiffness(k))
+        .collect::<Result<_>>()?;
+    let n = frequencies_hz.len();
+    let flat: Vec<C64> = (0..tracks.len() * n)
+        .into_par_iter()
+        .map(|i| {
+            Receptance::new(&tracks[i / n])
+                .point(frequencies_hz[i % n], force_x)
+                .map(|h| 1.0 / h)
+        })
+        .collect::<Result<_>>()?;
+    Ok(flat.chunks(n.max(1)).map(|c| c.to_vec()).collect())
+}

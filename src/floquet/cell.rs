@@ -1,0 +1,197 @@
+//! One periodic cell: a support at its left end followed by one span of rail.
+//!
+//! The cell transfer matrix `T = F(l) P` maps the (scaled) state just left of a support to the
+//! state just left of the next one: `P = I + d e_V e_w^T` is the support's point matrix (the
+//! shear force jumps by `Delta(w) w`, scaled `d = Delta l^3 / EI`) and `F(l)` the field matrix
+//! of the span ([`super::beam`]). `T` has determinant 1 and its eigenvalues come in pairs
+//! `z, 1/z`, `z = exp(i lambda l)` (Floquet). Its characteristic polynomial,
+//! `z^4 - a z^3 + b z^2 - a z + 1` with `a = tr T` and `b` the sum of its principal 2x2 minors,
+//! divided by `z^2` becomes the quadratic in `c = cos(lambda l) = (z + 1/z)/2`
+//!
+//! ```text
+//! c^2 - (a / 2) c + (b - 2) / 4 = 0
+//! ```
+//!
+//! which for an Euler-Bernoulli rail is the paper's (3.11) (see [`super::closed_form`]).
+//!
+//! Branch choice of `lambda`: of each pair `+-lambda` the crate reports the member with
+//! `Im lambda > 0` (the wave that decays towards `+x`, `|z| < 1`), and, when `Im lambda = 0`
+//! (an undamped passing band), the member with `Re lambda >= 0`; `Re(lambda) l` lies in
+//! `(-pi, pi]`, the first Brillouin zone. The two waves are ordered by attenuation, the least
+//! attenuated first.
+
+use num_complex::Complex64 as C64;
+
+use super::beam::{BeamField, Mat4, Vec4};
+use crate::support::Support;
+use crate::track::Track;
+
+/// `20 log10(e)`: dB per neper.
+pub const DB_PER_NEPER: f64 = 8.685_889_638_065_037;
+
+/// The periodic cell of a track at one frequency.
+#[derive(Debug, Clone)]
+pub struct Cell {
+    /// Angular frequency [rad/s].
+    pub omega: f64,
+    /// Sleeper spacing `l` [m].
+    pub spacing: f64,
+    /// Elastic bending stiffness `EI` [N m^2] (state scaling).
+    pub bending_stiffness: f64,
+    /// The per-rail support.
+    pub support: Support,
+    /// Support dynamic stiffness `Delta(w)` [N/m].
+    pub support_stiffness: C64,
+    /// Field of the rail.
+    pub field: BeamField,
+    /// Field matrix over one span, `F(l)`.
+    pub span: Mat4,
+    /// Cell transfer matrix `T = F(l) P`.
+    pub transfer: Mat4,
+}
+
+impl Cell {
+    /// The cell of `track` at frequency `frequency_hz` [Hz].
+    pub fn new(track: &Track, frequency_hz: f64) -> Self {
+        let omega = 2.0 * std::f64::consts::PI * frequency_hz;
+        let spacing = track.sleeper_spacing();
+        let field = BeamField::new(&track.rail, spacing, omega);
+        let span = field.matrix(spacing);
+        let support = track.support();
+        let support_stiffness = support.dynamic_stiffness(omega);
+        let bending_stiffness = track.rail.bending_stiffness();
+        let d = support_stiffness * spacing.powi(3) / bending_stiffness;
+        // T = F (I + d e3 e0^T) = F + d (F e3) e0^T.
+        let mut transfer = span;
+        for i in 0..4 {
+            transfer[(i, 0)] += d * span[(i, 3)];
+        }
+        Cell {
+            omega,
+            spacing,
+            bending_stiffness,
+            support,
+            support_stiffness,
+            field,
+            span,
+            transfer,
+        }
+    }
+
+    /// Scaled support stiffness `d = Delta l^3 / EI` [-].
+    pub fn scaled_support_stiffness(&self) -> C64 {
+        self.support_stiffness * self.spacing.powi(3) / self.bending_stiffness
+    }
+
+    /// Applies the support's point matrix to a state just left of it.
+    pub fn across_support(&self, state: &Vec4) -> Vec4 {
+        let mut s = *state;
+        s[3] += self.scaled_support_stiffness() * state[0];
+        s
+    }
+
+    /// Scaled jump of the state across a downward point force of 1 N: `V` drops by 1 N.
+    pub fn unit_force_jump(&self) -> Vec4 {
+        let zero = C64::new(0.0, 0.0);
+        Vec4::new(
+            zero,
+            zero,
+            zero,
+            C64::new(-self.spacing.powi(3) / self.bending_stiffness, 0.0),
+        )
+    }
+
+    /// The two roots `c = cos(lambda l)` of the cell's dispersion quadratic.
+    pub fn cos_lambda_l(&self) -> [C64; 2] {
+        let t = &self.transfer;
+        let trace = t.trace();
+        let minors = principal_minor_sum(t);
+        // c^2 + p c + q = 0 with p = -trace/2, q = (minors - 2)/4.
+        super::beam::quadratic_roots(-trace / 2.0, (minors - 2.0) / 4.0)
+    }
+
+    /// Floquet multipliers `z = exp(i lambda l)` of the two waves decaying towards `+x`
+    /// (`|z| <= 1`), least attenuated first.
+    pub fn decaying_multipliers(&self) -> [C64; 2] {
+        let c = self.cos_lambda_l();
+        let mut z = [multiplier_from_cos(c[0]), multiplier_from_cos(c[1])];
+        if z[0].norm() < z[1].norm() {
+            z.swap(0, 1);
+        }
+        z
+    }
+
+    /// Propagation constants `lambda` [1/m] of the two waves (branch: see module docs),
+    /// least attenuated first.
+    pub fn propagation_constants(&self) -> [C64; 2] {
+        self.decaying_multipliers()
+            .map(|z| lambda_from_multiplier(z, self.spacing))
+    }
+}
+
+/// Sum of the six principal 2x2 minors of a 4x4 matrix.
+pub fn principal_minor_sum(t: &Mat4) -> C64 {
+    let mut s = C64::new(0.0, 0.0);
+    for i in 0..4 {
+        for j in i + 1..4 {
+            s += t[(i, i)] * t[(j, j)] - t[(i, j)] * t[(j, i)];
+        }
+    }
+    s
+}
+
+/// Of `z = c +- sqrt(c^2 - 1)`, the one with `|z| <= 1` (on the unit circle: `arg z >= 0`),
+/// computed without cancellation.
+pub fn multiplier_from_cos(c: C64) -> C64 {
+    let root = (c * c - 1.0).sqrt();
+    let (plus, minus) = (c + root, c - root);
+    let big = if plus.norm() >= minus.norm() {
+        plus
+    } else {
+        minus
+    };
+    let small = 1.0 / big;
+    // |small| <= 1 <= |big|; on the unit circle choose the one with arg >= 0.
+    if (big.norm() - 1.0).abs() < 1e-12 {
+        if small.im >= 0.0 {
+            small
+        } else {
+            big
+        }
+    } else {
+        small
+    }
+}
+
+/// `lambda = -i ln(z) / l`: `Re(lambda) l = arg z` in `(-pi, pi]`, `Im(lambda) l = -ln|z|`.
+pub fn lambda_from_multiplier(z: C64, spacing: f64) -> C64 {
+    C64::new(z.arg(), -z.norm().ln()) / spacing
+}
+
+/// Decay of a wave along the track [dB/m]: `20 log10(e) |Im lambda|`.
+pub fn decay_db_per_m(lambda: C64) -> f64 {
+    DB_PER_NEPER * lambda.im.abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// det T = 1 and the eigenvalues come in pairs z, 1/z: the characteristic polynomial's
+    /// coefficients of z^3 and z are equal (reciprocity of the cell).
+    #[test]
+    fn cell_matrix_is_unimodular_and_palindromic() {
+        for track in [Track::paper_table1(), Track::paper_table1_timoshenko()] {
+            for &f in &[0.0, 10.0, 200.0, 1000.0, 2500.0] {
+                let cell = Cell::new(&track, f);
+                let det = cell.transfer.determinant();
+                assert!((det - 1.0).norm() < 1e-9, "f = {f}: det {det}");
+                let inv = cell.transfer.try_inverse().unwrap();
+                // The coefficient of z (sum of triple products) equals tr(T^-1) det T.
+                let rel = (inv.trace() * det - cell.transfer.trace()).norm()
+                    / cell.transfer.trace().norm().max(1.0);
+                assert!(rel < 1e-9, "f = {f}: {rel}");
+            }
+        }
+    }
+}

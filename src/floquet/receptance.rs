@@ -1,0 +1,223 @@
+//! Exact receptance of the **infinite** periodic track by the wave method (physics notes,
+//! "Exact receptance of the infinite track"): to the right of a unit force the rail's state is
+//! a combination of the two Floquet waves that decay towards `+x`, to its left of the two that
+//! decay towards `-x`; continuity of `w, phi, M` and the jump of `V` by the force give four
+//! equations for the four amplitudes. Sleeper `n` moves `T(w) w_rail(n l)` with the support's
+//! transmissibility `T`.
+//!
+//! Positions are absolute along the track, with sleepers at `x = n l` (n any integer).
+
+use nalgebra::Matrix4;
+use num_complex::Complex64 as C64;
+use rayon::prelude::*;
+
+use super::beam::Vec4;
+use super::cell::Cell;
+use super::waves::WaveBasis;
+use crate::error::{Error, Result};
+use crate::track::Track;
+
+/// Where a force or response point lies: cell index and local coordinate from its support.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellPosition {
+    /// Index `n` of the cell `[n l, (n + 1) l)`.
+    pub cell: i64,
+    /// Local coordinate `x - n l` in `[0, l)` [m].
+    pub local: f64,
+}
+
+impl CellPosition {
+    /// The cell position of `x` [m] for sleeper spacing `spacing` [m].
+    pub fn of(x: f64, spacing: f64) -> Self {
+        let cell = (x / spacing).floor();
+        let mut local = x - cell * spacing;
+        let mut cell = cell as i64;
+        if local >= spacing {
+            local -= spacing;
+            cell += 1;
+        }
+        if local < 0.0 || local.abs() < 1e-12 * spacing {
+            local = 0.0;
+        }
+        CellPosition { cell, local }
+    }
+}
+
+/// The harmonic field of the infinite track under a unit force at one frequency.
+#[derive(Debug, Clone)]
+pub struct LoadedTrack {
+    basis: WaveBasis,
+    force: CellPosition,
+    /// Amplitudes of the waves right (0, 1) and left (2, 3) of the force.
+    amplitudes: [C64; 4],
+}
+
+impl LoadedTrack {
+    /// Solves for a unit downward force at `force_x` [m] at `frequency_hz` [Hz].
+    pub fn new(track: &Track, frequency_hz: f64, force_x: f64) -> Result<Self> {
+        check_frequency(frequency_hz)?;
+        check_position("force position", force_x)?;
+        let cell = Cell::new(track, frequency_hz);
+        let force = CellPosition::of(force_x, cell.spacing);
+        let basis = WaveBasis::new(cell)?;
+        let psi: [Vec4; 4] = std::array::from_fn(|j| basis.state_in_cell(j, force.local));
+        // a0 psi0 + a1 psi1 - b0 psi2 - b1 psi3 = jump
+        let system = Matrix4::from_columns(&[psi[0], psi[1], -psi[2], -psi[3]]);
+        let jump = basis.cell.unit_force_jump();
+        let solution = system.lu().solve(&jump).ok_or_else(|| {
+            Error::Numerical(format!(
+                "at {frequency_hz} Hz the Floquet waves are not independent (an undamped band edge): the infinite track has no finite harmonic response there"
+            ))
+        })?;
+        let amplitudes = [solution[0], solution[1], solution[2], solution[3]];
+        if amplitudes.iter().any(|a| !a.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "at {frequency_hz} Hz the wave amplitudes are not finite (an undamped band edge or the pole of Delta)"
+            )));
+        }
+        Ok(LoadedTrack {
+            basis,
+            force,
+            amplitudes,
+        })
+    }
+
+    /// Scaled rail state at `x` [m].
+    fn state(&self, x: f64) -> Vec4 {
+        let spacing = self.basis.cell.spacing;
+        let at = CellPosition::of(x, spacing);
+        let n = at.cell - self.force.cell;
+        let right = n > 0 || (n == 0 && at.local >= self.force.local);
+        let waves = if right { [0, 1] } else { [2, 3] };
+        let mut s = Vec4::zeros();
+        for j in waves {
+            let factor = self.amplitudes[j] * self.basis.multipliers[j].powi(n as i32);
+            s += self.basis.state_in_cell(j, at.local) * factor;
+        }
+        s
+    }
+
+    /// Rail receptance `w(x) / F` [m/N] at `x` [m].
+    pub fn rail(&self, x: f64) -> C64 {
+        self.state(x)[0]
+    }
+
+    /// Receptance of sleeper `n` (at `x = n l`), `u_n / F` [m/N].
+    pub fn sleeper(&self, index: i64) -> C64 {
+        let x = index as f64 * self.basis.cell.spacing;
+        self.rail(x)
+            * self
+                .basis
+                .cell
+                .support
+                .transmissibility(self.basis.cell.omega)
+    }
+
+    /// Index of the sleeper nearest `x` [m] (the lower one at mid-span).
+    pub fn nearest_sleeper(&self, x: f64) -> i64 {
+        nearest_sleeper(x, self.basis.cell.spacing)
+    }
+}
+
+/// Index of the sleeper nearest `x` [m] for spacing `spacing` [m]; at mid-span the one at
+/// lower `x`.
+pub fn nearest_sleeper(x: f64, spacing: f64) -> i64 {
+    let r = x / spacing;
+    let lower = r.floor();
+    if r - lower <= 0.5 + 1e-12 {
+        lower as i64
+    } else {
+        lower as i64 + 1
+    }
+}
+
+/// Receptance calculator of the infinite periodic track.
+#[derive(Debug, Clone, Copy)]
+pub struct Receptance<'a> {
+    track: &'a Track,
+}
+
+/// A receptance sweep: rail at the response point and the sleeper nearest the force.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceptanceSweep {
+    /// Frequencies [Hz].
+    pub frequency_hz: Vec<f64>,
+    /// Rail receptance at the response point [m/N].
+    pub rail: Vec<C64>,
+    /// Receptance of the sleeper nearest the force [m/N].
+    pub sleeper: Vec<C64>,
+}
+
+impl<'a> Receptance<'a> {
+    /// Receptance of `track`.
+    pub fn new(track: &'a Track) -> Self {
+        Receptance { track }
+    }
+
+    /// Point receptance `w(x)/F(x)` [m/N] at `x` [m], `frequency_hz` >= 0 [Hz].
+    pub fn point(&self, frequency_hz: f64, x: f64) -> Result<C64> {
+        Ok(LoadedTrack::new(self.track, frequency_hz, x)?.rail(x))
+    }
+
+    /// Transfer receptance `w(response_x) / F(force_x)` [m/N].
+    pub fn transfer(&self, frequency_hz: f64, force_x: f64, response_x: f64) -> Result<C64> {
+        check_position("response position", response_x)?;
+        Ok(LoadedTrack::new(self.track, frequency_hz, force_x)?.rail(response_x))
+    }
+
+    /// Receptance of sleeper `index` (at `index * l`) to a force at `force_x` [m/N].
+    pub fn sleeper(&self, frequency_hz: f64, force_x: f64, index: i64) -> Result<C64> {
+        Ok(LoadedTrack::new(self.track, frequency_hz, force_x)?.sleeper(index))
+    }
+
+    /// Sweep over `frequencies_hz` (in parallel; the result does not depend on the thread
+    /// count): rail at `response_x`, and the sleeper nearest `force_x`.
+    pub fn sweep(
+        &self,
+        frequencies_hz: &[f64],
+        force_x: f64,
+        response_x: f64,
+    ) -> Result<ReceptanceSweep> {
+        check_position("response position", response_x)?;
+        let pairs: Result<Vec<(C64, C64)>> = frequencies_hz
+            .par_iter()
+            .map(|&f| {
+                let loaded = LoadedTrack::new(self.track, f, force_x)?;
+                let sleeper = loaded.nearest_sleeper(force_x);
+                Ok((loaded.rail(response_x), loaded.sleeper(sleeper)))
+            })
+            .collect();
+        let (rail, sleeper) = pairs?.into_iter().unzip();
+        Ok(ReceptanceSweep {
+            frequency_hz: frequencies_hz.to_vec(),
+            rail,
+            sleeper,
+        })
+    }
+}
+
+/// Checks a frequency: finite and >= 0 Hz.
+pub fn check_frequency(frequency_hz: f64) -> Result<()> {
+    if frequency_hz.is_finite() && frequency_hz >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "frequency",
+            frequency_hz,
+            "must be a finite frequency >= 0 [Hz]",
+        ))
+    }
+}
+
+/// Checks a position along the infinite track: finite.
+pub fn check_position(what: &str, x: f64) -> Result<()> {
+    if x.is_finite() && x.abs() < 1e6 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            what,
+            x,
+            "must be a finite position along the track, |x| < 1e6 [m]",
+        ))
+    }
+}
