@@ -30,6 +30,7 @@ pub mod scenario;
 pub mod support;
 pub mod timedomain;
 pub mod track;
+pub mod validation;
 
 pub use error::{Error, Result};
 pub use num_complex::Complex64 as C64;

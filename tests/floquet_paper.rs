@@ -1,11 +1,13 @@
 //! The paper's numbers (Tables 2 and 3, 277.2 Hz, 1422.4 Hz) from the shipped scenario
-//! `scenarios/paper_table1.toml`, with the values and tolerances fixed in
-//! `validation/paper.toml` (physics notes, "Numbers to reproduce").
+//! `scenarios/paper_table1.toml`. Expected values, tolerances and their reasons are in
+//! `validation/paper.toml` (physics notes, "Numbers to reproduce"); `trackdyn validate` runs the
+//! same checks.
 
 use std::path::Path;
 
-use trackdyn::floquet::{self, Phase};
+use trackdyn::floquet;
 use trackdyn::scenario::Scenario;
+use trackdyn::validation::{paper_checks, CheckRow};
 
 fn paper_track() -> trackdyn::track::Track {
     Scenario::from_file(Path::new(concat!(
@@ -16,69 +18,68 @@ fn paper_track() -> trackdyn::track::Track {
     .track
 }
 
-/// Table 2: passing (156.2, 263.9), (481.4, 1422.4), (1547.1, 5690.0) Hz; stopping bands
-/// between them; every edge within 0.2 Hz.
+fn assert_rows(filter: &str) {
+    let rows: Vec<CheckRow> = paper_checks(&paper_track())
+        .unwrap()
+        .into_iter()
+        .filter(|r| r.name.contains(filter))
+        .collect();
+    assert!(!rows.is_empty(), "no check matches {filter}");
+    for r in &rows {
+        println!(
+            "{} | {} | {} | {} | {}",
+            r.name, r.expected, r.computed, r.deviation, r.note
+        );
+    }
+    for r in &rows {
+        assert!(r.passed, "{r:#?}");
+    }
+}
+
+/// Table 2 and Table 3: every band edge within 0.2 Hz, and each band-edge mode.
 #[test]
-fn table2_band_edges_within_0_2_hz() {
+fn table2_and_table3_band_edges_and_modes() {
+    assert_rows("Table 2");
+}
+
+/// 1422.4 Hz is the pinned-pinned mode with nodes at the sleepers.
+#[test]
+fn pinned_pinned_band_edge_is_closed_form_with_rail_nodes() {
+    assert_rows("1422.4");
+}
+
+/// 277.2 Hz: the pole of Delta (paper prints 277.0).
+#[test]
+fn sleeper_resonance_at_277_2_hz() {
+    assert_rows("277.2");
+}
+
+/// The band structure itself: three passing bands below 5.7 kHz, stopping bands between them
+/// starting at 0 Hz, band lists contiguous.
+#[test]
+fn bands_alternate_and_cover_the_range() {
     let bands = floquet::bands(&paper_track(), 5700.0).unwrap();
-    println!("{bands:#?}");
-    let expected_passing = [[156.2, 263.9], [481.4, 1422.4], [1547.1, 5690.0]];
-    assert_eq!(
-        bands.passing_bands_hz.len(),
-        3,
-        "{:?}",
-        bands.passing_bands_hz
-    );
-    for (got, want) in bands.passing_bands_hz.iter().zip(expected_passing) {
-        assert!((got[0] - want[0]).abs() < 0.2, "{got:?} vs {want:?}");
-        assert!((got[1] - want[1]).abs() < 0.2, "{got:?} vs {want:?}");
+    assert_eq!(bands.passing_bands_hz.len(), 3, "{bands:?}");
+    assert_eq!(bands.stopping_bands_hz.len(), 4, "{bands:?}");
+    assert_eq!(bands.stopping_bands_hz[0][0], 0.0);
+    for (p, s) in bands.passing_bands_hz.iter().zip(&bands.stopping_bands_hz) {
+        assert_eq!(p[0], s[1]);
     }
-    let expected_stopping = [[0.0, 156.2], [263.9, 481.4], [1422.4, 1547.1]];
-    for (got, want) in bands.stopping_bands_hz.iter().zip(expected_stopping) {
-        assert!((got[0] - want[0]).abs() < 0.2, "{got:?} vs {want:?}");
-        assert!((got[1] - want[1]).abs() < 0.2, "{got:?} vs {want:?}");
-    }
+    assert_eq!(bands.band_edges.len(), 6);
 }
 
-/// Table 3: 156.2 in/in, 263.9 in/out, 481.4 out/in, 1547.1 out/out.
+/// The checks can fail: with the whole sleeper and its whole ballast under one rail (the
+/// paper's printed m_S = mu_S l_S, q = q_B l_S), Table 2 is not reproduced (physics notes).
 #[test]
-fn table3_band_edge_modes() {
-    let bands = floquet::bands(&paper_track(), 2000.0).unwrap();
-    let expected = [
-        (156.2, Phase::InPhase, Phase::InPhase),
-        (263.9, Phase::InPhase, Phase::OutOfPhase),
-        (481.4, Phase::OutOfPhase, Phase::InPhase),
-        (1547.1, Phase::OutOfPhase, Phase::OutOfPhase),
-    ];
-    for (f, sleeper, adjacent) in expected {
-        let edge = bands
-            .band_edges
-            .iter()
-            .find(|e| (e.frequency_hz - f).abs() < 0.2)
-            .unwrap_or_else(|| panic!("no band edge near {f} Hz: {:?}", bands.band_edges));
-        assert_eq!(edge.sleeper_vs_rail, sleeper, "{f} Hz");
-        assert_eq!(edge.adjacent_rail_points, adjacent, "{f} Hz");
-        assert!(!edge.rail_node_at_sleeper, "{f} Hz");
-    }
-}
-
-/// 1422.4 Hz: the pinned-pinned mode, (pi/l)^2 sqrt(EI/mu)/2pi, nodes at the sleepers.
-#[test]
-fn pinned_pinned_band_edge_has_rail_nodes_at_sleepers() {
-    let track = paper_track();
-    let bands = floquet::bands(&track, 2000.0).unwrap();
-    let closed = track.rail.euler_pinned_pinned_hz(track.sleeper_spacing());
-    assert!((closed - 1422.4).abs() < 0.05, "{closed}");
-    let edge = bands
-        .band_edges
+fn whole_sleeper_model_fails_table2() {
+    let mut track = paper_track();
+    track.sleeper.mass *= 2.0;
+    track.ballast.stiffness *= 2.0;
+    track.ballast.damping *= 2.0;
+    let rows = paper_checks(&track).unwrap();
+    let failed = rows
         .iter()
-        .find(|e| (e.frequency_hz - 1422.4).abs() < 0.2)
-        .expect("edge near 1422.4 Hz");
-    assert!(
-        (edge.frequency_hz - closed).abs() < 1e-3,
-        "{} vs {closed}",
-        edge.frequency_hz
-    );
-    assert!(edge.rail_node_at_sleeper);
-    assert_eq!(edge.adjacent_rail_points, Phase::OutOfPhase);
+        .filter(|r| r.name.contains("Table 2") && !r.passed)
+        .count();
+    assert!(failed >= 3, "{rows:#?}");
 }

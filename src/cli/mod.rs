@@ -61,6 +61,13 @@ impl Failure {
     }
 }
 
+/// Writes to stdout; a closed pipe (`trackdyn ... | head`) is not an error.
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
+}
+
 pub type CliResult = std::result::Result<(), Failure>;
 
 pub fn main() -> i32 {

@@ -2,4 +2,6 @@
 //! JSON/text tables and (time domain) HDF5. Solvers never call into this module.
 
 pub mod atomic;
+pub mod floquet_report;
 pub mod plot;
+pub mod validation_report;

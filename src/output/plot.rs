@@ -179,8 +179,8 @@ where
             .y_desc(panel.y_label.as_str())
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 15))
-            .y_label_formatter(&|v| format_tick(*v))
-            .x_label_formatter(&|v| format_tick(*v))
+            .y_label_formatter(&|v| format_tick(*v, y.1 - y.0))
+            .x_label_formatter(&|v| format_tick(*v, x.1 - x.0))
             .draw()
             .map_err(|e| err(&e))?;
         let mut legend = false;
@@ -206,9 +206,15 @@ where
             };
             if !s.label.is_empty() {
                 legend = true;
-                anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
+                let anno = anno.label(s.label.as_str());
+                match s.style {
+                    Style::Line => anno.legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    }),
+                    Style::Markers => {
+                        anno.legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()))
+                    }
+                };
             }
         }
         if legend {
@@ -226,10 +232,11 @@ where
     Ok(())
 }
 
-/// Tick label: plain for moderate magnitudes, scientific otherwise.
-fn format_tick(v: f64) -> String {
+/// Tick label: plain for moderate magnitudes, scientific otherwise; values within rounding
+/// of zero (relative to the axis span) print as 0.
+fn format_tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    if a <= 1e-9 * span.abs() {
         "0".into()
     } else if (1e-2..1e5).contains(&a) {
         let s = format!("{v:.3}");

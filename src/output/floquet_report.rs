@@ -1,0 +1,306 @@
+//! JSON documents, text tables and plots of the frequency-domain results. Pure formatting: no
+//! solver calls.
+
+use serde_json::{json, Value};
+
+use crate::floquet::{decay_db_per_m, Bands, Dispersion, ReceptanceSweep, WaveShape};
+use crate::output::plot::{Figure, Panel, Series};
+use crate::C64;
+
+fn re(v: &[C64]) -> Vec<f64> {
+    v.iter().map(|c| c.re).collect()
+}
+fn im(v: &[C64]) -> Vec<f64> {
+    v.iter().map(|c| c.im).collect()
+}
+
+/// `{"passing_bands_hz": [[lo, hi]...], "stopping_bands_hz": ..., "band_edges": [...]}`.
+pub fn bands_json(bands: &Bands) -> Value {
+    serde_json::to_value(bands).unwrap_or(Value::Null)
+}
+
+/// Text table of bands and band edges.
+pub fn bands_table(bands: &Bands) -> String {
+    let mut s = String::from("Bands of the undamped track [Hz]\n");
+    let fmt = |b: &[[f64; 2]]| {
+        b.iter()
+            .map(|[lo, hi]| format!("({lo:.1}, {hi:.1})"))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    s += &format!("  passing:  {}\n", fmt(&bands.passing_bands_hz));
+    s += &format!("  stopping: {}\n\n", fmt(&bands.stopping_bands_hz));
+    s += "Band edges\n";
+    s += &format!(
+        "  {:>10}  {:<13} {:<15} {:>9}  {}\n",
+        "f [Hz]", "sleeper/rail", "adjacent rail", "lag [deg]", "remark"
+    );
+    for e in &bands.band_edges {
+        let mut remark = Vec::new();
+        remark.push(if e.opens_passing_band {
+            "opens passing band"
+        } else {
+            "closes passing band"
+        });
+        if e.rail_node_at_sleeper {
+            remark.push("rail node at sleepers (pinned-pinned)");
+        }
+        s += &format!(
+            "  {:>10.2}  {:<13} {:<15} {:>9.1}  {}\n",
+            e.frequency_hz,
+            e.sleeper_vs_rail.as_str(),
+            e.adjacent_rail_points.as_str(),
+            e.adjacent_phase_deg,
+            remark.join("; ")
+        );
+    }
+    s
+}
+
+/// `{"frequency_hz": [...], "waves": [{"re_lambda", "im_lambda", "decay_db_per_m"}, ...]}`.
+pub fn dispersion_json(d: &Dispersion) -> Value {
+    let waves: Vec<Value> = d
+        .lambda
+        .iter()
+        .map(|l| {
+            json!({
+                "re_lambda": re(l),
+                "im_lambda": im(l),
+                "decay_db_per_m": l.iter().map(|c| decay_db_per_m(*c)).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({ "frequency_hz": d.frequency_hz, "units": {"lambda": "1/m", "decay": "dB/m"}, "waves": waves })
+}
+
+/// Text table of a dispersion sweep.
+pub fn dispersion_table(d: &Dispersion) -> String {
+    let mut s = format!(
+        "{:>10}  {:>12} {:>12} {:>10}  {:>12} {:>12} {:>10}\n",
+        "f [Hz]", "Re l1 [1/m]", "Im l1 [1/m]", "dB/m", "Re l2 [1/m]", "Im l2 [1/m]", "dB/m"
+    );
+    for (i, f) in d.frequency_hz.iter().enumerate() {
+        let (a, b) = (d.lambda[0][i], d.lambda[1][i]);
+        s += &format!(
+            "{:>10.2}  {:>12.5} {:>12.5} {:>10.3}  {:>12.5} {:>12.5} {:>10.3}\n",
+            f,
+            a.re,
+            a.im,
+            decay_db_per_m(a),
+            b.re,
+            b.im,
+            decay_db_per_m(b)
+        );
+    }
+    s
+}
+
+/// Dispersion plot: `Re(lambda)` and decay [dB/m] of both waves.
+pub fn dispersion_figure(d: &Dispersion, title: &str) -> Figure {
+    let f = &d.frequency_hz;
+    let wave = |i: usize, g: &dyn Fn(C64) -> f64| {
+        Series::markers(
+            format!("wave {}", i + 1),
+            f.clone(),
+            d.lambda[i].iter().map(|c| g(*c)).collect(),
+        )
+    };
+    let mut fig = Figure::new(vec![
+        Panel {
+            title: format!("{title}: wavenumber Re(lambda)"),
+            x_label: "frequency [Hz]".into(),
+            y_label: "Re(lambda) [rad/m]".into(),
+            series: vec![wave(0, &|c| c.re), wave(1, &|c| c.re)],
+            y_range: None,
+        },
+        Panel {
+            title: format!("{title}: attenuation"),
+            x_label: "frequency [Hz]".into(),
+            y_label: "decay [dB/m]".into(),
+            series: vec![wave(0, &decay_db_per_m), wave(1, &decay_db_per_m)],
+            y_range: None,
+        },
+    ]);
+    fig.panel_height = 380;
+    fig
+}
+
+/// `{"frequency_hz", "rail": {"re", "im"}, "sleeper": {"re", "im"}}` [m/N].
+pub fn receptance_json(r: &ReceptanceSweep, force_x: f64, response_x: f64) -> Value {
+    json!({
+        "frequency_hz": r.frequency_hz,
+        "force_x_m": force_x,
+        "response_x_m": response_x,
+        "units": "m/N, time dependence exp(+i w t), positive downward",
+        "rail": {"re": re(&r.rail), "im": im(&r.rail)},
+        "sleeper": {"re": re(&r.sleeper), "im": im(&r.sleeper)},
+    })
+}
+
+/// Text table of a receptance sweep: |H|, phase and 1/|H| of rail and sleeper.
+pub fn receptance_table(r: &ReceptanceSweep) -> String {
+    let mut s = format!(
+        "{:>10}  {:>12} {:>9} {:>12}  {:>12} {:>9}\n",
+        "f [Hz]", "|H| [m/N]", "ph [deg]", "1/|H| [N/m]", "|Hs| [m/N]", "ph [deg]"
+    );
+    for (i, f) in r.frequency_hz.iter().enumerate() {
+        let (h, hs) = (r.rail[i], r.sleeper[i]);
+        s += &format!(
+            "{:>10.2}  {:>12.4e} {:>9.2} {:>12.4e}  {:>12.4e} {:>9.2}\n",
+            f,
+            h.norm(),
+            h.arg().to_degrees(),
+            1.0 / h.norm(),
+            hs.norm(),
+            hs.arg().to_degrees()
+        );
+    }
+    s
+}
+
+/// Phase [deg] unwrapped along a sweep (no jumps of 360 degrees between neighbours).
+pub fn unwrapped_phase_deg(v: &[C64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(v.len());
+    for c in v {
+        let mut p = c.arg().to_degrees();
+        if let Some(&prev) = out.last() {
+            p += 360.0 * ((prev - p) / 360.0).round();
+        }
+        out.push(p);
+    }
+    out
+}
+
+/// Receptance plots: |H| (log10), phase and dynamic stiffness |1/H|, rail and sleeper.
+pub fn receptance_figure(r: &ReceptanceSweep, title: &str) -> Figure {
+    let f = &r.frequency_hz;
+    let map = |v: &[C64], g: &dyn Fn(C64) -> f64| v.iter().map(|c| g(*c)).collect::<Vec<_>>();
+    Figure::new(vec![
+        Panel {
+            title: format!("{title}: receptance magnitude"),
+            x_label: "frequency [Hz]".into(),
+            y_label: "log10 |H| [m/N]".into(),
+            series: vec![
+                Series::line("rail", f.clone(), map(&r.rail, &|c| c.norm().log10())),
+                Series::line("sleeper", f.clone(), map(&r.sleeper, &|c| c.norm().log10())),
+            ],
+            y_range: None,
+        },
+        Panel {
+            title: format!("{title}: receptance phase"),
+            x_label: "frequency [Hz]".into(),
+            y_label: "phase (unwrapped) [deg]".into(),
+            series: vec![
+                Series::line("rail", f.clone(), unwrapped_phase_deg(&r.rail)),
+                Series::line("sleeper", f.clone(), unwrapped_phase_deg(&r.sleeper)),
+            ],
+            y_range: None,
+        },
+        Panel {
+            title: format!("{title}: dynamic stiffness of the rail"),
+            x_label: "frequency [Hz]".into(),
+            y_label: "|1/H| [N/m]".into(),
+            series: vec![Series::line(
+                "rail",
+                f.clone(),
+                map(&r.rail, &|c| 1.0 / c.norm()),
+            )],
+            y_range: None,
+        },
+    ])
+}
+
+/// Fig. 2-style panels: rail line and sleeper markers at t = 0, T/8, T/4, 3T/8.
+pub fn wave_figure(w: &WaveShape, title: &str) -> Figure {
+    let labels = ["t = 0", "t = T/8", "t = T/4", "t = 3T/8"];
+    let panels = w
+        .rail
+        .iter()
+        .zip(&w.sleeper)
+        .enumerate()
+        .map(|(i, (rail, sleeper))| Panel {
+            title: format!(
+                "{title}: {} Hz, {}",
+                w.frequency_hz,
+                labels.get(i).copied().unwrap_or("")
+            ),
+            x_label: "x [m]".into(),
+            y_label: "displacement (down +) [-]".into(),
+            series: vec![
+                Series::line("rail", w.x_rail.clone(), rail.clone()),
+                Series::markers("sleepers", w.x_sleeper.clone(), sleeper.clone()),
+            ],
+            y_range: None,
+        })
+        .collect();
+    let mut fig = Figure::new(panels);
+    fig.shared_y = true;
+    fig.panel_height = 300;
+    fig
+}
+
+/// Pad study JSON: `{"frequency_hz", "force_x_m", "curves": [{"pad_stiffness", "dynamic_stiffness": {"re", "im", "abs"}}]}`.
+pub fn pad_study_json(
+    frequency_hz: &[f64],
+    force_x: f64,
+    pads: &[f64],
+    stiffness: &[Vec<C64>],
+) -> Value {
+    let curves: Vec<Value> = pads
+        .iter()
+        .zip(stiffness)
+        .map(|(k, s)| {
+            json!({
+                "pad_stiffness": k,
+                "dynamic_stiffness": {"re": re(s), "im": im(s), "abs": s.iter().map(|c| c.norm()).collect::<Vec<_>>()},
+            })
+        })
+        .collect();
+    json!({"frequency_hz": frequency_hz, "force_x_m": force_x, "units": "N/m", "curves": curves})
+}
+
+/// Pad study table: |1/H| per pad stiffness.
+pub fn pad_study_table(frequency_hz: &[f64], pads: &[f64], stiffness: &[Vec<C64>]) -> String {
+    let mut s = format!("{:>10}", "f [Hz]");
+    for k in pads {
+        s += &format!("  {:>14}", format!("kp={k:.3e}"));
+    }
+    s += "\n";
+    for (i, f) in frequency_hz.iter().enumerate() {
+        s += &format!("{f:>10.2}");
+        for curve in stiffness {
+            s += &format!("  {:>14.4e}", curve[i].norm());
+        }
+        s += "\n";
+    }
+    s += "(dynamic stiffness |1/H| [N/m])\n";
+    s
+}
+
+/// Fig. 4: dynamic stiffness vs frequency for each pad stiffness.
+pub fn pad_study_figure(
+    frequency_hz: &[f64],
+    pads: &[f64],
+    stiffness: &[Vec<C64>],
+    title: &str,
+) -> Figure {
+    let series = pads
+        .iter()
+        .zip(stiffness)
+        .enumerate()
+        .map(|(i, (k, s))| {
+            Series::line(
+                format!("{}: k_p = {k:.3e} N/m", i + 1),
+                frequency_hz.to_vec(),
+                s.iter().map(|c| c.norm()).collect(),
+            )
+        })
+        .collect();
+    Figure::new(vec![Panel {
+        title: title.into(),
+        x_label: "frequency [Hz]".into(),
+        y_label: "dynamic stiffness |1/H| [N/m]".into(),
+        series,
+        y_range: None,
+    }])
+}
