@@ -119,9 +119,9 @@ pub struct Scenario {
 impl Scenario {
     /// Reads, parses and checks a scenario file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            context: format!("cannot read scenario {}", path.display()),
-            source,
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            message: format!("cannot read the scenario file: {e}"),
         })?;
         Self::from_str(&text, path)
     }

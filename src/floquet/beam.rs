@@ -112,11 +112,15 @@ fn field_coefficients(za: C64, zb: C64) -> [(C64, C64); 2] {
 }
 
 /// The rail's first-order system at one angular frequency, in scaled state.
+///
+/// The scaled system matrix has six non-zero entries,
+/// `A = [[0, a, 0, b], [0, 0, c, 0], [0, d, 0, e], [f, 0, 0, 0]]`, so the powers in
+/// `exp(A x) = c0 I + c1 A + c2 A^2 + c3 A^3` are written out entry by entry (no dense
+/// products in the frequency sweeps).
 #[derive(Debug, Clone)]
 pub struct BeamField {
-    a: Mat4,
-    a2: Mat4,
-    a3: Mat4,
+    /// `[a, b, c, d, e, f]`: the non-zero entries of the scaled system matrix.
+    entries: [C64; 6],
     /// Roots `r1, r2` (in `s^2`) of the characteristic polynomial [1/m^2].
     roots: [C64; 2],
 }
@@ -137,43 +141,53 @@ impl BeamField {
         );
         let j = rail.rotary_inertia() * omega * omega;
         let l = spacing;
-        let zero = C64::new(0.0, 0.0);
         // A_s[i][j] = A[i][j] S_i / S_j with S = diag(1, l, l^2/EI, l^3/EI).
-        let a = Mat4::new(
-            zero,
-            C64::new(1.0 / l, 0.0),
-            zero,
-            inv_k * ei / (l * l * l),
-            zero,
-            zero,
-            ei / (ei_c * l),
-            zero,
-            zero,
-            C64::new(-j * l / ei, 0.0),
-            zero,
-            C64::new(-1.0 / l, 0.0),
-            -m * (l * l * l) / ei,
-            zero,
-            zero,
-            zero,
-        );
+        let entries = [
+            C64::new(1.0 / l, 0.0),      // (0,1): w' = phi
+            inv_k * ei / (l * l * l),    // (0,3): w' += V / K*
+            ei / (ei_c * l),             // (1,2): phi' = M / EI*
+            C64::new(-j * l / ei, 0.0),  // (2,1): M' = -J phi
+            C64::new(-1.0 / l, 0.0),     // (2,3): M' -= V
+            -m * (l * l * l) / ei,       // (3,0): V' = -m w
+        ];
         let p = j / ei_c + m * inv_k;
         let q = m * j * inv_k / ei_c - m / ei_c;
         let roots = quadratic_roots(p, q);
-        let a2 = a * a;
-        let a3 = a2 * a;
-        BeamField { a, a2, a3, roots }
+        BeamField { entries, roots }
+    }
+
+    /// The scaled system matrix `A` itself.
+    pub fn system_matrix(&self) -> Mat4 {
+        let [a, b, c, d, e, f] = self.entries;
+        let z = C64::new(0.0, 0.0);
+        Mat4::new(z, a, z, b, z, z, c, z, z, d, z, e, f, z, z, z)
     }
 
     /// Field transfer matrix `exp(A x)` over a segment of length `x` [m] (scaled state).
     pub fn matrix(&self, x: f64) -> Mat4 {
         let x2 = x * x;
         let [(c0, c2), (c1, c3)] = field_coefficients(self.roots[0] * x2, self.roots[1] * x2);
-        let mut f = self.a * (c1 * x) + self.a2 * (c2 * x2) + self.a3 * (c3 * x2 * x);
-        for i in 0..4 {
-            f[(i, i)] += c0;
-        }
-        f
+        let (c1, c2, c3) = (c1 * x, c2 * x2, c3 * x2 * x);
+        let [a, b, c, d, e, f] = self.entries;
+        let (bf, cd) = (b * f, c * d);
+        Mat4::new(
+            c0 + c2 * bf,
+            c1 * a + c3 * (a * bf + a * cd),
+            c2 * a * c,
+            c1 * b + c3 * (b * bf + a * c * e),
+            c3 * c * e * f,
+            c0 + c2 * cd,
+            c1 * c + c3 * c * cd,
+            c2 * c * e,
+            c2 * e * f,
+            c1 * d + c3 * (a * e * f + cd * d),
+            c0 + c2 * cd,
+            c1 * e + c3 * (b * e * f + cd * e),
+            c1 * f + c3 * bf * f,
+            c2 * a * f,
+            c3 * a * c * f,
+            c0 + c2 * bf,
+        )
     }
 
     /// Wavenumber roots `s^2` of the rail's characteristic polynomial [1/m^2].
@@ -210,7 +224,7 @@ mod tests {
             for &f in &[0.0, 0.3, 50.0, 700.0, 3000.0] {
                 let field = BeamField::new(&track.rail, 0.6, 2.0 * std::f64::consts::PI * f);
                 let x = 0.6;
-                let ax = field.a * C64::new(x, 0.0);
+                let ax = field.system_matrix() * C64::new(x, 0.0);
                 // exp by scaling and squaring with a long Taylor series.
                 let s = 8;
                 let small = ax / C64::new(2f64.powi(s), 0.0);
