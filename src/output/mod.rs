@@ -2,4 +2,6 @@
 //! JSON/text tables and (time domain) HDF5. Solvers never call into this module.
 
 pub mod atomic;
+pub mod hdf5;
 pub mod plot;
+pub mod run_plots;

@@ -1,0 +1,900 @@
+//! HDF5 result files of time-domain runs: a streaming [`Hdf5Recorder`] and a reader,
+//! [`read_run`].
+//!
+//! # Layout
+//! All values in SI units; force and displacement positive downward (into the track), pad and
+//! ballast forces positive in compression. `rows` is the number of recorded instants, `loads`,
+//! `probes` and `snapshots` the counts of loads, probes and snapshots, `rail nodes` and
+//! `sleepers` the counts of the mesh.
+//!
+//! | path | shape | units |
+//! | --- | --- | --- |
+//! | `/time` | rows | s |
+//! | `/load/force` | rows x loads | N |
+//! | `/load/position` | rows x loads | m |
+//! | `/probes/x` | probes | m |
+//! | `/probes/rail_displacement` | rows x probes | m |
+//! | `/probes/rail_velocity` | rows x probes | m/s |
+//! | `/probes/sleeper_displacement` | rows x probes (nearest sleeper) | m |
+//! | `/probes/pad_force` | rows x probes | N |
+//! | `/probes/ballast_force` | rows x probes | N |
+//! | `/snapshots/time` | snapshots | s |
+//! | `/snapshots/x_rail` | rail nodes | m |
+//! | `/snapshots/rail_displacement` | snapshots x rail nodes | m |
+//! | `/snapshots/x_sleeper` | sleepers | m |
+//! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
+//!
+//! Every dataset has a `units` attribute (variable-length UTF-8 string) and a `description`.
+//! `/probes/sleeper_displacement`, `/probes/pad_force` and `/probes/ballast_force` carry
+//! `sleeper_x` [m], the position of the sleeper used for each probe. The root carries
+//! `program` (`trackdyn`), `program_version`, `scenario` (the scenario file's text),
+//! `time_step` [s], `sign_convention`, `units`, and, written when the run finishes, `steps`,
+//! `wall_time` [s] and `max_rail_displacement` [m].
+//!
+//! # Streaming and atomicity
+//! The recorder writes into a temporary file beside the final one (see
+//! [`atomic::temporary_path`]) and renames it into place in [`Recorder::finish`]. Probe rows are
+//! buffered [`CHUNK_ROWS`] at a time and appended to chunked, resizable datasets, so memory
+//! does not grow with the number of steps; each snapshot is written when it arrives. A
+//! recorder dropped before `finish` (an error, Ctrl-C) removes its temporary file: no
+//! half-written file ever stands under the final name.
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use hdf5::types::VarLenUnicode;
+use hdf5::{Dataset, Extent, File, Group, SimpleExtents};
+
+use crate::error::{Error, Result};
+use crate::output::atomic;
+use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
+
+/// Number of probe rows buffered in memory before they are appended to the file (and the
+/// HDF5 chunk length along time).
+pub const CHUNK_ROWS: usize = 1024;
+
+/// Value of the root attribute `program`.
+pub const PROGRAM: &str = "trackdyn";
+
+/// Value of the root attribute `sign_convention`.
+pub const SIGN_CONVENTION: &str =
+    "force, displacement and velocity positive downward (into the track); \
+pad and ballast forces positive in compression";
+
+fn h5err(context: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
+    move |e| Error::Output(format!("HDF5: {context}: {e}"))
+}
+
+/// The probe quantities, in the order of the buffers: (dataset name, units, description).
+const PROBE_SETS: [(&str, &str, &str); 5] = [
+    ("rail_displacement", "m", "rail displacement at each probe, positive downward"),
+    ("rail_velocity", "m/s", "rail velocity at each probe, positive downward"),
+    (
+        "sleeper_displacement",
+        "m",
+        "displacement of the sleeper nearest each probe (see attribute sleeper_x), positive downward",
+    ),
+    (
+        "pad_force",
+        "N",
+        "force in the pad of the sleeper nearest each probe, positive in compression",
+    ),
+    (
+        "ballast_force",
+        "N",
+        "force in the ballast under the sleeper nearest each probe, positive in compression",
+    ),
+];
+
+/// Open datasets of a file being written.
+struct Datasets {
+    time: Dataset,
+    load_force: Dataset,
+    load_position: Dataset,
+    /// In the order of [`PROBE_SETS`].
+    probes: [Dataset; 5],
+    snapshot_time: Dataset,
+    snapshot_rail: Dataset,
+    snapshot_sleeper: Dataset,
+}
+
+/// Bounded in-memory buffer of probe rows (row-major), allocated once in `begin`.
+struct RowBuffer {
+    rows: usize,
+    time: Vec<f64>,
+    load_force: Vec<f64>,
+    load_position: Vec<f64>,
+    /// In the order of [`PROBE_SETS`].
+    probes: [Vec<f64>; 5],
+}
+
+impl RowBuffer {
+    fn new(loads: usize, probes: usize) -> Self {
+        let with = |width: usize| Vec::with_capacity(CHUNK_ROWS * width);
+        RowBuffer {
+            rows: 0,
+            time: with(1),
+            load_force: with(loads),
+            load_position: with(loads),
+            probes: std::array::from_fn(|_| with(probes)),
+        }
+    }
+
+    fn clear(&mut self) {
+        self.rows = 0;
+        self.time.clear();
+        self.load_force.clear();
+        self.load_position.clear();
+        self.probes.iter_mut().for_each(Vec::clear);
+    }
+}
+
+/// Shape of what `begin` announced, used to check every row.
+#[derive(Debug, Clone, Copy)]
+struct Widths {
+    loads: usize,
+    probes: usize,
+    rail_nodes: usize,
+    sleepers: usize,
+}
+
+/// A [`Recorder`] that streams a run into an HDF5 file (layout in the [module docs](self)).
+///
+/// Life cycle: [`Hdf5Recorder::create`] opens the temporary file; the simulator calls
+/// `begin`, `probe_row`/`snapshot` and `finish`; `finish` renames the file to its final name.
+/// Dropping the recorder before `finish` removes the temporary file.
+pub struct Hdf5Recorder {
+    path: PathBuf,
+    temporary: PathBuf,
+    force: bool,
+    file: Option<File>,
+    sets: Option<Datasets>,
+    buffer: RowBuffer,
+    widths: Option<Widths>,
+    rows_written: usize,
+    snapshots_written: usize,
+    finished: bool,
+}
+
+impl std::fmt::Debug for Hdf5Recorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Hdf5Recorder")
+            .field("path", &self.path)
+            .field("temporary", &self.temporary)
+            .field("rows_written", &self.rows_written)
+            .field("snapshots_written", &self.snapshots_written)
+            .field("finished", &self.finished)
+            .finish()
+    }
+}
+
+impl Hdf5Recorder {
+    /// Prepares to write the result file `path`: refuses an existing file unless `force`,
+    /// creates the parent folder and opens a temporary file beside `path`.
+    pub fn create(path: &Path, force: bool) -> Result<Self> {
+        atomic::check_writable(path, force)?;
+        atomic::ensure_parent(path)?;
+        let temporary = atomic::temporary_path(path);
+        let file = File::create_excl(&temporary).map_err(|e| {
+            Error::Output(format!(
+                "HDF5: cannot create {} (for {}): {e}",
+                temporary.display(),
+                path.display()
+            ))
+        })?;
+        Ok(Hdf5Recorder {
+            path: path.to_path_buf(),
+            temporary,
+            force,
+            file: Some(file),
+            sets: None,
+            buffer: RowBuffer::new(0, 0),
+            widths: None,
+            rows_written: 0,
+            snapshots_written: 0,
+            finished: false,
+        })
+    }
+
+    /// The final name of the result file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The temporary file being written (removed or renamed at the end).
+    pub fn temporary_path(&self) -> &Path {
+        &self.temporary
+    }
+
+    /// Number of probe rows received so far (written or buffered).
+    pub fn rows(&self) -> usize {
+        self.rows_written + self.buffer.rows
+    }
+
+    /// Number of snapshots written so far.
+    pub fn snapshots(&self) -> usize {
+        self.snapshots_written
+    }
+
+    fn file(&self) -> Result<&File> {
+        self.file.as_ref().ok_or_else(|| {
+            Error::Output(format!("HDF5: {} is already closed", self.path.display()))
+        })
+    }
+
+    fn sets_and_widths(&self, call: &str) -> Result<(&Datasets, Widths)> {
+        match (&self.sets, self.widths) {
+            (Some(s), Some(w)) if self.file.is_some() => Ok((s, w)),
+            _ => Err(Error::Output(format!(
+                "HDF5 recorder: `{call}` called before `begin` or after `finish`"
+            ))),
+        }
+    }
+
+    /// Appends the buffered rows to the datasets and empties the buffer.
+    fn flush_rows(&mut self) -> Result<()> {
+        let k = self.buffer.rows;
+        if k == 0 {
+            return Ok(());
+        }
+        let (sets, w) = self.sets_and_widths("probe_row")?;
+        let (start, end) = (self.rows_written, self.rows_written + k);
+        let b = &self.buffer;
+        append_1d(&sets.time, &b.time, start, "/time")?;
+        append_2d(
+            &sets.load_force,
+            &b.load_force,
+            start,
+            k,
+            w.loads,
+            "/load/force",
+        )?;
+        append_2d(
+            &sets.load_position,
+            &b.load_position,
+            start,
+            k,
+            w.loads,
+            "/load/position",
+        )?;
+        for ((set, values), (name, _, _)) in sets.probes.iter().zip(&b.probes).zip(PROBE_SETS) {
+            append_2d(set, values, start, k, w.probes, name)?;
+        }
+        self.rows_written = end;
+        self.buffer.clear();
+        Ok(())
+    }
+
+    /// Flushes, closes and renames the file; on error the temporary file stays for `Drop`.
+    fn complete(&mut self, summary: &RunSummary) -> Result<()> {
+        self.flush_rows()?;
+        {
+            let file = self.file()?;
+            write_scalar_attr(file, "steps", &(summary.steps as u64))?;
+            write_scalar_attr(file, "wall_time", &summary.wall_time)?;
+            write_scalar_attr(
+                file,
+                "max_rail_displacement",
+                &summary.max_rail_displacement,
+            )?;
+            file.flush().map_err(h5err("flush"))?;
+        }
+        // Close every object before the file itself so that the file is really closed.
+        self.sets = None;
+        if let Some(file) = self.file.take() {
+            file.close().map_err(h5err("close"))?;
+        }
+        // The final name may have appeared while the run went on.
+        atomic::check_writable(&self.path, self.force)?;
+        std::fs::rename(&self.temporary, &self.path).map_err(|source| Error::Io {
+            context: format!(
+                "cannot move {} to {}",
+                self.temporary.display(),
+                self.path.display()
+            ),
+            source,
+        })?;
+        self.finished = true;
+        Ok(())
+    }
+}
+
+impl Drop for Hdf5Recorder {
+    fn drop(&mut self) {
+        if self.finished {
+            return;
+        }
+        self.sets = None;
+        if let Some(file) = self.file.take() {
+            let _ = file.close();
+        }
+        let _ = std::fs::remove_file(&self.temporary);
+    }
+}
+
+fn string_attr(location: &hdf5::Location, name: &str, value: &str) -> Result<()> {
+    let v = VarLenUnicode::from_str(value)
+        .map_err(|e| Error::Output(format!("HDF5: attribute `{name}`: {e}")))?;
+    location
+        .new_attr::<VarLenUnicode>()
+        .shape(())
+        .create(name)
+        .and_then(|a| a.write_scalar(&v))
+        .map_err(h5err(name))
+}
+
+fn write_scalar_attr<T: hdf5::H5Type>(
+    location: &hdf5::Location,
+    name: &str,
+    value: &T,
+) -> Result<()> {
+    location
+        .new_attr::<T>()
+        .shape(())
+        .create(name)
+        .and_then(|a| a.write_scalar(value))
+        .map_err(h5err(name))
+}
+
+fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
+    string_attr(set, "units", units)?;
+    string_attr(set, "description", description)
+}
+
+/// A fixed 1-D dataset holding `values`.
+fn fixed_1d(
+    group: &Group,
+    name: &str,
+    values: &[f64],
+    units: &str,
+    description: &str,
+) -> Result<Dataset> {
+    let set = group
+        .new_dataset_builder()
+        .with_data(values)
+        .create(name)
+        .map_err(h5err(name))?;
+    describe(&set, units, description)?;
+    Ok(set)
+}
+
+/// An empty 1-D dataset growing along its only axis.
+fn growing_1d(
+    group: &Group,
+    name: &str,
+    chunk: usize,
+    units: &str,
+    description: &str,
+) -> Result<Dataset> {
+    let set = group
+        .new_dataset::<f64>()
+        .chunk((chunk.max(1),))
+        .shape(SimpleExtents::from_vec(vec![Extent::resizable(0)]))
+        .create(name)
+        .map_err(h5err(name))?;
+    describe(&set, units, description)?;
+    Ok(set)
+}
+
+/// An empty 2-D dataset of `columns` columns growing along its rows.
+fn growing_2d(
+    group: &Group,
+    name: &str,
+    chunk_rows: usize,
+    columns: usize,
+    units: &str,
+    description: &str,
+) -> Result<Dataset> {
+    // HDF5 chunks cannot be empty; a zero-width dataset gets an unlimited (empty) column axis.
+    let column_extent = if columns > 0 {
+        Extent::fixed(columns)
+    } else {
+        Extent::resizable(0)
+    };
+    let set = group
+        .new_dataset::<f64>()
+        .chunk((chunk_rows.max(1), columns.max(1)))
+        .shape(SimpleExtents::from_vec(vec![
+            Extent::resizable(0),
+            column_extent,
+        ]))
+        .create(name)
+        .map_err(h5err(name))?;
+    describe(&set, units, description)?;
+    Ok(set)
+}
+
+fn append_1d(set: &Dataset, values: &[f64], start: usize, name: &str) -> Result<()> {
+    let end = start + values.len();
+    set.resize((end,)).map_err(h5err(name))?;
+    set.write_slice(values, start..end).map_err(h5err(name))
+}
+
+fn append_2d(
+    set: &Dataset,
+    values: &[f64],
+    start: usize,
+    rows: usize,
+    columns: usize,
+    name: &str,
+) -> Result<()> {
+    let end = start + rows;
+    set.resize((end, columns)).map_err(h5err(name))?;
+    if columns == 0 {
+        return Ok(());
+    }
+    let view = ndarray::ArrayView2::from_shape((rows, columns), values)
+        .map_err(|e| Error::Output(format!("HDF5: {name}: {e}")))?;
+    set.write_slice(view, (start..end, ..)).map_err(h5err(name))
+}
+
+fn check_len(what: &str, got: usize, expected: usize, of: &str) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::Output(format!(
+            "HDF5 recorder: {what} has {got} values but the layout has {expected} {of}"
+        )))
+    }
+}
+
+impl Recorder for Hdf5Recorder {
+    fn begin(&mut self, layout: &RecordLayout) -> Result<()> {
+        if self.widths.is_some() {
+            return Err(Error::Output("HDF5 recorder: `begin` called twice".into()));
+        }
+        check_len(
+            "probe_sleeper_x",
+            layout.probe_sleeper_x.len(),
+            layout.probe_x.len(),
+            "probes",
+        )?;
+        let widths = Widths {
+            loads: layout.load_count,
+            probes: layout.probe_x.len(),
+            rail_nodes: layout.rail_x.len(),
+            sleepers: layout.sleeper_x.len(),
+        };
+        let chunk_rows = layout.expected_rows.clamp(1, CHUNK_ROWS);
+        let file = self.file()?;
+
+        string_attr(file, "program", PROGRAM)?;
+        string_attr(file, "program_version", env!("CARGO_PKG_VERSION"))?;
+        string_attr(file, "scenario", &layout.scenario_text)?;
+        string_attr(file, "sign_convention", SIGN_CONVENTION)?;
+        string_attr(
+            file,
+            "units",
+            "SI: s, m, m/s, N; root attributes time_step and wall_time in s, max_rail_displacement in m",
+        )?;
+        write_scalar_attr(file, "time_step", &layout.time_step)?;
+
+        let group = |name: &str| file.create_group(name).map_err(h5err(name));
+        let root: &Group = file;
+        let load = group("load")?;
+        let probes = group("probes")?;
+        let snapshots = group("snapshots")?;
+
+        let time = growing_1d(root, "time", chunk_rows, "s", "time of each recorded row")?;
+        let load_force = growing_2d(
+            &load,
+            "force",
+            chunk_rows,
+            widths.loads,
+            "N",
+            "force of each load, positive downward",
+        )?;
+        let load_position = growing_2d(
+            &load,
+            "position",
+            chunk_rows,
+            widths.loads,
+            "m",
+            "position of each load along the rail (x = 0 at the middle sleeper)",
+        )?;
+        fixed_1d(
+            &probes,
+            "x",
+            &layout.probe_x,
+            "m",
+            "probe positions along the rail (x = 0 at the middle sleeper)",
+        )?;
+        let mut probe_sets = Vec::with_capacity(PROBE_SETS.len());
+        for (name, units, description) in PROBE_SETS {
+            let set = growing_2d(&probes, name, chunk_rows, widths.probes, units, description)?;
+            if matches!(name, "sleeper_displacement" | "pad_force" | "ballast_force") {
+                set.new_attr_builder()
+                    .with_data(layout.probe_sleeper_x.as_slice())
+                    .create("sleeper_x")
+                    .map_err(h5err("sleeper_x"))?;
+            }
+            probe_sets.push(set);
+        }
+        let probe_sets: [Dataset; 5] = probe_sets
+            .try_into()
+            .map_err(|_| Error::Output("HDF5 recorder: probe datasets".into()))?;
+
+        let snapshot_chunk = layout.expected_snapshots.clamp(1, 64);
+        let snapshot_time = growing_1d(
+            &snapshots,
+            "time",
+            snapshot_chunk,
+            "s",
+            "time of each snapshot",
+        )?;
+        fixed_1d(
+            &snapshots,
+            "x_rail",
+            &layout.rail_x,
+            "m",
+            "rail node positions",
+        )?;
+        let snapshot_rail = growing_2d(
+            &snapshots,
+            "rail_displacement",
+            1,
+            widths.rail_nodes,
+            "m",
+            "rail displacement at every rail node, one row per snapshot, positive downward",
+        )?;
+        fixed_1d(
+            &snapshots,
+            "x_sleeper",
+            &layout.sleeper_x,
+            "m",
+            "sleeper positions",
+        )?;
+        let snapshot_sleeper = growing_2d(
+            &snapshots,
+            "sleeper_displacement",
+            1,
+            widths.sleepers,
+            "m",
+            "displacement of every sleeper, one row per snapshot, positive downward",
+        )?;
+
+        self.sets = Some(Datasets {
+            time,
+            load_force,
+            load_position,
+            probes: probe_sets,
+            snapshot_time,
+            snapshot_rail,
+            snapshot_sleeper,
+        });
+        self.buffer = RowBuffer::new(widths.loads, widths.probes);
+        self.widths = Some(widths);
+        Ok(())
+    }
+
+    fn probe_row(&mut self, row: &ProbeRow<'_>) -> Result<()> {
+        let (_, w) = self.sets_and_widths("probe_row")?;
+        check_len("load_force", row.load_force.len(), w.loads, "loads")?;
+        check_len("load_position", row.load_position.len(), w.loads, "loads")?;
+        let quantities = [
+            row.rail_displacement,
+            row.rail_velocity,
+            row.sleeper_displacement,
+            row.pad_force,
+            row.ballast_force,
+        ];
+        for (values, (name, _, _)) in quantities.iter().zip(PROBE_SETS) {
+            check_len(name, values.len(), w.probes, "probes")?;
+        }
+        let b = &mut self.buffer;
+        b.time.push(row.time);
+        b.load_force.extend_from_slice(row.load_force);
+        b.load_position.extend_from_slice(row.load_position);
+        for (buffer, values) in b.probes.iter_mut().zip(quantities) {
+            buffer.extend_from_slice(values);
+        }
+        b.rows += 1;
+        if b.rows == CHUNK_ROWS {
+            self.flush_rows()?;
+        }
+        Ok(())
+    }
+
+    fn snapshot(&mut self, snapshot: &Snapshot<'_>) -> Result<()> {
+        let (sets, w) = self.sets_and_widths("snapshot")?;
+        check_len(
+            "snapshot rail_displacement",
+            snapshot.rail_displacement.len(),
+            w.rail_nodes,
+            "rail nodes",
+        )?;
+        check_len(
+            "snapshot sleeper_displacement",
+            snapshot.sleeper_displacement.len(),
+            w.sleepers,
+            "sleepers",
+        )?;
+        let n = self.snapshots_written;
+        append_1d(&sets.snapshot_time, &[snapshot.time], n, "/snapshots/time")?;
+        append_2d(
+            &sets.snapshot_rail,
+            snapshot.rail_displacement,
+            n,
+            1,
+            w.rail_nodes,
+            "/snapshots/rail_displacement",
+        )?;
+        append_2d(
+            &sets.snapshot_sleeper,
+            snapshot.sleeper_displacement,
+            n,
+            1,
+            w.sleepers,
+            "/snapshots/sleeper_displacement",
+        )?;
+        self.snapshots_written += 1;
+        Ok(())
+    }
+
+    fn finish(&mut self, summary: &RunSummary) -> Result<()> {
+        self.sets_and_widths("finish")?;
+        self.complete(summary)
+    }
+}
+
+/// A rows x columns matrix of values stored row by row.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table {
+    /// Number of rows.
+    pub rows: usize,
+    /// Number of columns.
+    pub columns: usize,
+    /// The values, row-major: element (i, j) at `i * columns + j`.
+    pub values: Vec<f64>,
+}
+
+impl Table {
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.values[i * self.columns..(i + 1) * self.columns]
+    }
+
+    /// Copy of column `j` (e.g. the history of one probe).
+    pub fn column(&self, j: usize) -> Vec<f64> {
+        (0..self.rows)
+            .map(|i| self.values[i * self.columns + j])
+            .collect()
+    }
+
+    /// Element (i, j).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.values[i * self.columns + j]
+    }
+
+    /// Largest absolute finite value (0 for an empty table).
+    pub fn max_abs(&self) -> f64 {
+        self.values
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold(0.0, |m, v| m.max(v.abs()))
+    }
+}
+
+/// Load histories of a run (columns: loads).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadHistory {
+    /// Force of each load [N], positive downward (rows x loads).
+    pub force: Table,
+    /// Position of each load [m] (rows x loads).
+    pub position: Table,
+}
+
+/// Probe histories of a run (columns: probes).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ProbeHistory {
+    /// Probe positions [m].
+    pub x: Vec<f64>,
+    /// Position [m] of the sleeper nearest each probe.
+    pub sleeper_x: Vec<f64>,
+    /// Rail displacement [m], positive downward (rows x probes).
+    pub rail_displacement: Table,
+    /// Rail velocity [m/s], positive downward.
+    pub rail_velocity: Table,
+    /// Displacement of the nearest sleeper [m], positive downward.
+    pub sleeper_displacement: Table,
+    /// Pad force of the nearest sleeper [N], positive in compression.
+    pub pad_force: Table,
+    /// Ballast force under the nearest sleeper [N], positive in compression.
+    pub ballast_force: Table,
+}
+
+/// Snapshots of the whole track (rows: snapshots).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SnapshotSet {
+    /// Snapshot times [s].
+    pub time: Vec<f64>,
+    /// Rail node positions [m].
+    pub x_rail: Vec<f64>,
+    /// Rail displacement [m], positive downward (snapshots x rail nodes).
+    pub rail_displacement: Table,
+    /// Sleeper positions [m].
+    pub x_sleeper: Vec<f64>,
+    /// Sleeper displacement [m], positive downward (snapshots x sleepers).
+    pub sleeper_displacement: Table,
+}
+
+/// Everything a result file holds, read back by [`read_run`] (or [`read_probes`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunData {
+    /// Root attribute `program_version` of the writer.
+    pub program_version: String,
+    /// The scenario file's text.
+    pub scenario: String,
+    /// Integration time step [s].
+    pub time_step: f64,
+    /// Number of time steps taken (root attribute `steps`).
+    pub steps: usize,
+    /// Wall-clock time of the stepping [s].
+    pub wall_time: f64,
+    /// Largest absolute rail displacement of the run [m].
+    pub max_rail_displacement: f64,
+    /// Time of each recorded row [s].
+    pub time: Vec<f64>,
+    /// Load histories.
+    pub load: LoadHistory,
+    /// Probe histories.
+    pub probes: ProbeHistory,
+    /// Snapshots (empty when read by [`read_probes`]).
+    pub snapshots: SnapshotSet,
+}
+
+struct Reader<'a> {
+    file: File,
+    path: &'a Path,
+}
+
+impl Reader<'_> {
+    fn err(&self, what: &str, e: impl std::fmt::Display) -> Error {
+        Error::Output(format!("HDF5: {}: {what}: {e}", self.path.display()))
+    }
+
+    fn dataset(&self, name: &str) -> Result<Dataset> {
+        self.file.dataset(name).map_err(|e| self.err(name, e))
+    }
+
+    fn vector(&self, name: &str) -> Result<Vec<f64>> {
+        let set = self.dataset(name)?;
+        if set.ndim() != 1 {
+            return Err(self.err(
+                name,
+                format!("expected 1 dimension, found shape {:?}", set.shape()),
+            ));
+        }
+        set.read_raw::<f64>().map_err(|e| self.err(name, e))
+    }
+
+    fn table(&self, name: &str, rows: usize, columns: usize) -> Result<Table> {
+        let set = self.dataset(name)?;
+        let shape = set.shape();
+        if shape != [rows, columns] {
+            return Err(self.err(
+                name,
+                format!("expected shape [{rows}, {columns}], found {shape:?}"),
+            ));
+        }
+        let values = if rows * columns == 0 {
+            Vec::new()
+        } else {
+            set.read_raw::<f64>().map_err(|e| self.err(name, e))?
+        };
+        Ok(Table {
+            rows,
+            columns,
+            values,
+        })
+    }
+
+    fn string_attr(&self, name: &str) -> Result<String> {
+        let a = self.file.attr(name).map_err(|e| self.err(name, e))?;
+        let v: VarLenUnicode = a.read_scalar().map_err(|e| self.err(name, e))?;
+        Ok(v.as_str().to_string())
+    }
+
+    fn f64_attr(&self, name: &str) -> Result<f64> {
+        let a = self.file.attr(name).map_err(|e| self.err(name, e))?;
+        a.read_scalar().map_err(|e| self.err(name, e))
+    }
+
+    fn u64_attr(&self, name: &str) -> Result<u64> {
+        let a = self.file.attr(name).map_err(|e| self.err(name, e))?;
+        a.read_scalar().map_err(|e| self.err(name, e))
+    }
+
+    fn sleeper_x(&self, probes: usize) -> Result<Vec<f64>> {
+        let name = "probes/sleeper_displacement";
+        let a = self
+            .dataset(name)?
+            .attr("sleeper_x")
+            .map_err(|e| self.err("probes/sleeper_displacement@sleeper_x", e))?;
+        let v = if probes == 0 {
+            Vec::new()
+        } else {
+            a.read_raw::<f64>().map_err(|e| self.err("sleeper_x", e))?
+        };
+        if v.len() != probes {
+            return Err(self.err(
+                "sleeper_x",
+                format!("{} values for {probes} probes", v.len()),
+            ));
+        }
+        Ok(v)
+    }
+}
+
+fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
+    let file = File::open(path)
+        .map_err(|e| Error::Output(format!("HDF5: cannot open {}: {e}", path.display())))?;
+    let r = Reader { file, path };
+    let time = r.vector("time")?;
+    let rows = time.len();
+    let loads = r
+        .dataset("load/force")?
+        .shape()
+        .get(1)
+        .copied()
+        .unwrap_or(0);
+    let x = r.vector("probes/x")?;
+    let probes = x.len();
+    let load = LoadHistory {
+        force: r.table("load/force", rows, loads)?,
+        position: r.table("load/position", rows, loads)?,
+    };
+    let probe_table = |name: &str| r.table(&format!("probes/{name}"), rows, probes);
+    let probes = ProbeHistory {
+        sleeper_x: r.sleeper_x(probes)?,
+        x,
+        rail_displacement: probe_table("rail_displacement")?,
+        rail_velocity: probe_table("rail_velocity")?,
+        sleeper_displacement: probe_table("sleeper_displacement")?,
+        pad_force: probe_table("pad_force")?,
+        ballast_force: probe_table("ballast_force")?,
+    };
+    let snapshots = if with_snapshots {
+        let time = r.vector("snapshots/time")?;
+        let x_rail = r.vector("snapshots/x_rail")?;
+        let x_sleeper = r.vector("snapshots/x_sleeper")?;
+        SnapshotSet {
+            rail_displacement: r.table("snapshots/rail_displacement", time.len(), x_rail.len())?,
+            sleeper_displacement: r.table(
+                "snapshots/sleeper_displacement",
+                time.len(),
+                x_sleeper.len(),
+            )?,
+            time,
+            x_rail,
+            x_sleeper,
+        }
+    } else {
+        SnapshotSet::default()
+    };
+    let steps = r.u64_attr("steps")?;
+    Ok(RunData {
+        program_version: r.string_attr("program_version")?,
+        scenario: r.string_attr("scenario")?,
+        time_step: r.f64_attr("time_step")?,
+        steps: usize::try_from(steps).map_err(|e| r.err("steps", e))?,
+        wall_time: r.f64_attr("wall_time")?,
+        max_rail_displacement: r.f64_attr("max_rail_displacement")?,
+        time,
+        load,
+        probes,
+        snapshots,
+    })
+}
+
+/// Reads a whole result file written by [`Hdf5Recorder`]: attributes, histories and
+/// snapshots. Shapes are checked against each other.
+pub fn read_run(path: &Path) -> Result<RunData> {
+    read(path, true)
+}
+
+/// Reads a result file without its snapshots (which can be large):
+/// [`RunData::snapshots`] is left empty.
+pub fn read_probes(path: &Path) -> Result<RunData> {
+    read(path, false)
+}

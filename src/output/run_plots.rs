@@ -1,0 +1,1 @@
+//! Plots of time-domain result files (to be written).
