@@ -151,8 +151,8 @@ where
             .y_desc(panel.y_label.as_str())
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 15))
-            .y_label_formatter(&|v| format_tick(*v))
-            .x_label_formatter(&|v| format_tick(*v))
+            .y_label_formatter(&|v| format_tick(snap_to_zero(*v, y)))
+            .x_label_formatter(&|v| format_tick(snap_to_zero(*v, x)))
             .draw()
             .map_err(|e| err(&e))?;
         let mut legend = false;
@@ -175,9 +175,15 @@ where
             };
             if !s.label.is_empty() {
                 legend = true;
-                anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
+                let anno = anno.label(s.label.as_str());
+                match s.style {
+                    Style::Line => anno.legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    }),
+                    Style::Markers => {
+                        anno.legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()))
+                    }
+                };
             }
         }
         if legend {
@@ -193,6 +199,15 @@ where
     }
     area.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// A tick at rounding-noise distance from zero (e.g. -5.55e-17 on an axis spanning 1) is zero.
+fn snap_to_zero(v: f64, (lo, hi): (f64, f64)) -> f64 {
+    if v.abs() <= 1e-9 * (hi - lo).abs() {
+        0.0
+    } else {
+        v
+    }
 }
 
 /// Tick label: plain for moderate magnitudes, scientific otherwise.
