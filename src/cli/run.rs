@@ -1,12 +1,414 @@
-//! `trackdyn run`: time-domain simulation (to be written).
-use super::CliResult;
+//! `trackdyn run SCENARIO [--out FILE] [--force] [--plot DIR] [--quiet]`: time-domain
+//! simulation of a run scenario into an HDF5 result file, with a progress bar on stderr,
+//! Ctrl-C handling, optional plots and a one-line summary on stdout.
+//!
+//! The flow does not depend on the simulator except through [`simulate`], which turns the
+//! scenario file into a [`Prepared`] run; everything else (output file, plots, progress,
+//! Ctrl-C, summary, exit codes) is in [`run_prepared`] and tested with a synthetic driver.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use trackdyn::output::hdf5::Hdf5Recorder;
+use trackdyn::output::run_plots;
+use trackdyn::timedomain::{OutputSettings, Recorder, RunSummary};
+
+use super::{CliResult, Failure};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// Run scenario file (TOML).
-    pub scenario: std::path::PathBuf,
+    pub scenario: PathBuf,
+    /// Result file (HDF5); overrides `[output] file` of the scenario.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing result file and existing plot files.
+    #[arg(long)]
+    pub force: bool,
+    /// Also write plots (PNG and SVG) of the result into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// No progress bar (errors and the one-line summary are still printed).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
-pub fn execute(_args: RunArgs) -> CliResult {
-    Err(super::Failure::input("`run` is not implemented yet"))
+/// The simulation's run method: drives a recorder, reports progress (step, total steps) and
+/// stops when the flag is set. On cancel or failure it returns an error without calling
+/// `Recorder::finish`.
+pub type RunFn = Box<
+    dyn FnOnce(
+        &mut dyn Recorder,
+        &mut dyn FnMut(usize, usize),
+        &AtomicBool,
+    ) -> trackdyn::Result<RunSummary>,
+>;
+
+/// A run scenario parsed and checked, with its simulation built, ready to run.
+pub struct Prepared {
+    /// What the scenario asks to record (`[output]`); `file` may be overridden by `--out`.
+    pub output: OutputSettings,
+    /// Number of loads of the scenario (names the plot files checked before the run).
+    pub load_count: usize,
+    /// Runs the simulation.
+    pub run: RunFn,
+}
+
+// ================================================================================
+// WIRING TO THE SIMULATOR — to be completed at merge. Everything else is generic.
+// ================================================================================
+/// Parses and checks the run scenario at `path` and builds the simulation. Input errors
+/// (bad keys or values) must come back as `trackdyn::Error`s whose `is_input_error()` is true,
+/// so that they exit with code 2 before any file is created.
+fn simulate(path: &Path) -> Result<Prepared, Failure> {
+    // At merge, roughly:
+    //     let scenario = trackdyn::scenario::RunScenario::from_file(path)?;
+    //     let mut simulation = trackdyn::timedomain::Simulation::new(&scenario.track, &scenario.run)?;
+    //     return Ok(Prepared {
+    //         output: scenario.run.output.clone(),
+    //         load_count: scenario.run.loads.len(),
+    //         run: Box::new(move |recorder, progress, cancel| {
+    //             simulation.run(recorder, progress, cancel)
+    //         }),
+    //     });
+    // (`RecordLayout::scenario_text` must be the scenario file's text.)
+    Err(Failure {
+        message: format!(
+            "cannot run {}: the time-domain simulator is not part of this build yet",
+            path.display()
+        ),
+        code: 1,
+    })
+}
+// ================================================================================
+
+pub fn execute(args: RunArgs) -> CliResult {
+    let prepared = simulate(&args.scenario)?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&cancel);
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            // Second Ctrl-C: the run did not stop in time; leave now.
+            eprintln!("\ninterrupted again: exiting without waiting for the run to stop");
+            std::process::exit(1);
+        }
+    })
+    .map_err(|e| Failure {
+        message: format!("cannot install the Ctrl-C handler: {e}"),
+        code: 1,
+    })?;
+    let summary = run_prepared(&args, prepared, &cancel)?;
+    println!("{summary}");
+    Ok(())
+}
+
+/// Runs a prepared simulation as `trackdyn run` does: checks that the result file (and plot
+/// files) may be written, streams the run into the HDF5 file with a progress bar, writes the
+/// plots and returns the one-line summary. On Ctrl-C (`cancel` set) or failure no result file
+/// is left under its final name.
+pub fn run_prepared(
+    args: &RunArgs,
+    prepared: Prepared,
+    cancel: &AtomicBool,
+) -> Result<String, Failure> {
+    let Prepared {
+        output,
+        load_count,
+        run,
+    } = prepared;
+    let file = args.out.clone().unwrap_or_else(|| output.file.clone());
+    if let Some(dir) = &args.plot {
+        run_plots::check_plots_writable(
+            dir,
+            output.probes.len(),
+            load_count,
+            output.snapshot_times.len(),
+            args.force,
+        )?;
+    }
+    let mut recorder = Hdf5Recorder::create(&file, args.force)?;
+
+    let bar = progress_bar(args.quiet);
+    let mut length = 0;
+    // Called every step: touch the bar only every 64th step (and at the end).
+    let mut progress = |step: usize, total: usize| {
+        if step % 64 == 0 || step == total {
+            if total != length {
+                length = total;
+                bar.set_length(total as u64);
+            }
+            bar.set_position(step as u64);
+        }
+    };
+    let result = run(&mut recorder, &mut progress, cancel);
+    bar.finish_and_clear();
+    let finished = recorder.is_finished();
+    // Dropping an unfinished recorder removes its temporary file.
+    drop(recorder);
+
+    let summary = match result {
+        Err(e) if cancel.load(Ordering::SeqCst) => {
+            return Err(Failure {
+                message: format!(
+                    "interrupted (Ctrl-C): no result file written ({e}); {} was not created",
+                    file.display()
+                ),
+                code: 1,
+            })
+        }
+        Err(e) => return Err(e.into()),
+        Ok(_) if !finished => {
+            return Err(Failure {
+                message: format!(
+                    "the simulation ended without completing its output: {} was not written",
+                    file.display()
+                ),
+                code: 1,
+            })
+        }
+        Ok(summary) => summary,
+    };
+
+    let plots = match &args.plot {
+        Some(dir) => run_plots::plot_result_file(&file, dir, args.force).map_err(|e| {
+            let mut f = Failure::from(e);
+            f.message = format!(
+                "{} (the result file {} is complete)",
+                f.message,
+                file.display()
+            );
+            f
+        })?,
+        None => Vec::new(),
+    };
+    Ok(summary_line(
+        &summary,
+        &file,
+        args.plot.as_deref(),
+        plots.len(),
+    ))
+}
+
+/// The progress bar on stderr: hidden with `--quiet` and (by indicatif) when stderr is not a
+/// terminal.
+fn progress_bar(quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+    match ProgressStyle::with_template(
+        "{elapsed_precise} [{wide_bar}] step {pos}/{len} ({eta} left)",
+    ) {
+        Ok(style) => bar.with_style(style.progress_chars("=> ")),
+        Err(_) => bar,
+    }
+}
+
+/// `steps, wall time, max rail displacement, output file` in one line.
+pub fn summary_line(
+    summary: &RunSummary,
+    file: &Path,
+    plot_dir: Option<&Path>,
+    plot_files: usize,
+) -> String {
+    let mut line = format!(
+        "run: {} steps in {:.3} s, max rail displacement {:.4} mm, result {}",
+        summary.steps,
+        summary.wall_time,
+        summary.max_rail_displacement * 1e3,
+        file.display()
+    );
+    if let Some(dir) = plot_dir {
+        line.push_str(&format!(", {plot_files} plot files in {}", dir.display()));
+    }
+    line
+}
+
+#[cfg(test)]
+#[path = "../../tests/common/synthetic.rs"]
+mod synthetic;
+
+#[cfg(test)]
+mod tests {
+    //! The `run` flow driven by the synthetic recorder driver of the integration tests
+    //! (tests/common/synthetic.rs), which stands in for the simulator.
+
+    use std::cell::Cell;
+    use std::rc::Rc;
+
+    use super::synthetic::SyntheticRun;
+    use super::*;
+
+    fn settings(file: &Path, run: &SyntheticRun) -> OutputSettings {
+        OutputSettings {
+            file: file.to_path_buf(),
+            probes: run.probes.clone(),
+            every: run.every,
+            snapshot_times: run.snapshot_times.clone(),
+        }
+    }
+
+    /// A prepared synthetic run; the returned flag tells whether it was started.
+    fn prepared(file: &Path, run: SyntheticRun) -> (Prepared, Rc<Cell<bool>>) {
+        let started = Rc::new(Cell::new(false));
+        let flag = Rc::clone(&started);
+        let p = Prepared {
+            output: settings(file, &run),
+            load_count: run.loads,
+            run: Box::new(move |recorder, progress, cancel| {
+                flag.set(true);
+                run.run(recorder, progress, cancel)
+            }),
+        };
+        (p, started)
+    }
+
+    fn args(dir: &Path) -> RunArgs {
+        RunArgs {
+            scenario: dir.join("scenario.toml"),
+            out: None,
+            force: false,
+            plot: None,
+            quiet: true,
+        }
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn run_writes_result_and_plots_and_a_summary_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("out/run.h5");
+        let mut a = args(dir.path());
+        a.plot = Some(dir.path().join("plots"));
+        let (p, _) = prepared(&file, SyntheticRun::default());
+        let line = run_prepared(&a, p, &AtomicBool::new(false)).unwrap();
+        assert!(line.starts_with("run: 2548 steps in "), "{line}");
+        assert!(line.contains("max rail displacement 0.90"), "{line}");
+        assert!(
+            line.contains("run.h5") && line.contains("6 plot files"),
+            "{line}"
+        );
+        assert!(!line.contains('\n'));
+        assert_eq!(names(&dir.path().join("out")), ["run.h5"]);
+        assert_eq!(names(&dir.path().join("plots")).len(), 6);
+    }
+
+    #[test]
+    fn out_overrides_the_scenario_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut a = args(dir.path());
+        a.out = Some(dir.path().join("chosen.h5"));
+        let (p, _) = prepared(
+            &dir.path().join("scenario_said.h5"),
+            SyntheticRun::default(),
+        );
+        run_prepared(&a, p, &AtomicBool::new(false)).unwrap();
+        assert_eq!(names(dir.path()), ["chosen.h5"]);
+    }
+
+    #[test]
+    fn existing_result_or_plot_is_an_input_error_before_the_run() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("run.h5");
+        std::fs::write(&file, b"keep").unwrap();
+        let (p, started) = prepared(&file, SyntheticRun::default());
+        let f = run_prepared(&args(dir.path()), p, &AtomicBool::new(false)).unwrap_err();
+        assert_eq!(f.code, 2, "{}", f.message);
+        assert!(f.message.contains("--force"), "{}", f.message);
+        assert!(!started.get(), "the run must not start");
+        assert_eq!(std::fs::read(&file).unwrap(), b"keep");
+
+        let plots = dir.path().join("plots");
+        std::fs::create_dir(&plots).unwrap();
+        std::fs::write(plots.join("probes.svg"), b"old").unwrap();
+        let mut a = args(dir.path());
+        a.out = Some(dir.path().join("new.h5"));
+        a.plot = Some(plots.clone());
+        let (p, started) = prepared(&file, SyntheticRun::default());
+        let f = run_prepared(&a, p, &AtomicBool::new(false)).unwrap_err();
+        assert_eq!(f.code, 2, "{}", f.message);
+        assert!(!started.get());
+        assert!(!dir.path().join("new.h5").exists());
+
+        a.force = true;
+        let (p, _) = prepared(&file, SyntheticRun::default());
+        run_prepared(&a, p, &AtomicBool::new(false)).unwrap();
+        assert_ne!(std::fs::read(plots.join("probes.svg")).unwrap(), b"old");
+    }
+
+    #[test]
+    fn ctrl_c_stops_the_run_and_leaves_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("run.h5");
+        let run = SyntheticRun {
+            cancel_at_step: Some(1800),
+            ..SyntheticRun::default()
+        };
+        let (p, _) = prepared(&file, run);
+        let mut a = args(dir.path());
+        a.plot = Some(dir.path().join("plots"));
+        let cancel = AtomicBool::new(false);
+        let f = run_prepared(&a, p, &cancel).unwrap_err();
+        assert!(cancel.load(Ordering::SeqCst));
+        assert_eq!(f.code, 1);
+        assert!(
+            f.message.starts_with("interrupted (Ctrl-C)"),
+            "{}",
+            f.message
+        );
+        assert!(
+            names(dir.path()).is_empty(),
+            "left: {:?}",
+            names(dir.path())
+        );
+    }
+
+    #[test]
+    fn a_failing_simulation_leaves_no_file_and_keeps_its_exit_code() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("run.h5");
+        let run = SyntheticRun::default();
+        for (error, code) in [
+            (trackdyn::Error::Numerical("blow-up at step 7".into()), 1),
+            (trackdyn::Error::invalid("time.step", 0.5, "too coarse"), 2),
+        ] {
+            let layout = run.layout();
+            let p = Prepared {
+                output: settings(&file, &run),
+                load_count: run.loads,
+                run: Box::new(move |recorder, _, _| {
+                    recorder.begin(&layout)?;
+                    Err(error)
+                }),
+            };
+            let f = run_prepared(&args(dir.path()), p, &AtomicBool::new(false)).unwrap_err();
+            assert_eq!(f.code, code, "{}", f.message);
+            assert!(names(dir.path()).is_empty());
+        }
+        // A run that returns without calling `finish` is a failure, not a silent success.
+        let p = Prepared {
+            output: settings(&file, &run),
+            load_count: run.loads,
+            run: Box::new(|_, _, _| {
+                Ok(RunSummary {
+                    steps: 0,
+                    wall_time: 0.0,
+                    max_rail_displacement: 0.0,
+                })
+            }),
+        };
+        let f = run_prepared(&args(dir.path()), p, &AtomicBool::new(false)).unwrap_err();
+        assert_eq!(f.code, 1);
+        assert!(names(dir.path()).is_empty());
+    }
 }

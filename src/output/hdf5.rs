@@ -211,6 +211,11 @@ impl Hdf5Recorder {
         self.rows_written + self.buffer.rows
     }
 
+    /// True once [`Recorder::finish`] has renamed the file to its final name.
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
     /// Number of snapshots written so far.
     pub fn snapshots(&self) -> usize {
         self.snapshots_written
