@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use trackdyn::output::hdf5::Hdf5Recorder;
@@ -84,13 +84,27 @@ fn simulate(path: &Path) -> Result<Prepared, Failure> {
 }
 // ================================================================================
 
+/// State shared with the Ctrl-C handler.
+#[derive(Debug, Default)]
+pub struct Interrupt {
+    /// Set by the first Ctrl-C: the simulation stops at its next step.
+    pub cancel: AtomicBool,
+    /// The temporary result file being written; a second Ctrl-C removes it and exits at once.
+    pub temporary: Mutex<Option<PathBuf>>,
+}
+
 pub fn execute(args: RunArgs) -> CliResult {
     let prepared = simulate(&args.scenario)?;
-    let cancel = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&cancel);
+    let interrupt = Arc::new(Interrupt::default());
+    let shared = Arc::clone(&interrupt);
     ctrlc::set_handler(move || {
-        if flag.swap(true, Ordering::SeqCst) {
-            // Second Ctrl-C: the run did not stop in time; leave now.
+        if shared.cancel.swap(true, Ordering::SeqCst) {
+            // Second Ctrl-C: the run did not stop in time; leave now, without a partial file.
+            if let Ok(temporary) = shared.temporary.try_lock() {
+                if let Some(path) = temporary.as_ref() {
+                    let _ = std::fs::remove_file(path);
+                }
+            }
             eprintln!("\ninterrupted again: exiting without waiting for the run to stop");
             std::process::exit(1);
         }
@@ -99,20 +113,21 @@ pub fn execute(args: RunArgs) -> CliResult {
         message: format!("cannot install the Ctrl-C handler: {e}"),
         code: 1,
     })?;
-    let summary = run_prepared(&args, prepared, &cancel)?;
+    let summary = run_prepared(&args, prepared, &interrupt)?;
     println!("{summary}");
     Ok(())
 }
 
 /// Runs a prepared simulation as `trackdyn run` does: checks that the result file (and plot
 /// files) may be written, streams the run into the HDF5 file with a progress bar, writes the
-/// plots and returns the one-line summary. On Ctrl-C (`cancel` set) or failure no result file
-/// is left under its final name.
+/// plots and returns the one-line summary. On Ctrl-C (`interrupt.cancel` set) or failure no
+/// result file is left under its final name.
 pub fn run_prepared(
     args: &RunArgs,
     prepared: Prepared,
-    cancel: &AtomicBool,
+    interrupt: &Interrupt,
 ) -> Result<String, Failure> {
+    let cancel = &interrupt.cancel;
     let Prepared {
         output,
         load_count,
@@ -129,6 +144,7 @@ pub fn run_prepared(
         )?;
     }
     let mut recorder = Hdf5Recorder::create(&file, args.force)?;
+    set_temporary(interrupt, Some(recorder.temporary_path().to_path_buf()));
 
     let bar = progress_bar(args.quiet);
     let mut length = 0;
@@ -147,6 +163,7 @@ pub fn run_prepared(
     let finished = recorder.is_finished();
     // Dropping an unfinished recorder removes its temporary file.
     drop(recorder);
+    set_temporary(interrupt, None);
 
     let summary = match result {
         Err(e) if cancel.load(Ordering::SeqCst) => {
@@ -189,6 +206,12 @@ pub fn run_prepared(
         args.plot.as_deref(),
         plots.len(),
     ))
+}
+
+fn set_temporary(interrupt: &Interrupt, path: Option<PathBuf>) {
+    if let Ok(mut temporary) = interrupt.temporary.lock() {
+        *temporary = path;
+    }
 }
 
 /// The progress bar on stderr: hidden with `--quiet` and (by indicatif) when stderr is not a
@@ -291,7 +314,7 @@ mod tests {
         let mut a = args(dir.path());
         a.plot = Some(dir.path().join("plots"));
         let (p, _) = prepared(&file, SyntheticRun::default());
-        let line = run_prepared(&a, p, &AtomicBool::new(false)).unwrap();
+        let line = run_prepared(&a, p, &Interrupt::default()).unwrap();
         assert!(line.starts_with("run: 2548 steps in "), "{line}");
         assert!(line.contains("max rail displacement 0.90"), "{line}");
         assert!(
@@ -312,7 +335,7 @@ mod tests {
             &dir.path().join("scenario_said.h5"),
             SyntheticRun::default(),
         );
-        run_prepared(&a, p, &AtomicBool::new(false)).unwrap();
+        run_prepared(&a, p, &Interrupt::default()).unwrap();
         assert_eq!(names(dir.path()), ["chosen.h5"]);
     }
 
@@ -322,7 +345,7 @@ mod tests {
         let file = dir.path().join("run.h5");
         std::fs::write(&file, b"keep").unwrap();
         let (p, started) = prepared(&file, SyntheticRun::default());
-        let f = run_prepared(&args(dir.path()), p, &AtomicBool::new(false)).unwrap_err();
+        let f = run_prepared(&args(dir.path()), p, &Interrupt::default()).unwrap_err();
         assert_eq!(f.code, 2, "{}", f.message);
         assert!(f.message.contains("--force"), "{}", f.message);
         assert!(!started.get(), "the run must not start");
@@ -335,14 +358,14 @@ mod tests {
         a.out = Some(dir.path().join("new.h5"));
         a.plot = Some(plots.clone());
         let (p, started) = prepared(&file, SyntheticRun::default());
-        let f = run_prepared(&a, p, &AtomicBool::new(false)).unwrap_err();
+        let f = run_prepared(&a, p, &Interrupt::default()).unwrap_err();
         assert_eq!(f.code, 2, "{}", f.message);
         assert!(!started.get());
         assert!(!dir.path().join("new.h5").exists());
 
         a.force = true;
         let (p, _) = prepared(&file, SyntheticRun::default());
-        run_prepared(&a, p, &AtomicBool::new(false)).unwrap();
+        run_prepared(&a, p, &Interrupt::default()).unwrap();
         assert_ne!(std::fs::read(plots.join("probes.svg")).unwrap(), b"old");
     }
 
@@ -357,9 +380,10 @@ mod tests {
         let (p, _) = prepared(&file, run);
         let mut a = args(dir.path());
         a.plot = Some(dir.path().join("plots"));
-        let cancel = AtomicBool::new(false);
-        let f = run_prepared(&a, p, &cancel).unwrap_err();
-        assert!(cancel.load(Ordering::SeqCst));
+        let interrupt = Interrupt::default();
+        let f = run_prepared(&a, p, &interrupt).unwrap_err();
+        assert!(interrupt.cancel.load(Ordering::SeqCst));
+        assert!(interrupt.temporary.lock().unwrap().is_none());
         assert_eq!(f.code, 1);
         assert!(
             f.message.starts_with("interrupted (Ctrl-C)"),
@@ -391,7 +415,7 @@ mod tests {
                     Err(error)
                 }),
             };
-            let f = run_prepared(&args(dir.path()), p, &AtomicBool::new(false)).unwrap_err();
+            let f = run_prepared(&args(dir.path()), p, &Interrupt::default()).unwrap_err();
             assert_eq!(f.code, code, "{}", f.message);
             assert!(names(dir.path()).is_empty());
         }
@@ -407,7 +431,7 @@ mod tests {
                 })
             }),
         };
-        let f = run_prepared(&args(dir.path()), p, &AtomicBool::new(false)).unwrap_err();
+        let f = run_prepared(&args(dir.path()), p, &Interrupt::default()).unwrap_err();
         assert_eq!(f.code, 1);
         assert!(names(dir.path()).is_empty());
     }
