@@ -10,12 +10,23 @@ mod synthetic;
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
+use std::sync::{Mutex, MutexGuard};
 
 use hdf5::types::VarLenUnicode;
 use synthetic::SyntheticRun;
 use trackdyn::output::hdf5::{read_probes, read_run, Hdf5Recorder, CHUNK_ROWS};
 use trackdyn::timedomain::{ProbeRow, Recorder};
 use trackdyn::Error;
+
+/// The tests of this file run one at a time. The h5py test starts a Python process, and a
+/// child process inherits the descriptors of HDF5 files that other tests have open at that
+/// moment (HDF5 does not open them close-on-exec), with their HDF5 file locks: a file renamed
+/// into place by another test would stay locked while Python runs, and reading it back would
+/// fail with "unable to lock file".
+fn serial() -> MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
 
 fn run_into(path: &Path, force: bool, run: &SyntheticRun) -> trackdyn::Result<()> {
     let mut recorder = Hdf5Recorder::create(path, force)?;
@@ -49,6 +60,7 @@ fn close(a: f64, b: f64) -> bool {
 
 #[test]
 fn streamed_file_has_every_dataset_and_attribute_with_shapes_units_and_values() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.h5");
     let run = SyntheticRun::default();
@@ -264,6 +276,7 @@ fn table_of(path: &Path, name: &str) -> Vec<f64> {
 
 #[test]
 fn every_nth_step_and_no_probes_no_loads_no_snapshots() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("sparse.h5");
     let run = SyntheticRun {
@@ -293,6 +306,7 @@ fn every_nth_step_and_no_probes_no_loads_no_snapshots() {
 
 #[test]
 fn existing_file_is_not_overwritten_without_force() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("old.h5");
     std::fs::write(&path, b"precious").unwrap();
@@ -318,6 +332,7 @@ fn existing_file_is_not_overwritten_without_force() {
 
 #[test]
 fn file_appearing_during_the_run_is_not_overwritten_without_force() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("late.h5");
     let run = SyntheticRun {
@@ -335,6 +350,7 @@ fn file_appearing_during_the_run_is_not_overwritten_without_force() {
 
 #[test]
 fn aborted_recorder_leaves_no_final_and_no_temporary_file() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("aborted.h5");
 
@@ -396,6 +412,7 @@ fn aborted_recorder_leaves_no_final_and_no_temporary_file() {
 
 #[test]
 fn rows_that_do_not_match_the_layout_are_errors() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.h5");
     let run = SyntheticRun::default();
@@ -429,6 +446,7 @@ fn rows_that_do_not_match_the_layout_are_errors() {
 
 #[test]
 fn unwritable_destination_is_an_error_not_a_panic() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let blocker = dir.path().join("a_file");
     std::fs::write(&blocker, b"x").unwrap();
@@ -437,13 +455,17 @@ fn unwritable_destination_is_an_error_not_a_panic() {
     assert!(r.is_err());
     assert!(!r.unwrap_err().is_input_error());
     let r = read_run(&dir.path().join("missing.h5"));
-    assert!(matches!(r, Err(Error::Output(_))));
+    assert!(matches!(r, Err(Error::Io { .. })), "{r:?}");
+    std::fs::write(dir.path().join("junk.h5"), b"not an HDF5 file").unwrap();
+    let r = read_run(&dir.path().join("junk.h5"));
+    assert!(matches!(r, Err(Error::Output(_))), "{r:?}");
 }
 
 /// h5py (the way most users will open the file) reads every dataset and the string
 /// attributes as `str`.
 #[test]
 fn h5py_reads_the_file() {
+    let _serial = serial();
     let available = std::process::Command::new("python3")
         .args(["-c", "import h5py, numpy"])
         .output()

@@ -93,6 +93,8 @@ pub struct Interrupt {
     pub temporary: Mutex<Option<PathBuf>>,
 }
 
+/// `trackdyn run`: builds the simulation, installs the Ctrl-C handler, runs and prints the
+/// summary line on stdout.
 pub fn execute(args: RunArgs) -> CliResult {
     let prepared = simulate(&args.scenario)?;
     let interrupt = Arc::new(Interrupt::default());

@@ -460,7 +460,11 @@ impl Recorder for Hdf5Recorder {
             rail_nodes: layout.rail_x.len(),
             sleepers: layout.sleeper_x.len(),
         };
-        let chunk_rows = layout.expected_rows.clamp(1, CHUNK_ROWS);
+        // Small runs get small chunks; an unknown row count (0) the full chunk length.
+        let chunk_rows = match layout.expected_rows {
+            0 => CHUNK_ROWS,
+            n => n.min(CHUNK_ROWS),
+        };
         let file = self.file()?;
 
         string_attr(file, "program", PROGRAM)?;
@@ -654,19 +658,19 @@ pub struct Table {
 }
 
 impl Table {
-    /// Row `i`.
+    /// Row `i`. Panics if `i >= rows` (like slice indexing).
     pub fn row(&self, i: usize) -> &[f64] {
         &self.values[i * self.columns..(i + 1) * self.columns]
     }
 
-    /// Copy of column `j` (e.g. the history of one probe).
+    /// Copy of column `j` (e.g. the history of one probe). Panics if `j >= columns`.
     pub fn column(&self, j: usize) -> Vec<f64> {
         (0..self.rows)
             .map(|i| self.values[i * self.columns + j])
             .collect()
     }
 
-    /// Element (i, j).
+    /// Element (i, j). Panics if out of range.
     pub fn get(&self, i: usize, j: usize) -> f64 {
         self.values[i * self.columns + j]
     }
@@ -832,6 +836,10 @@ impl Reader<'_> {
 }
 
 fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
+    std::fs::metadata(path).map_err(|source| Error::Io {
+        context: format!("cannot read result file {}", path.display()),
+        source,
+    })?;
     let file = File::open(path)
         .map_err(|e| Error::Output(format!("HDF5: cannot open {}: {e}", path.display())))?;
     let r = Reader { file, path };
