@@ -78,5 +78,8 @@ fn many_snapshots_are_paged_with_one_y_range() {
     assert_eq!(names.len(), 8);
     // The 60 m track is cropped to where the rail moves, and the label says so.
     let svg = std::fs::read_to_string(dir.path().join("snapshots_02.svg")).unwrap();
-    assert!(svg.contains("track -30 to 30 m"), "x label names the cropping");
+    assert!(
+        svg.contains("track -30 to 30 m"),
+        "x label names the cropping"
+    );
 }
