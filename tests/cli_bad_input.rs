@@ -32,13 +32,25 @@ fn run_with(scenario_text: &str, args: &[&str]) -> Outcome {
 }
 
 fn receptance(scenario_text: &str) -> Outcome {
-    run_with(scenario_text, &["receptance", "--from", "1", "--to", "100", "--step", "1"])
+    run_with(
+        scenario_text,
+        &["receptance", "--from", "1", "--to", "100", "--step", "1"],
+    )
 }
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
     assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
     assert!(!o.out_file_exists, "an output file was written");
-    assert_eq!(o.stderr.trim().lines().filter(|l| l.starts_with("error")).count(), 1, "{}", o.stderr);
+    assert_eq!(
+        o.stderr
+            .trim()
+            .lines()
+            .filter(|l| l.starts_with("error"))
+            .count(),
+        1,
+        "{}",
+        o.stderr
+    );
     for n in needles {
         assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
     }
@@ -71,17 +83,36 @@ fn unknown_key_is_named_with_its_line() {
 #[test]
 fn non_positive_stiffness_is_rejected() {
     let text = replace(PAPER, "stiffness = 2.6e8", "stiffness = -2.6e8");
-    assert_rejected(&receptance(&text), &["`pad.stiffness`", "-260000000", "> 0", "line 13"]);
+    assert_rejected(
+        &receptance(&text),
+        &["`pad.stiffness`", "-260000000", "> 0", "line 13"],
+    );
 }
 
 #[test]
 fn zero_mass_spacing_and_modulus_are_rejected() {
     for (from, to, key) in [
-        ("mass_per_length = 122.88", "mass_per_length = 0.0", "sleeper.mass_per_length"),
+        (
+            "mass_per_length = 122.88",
+            "mass_per_length = 0.0",
+            "sleeper.mass_per_length",
+        ),
         ("spacing = 0.6", "spacing = 0.0", "sleeper.spacing"),
-        ("youngs_modulus = 2.1e11", "youngs_modulus = 0", "rail.youngs_modulus"),
-        ("mass_per_length = 60.31", "mass_per_length = -60.31", "rail.mass_per_length"),
-        ("stiffness_per_length = 1.525e8", "stiffness_per_length = 0.0", "ballast.stiffness_per_length"),
+        (
+            "youngs_modulus = 2.1e11",
+            "youngs_modulus = 0",
+            "rail.youngs_modulus",
+        ),
+        (
+            "mass_per_length = 60.31",
+            "mass_per_length = -60.31",
+            "rail.mass_per_length",
+        ),
+        (
+            "stiffness_per_length = 1.525e8",
+            "stiffness_per_length = 0.0",
+            "ballast.stiffness_per_length",
+        ),
     ] {
         let text = replace(PAPER, from, to);
         assert_rejected(&receptance(&text), &[key, "> 0", "line"]);
@@ -91,8 +122,15 @@ fn zero_mass_spacing_and_modulus_are_rejected() {
 #[test]
 fn nan_and_infinity_are_rejected() {
     for value in ["nan", "inf", "-inf"] {
-        let text = replace(PAPER, "second_moment = 3.052e-5", &format!("second_moment = {value}"));
-        assert_rejected(&receptance(&text), &["`rail.second_moment`", "finite", "line 8"]);
+        let text = replace(
+            PAPER,
+            "second_moment = 3.052e-5",
+            &format!("second_moment = {value}"),
+        );
+        assert_rejected(
+            &receptance(&text),
+            &["`rail.second_moment`", "finite", "line 8"],
+        );
     }
     let text = replace(PAPER, "damping = 6.3e4", "damping = nan");
     assert_rejected(&receptance(&text), &["`pad.damping`", "NaN"]);
@@ -100,13 +138,25 @@ fn nan_and_infinity_are_rejected() {
 
 #[test]
 fn empty_or_reversed_frequency_range_is_rejected() {
-    let o = run_with(PAPER, &["receptance", "--from", "100", "--to", "100", "--step", "1"]);
+    let o = run_with(
+        PAPER,
+        &["receptance", "--from", "100", "--to", "100", "--step", "1"],
+    );
     assert_rejected(&o, &["`--to`", "100", "empty or reversed"]);
-    let o = run_with(PAPER, &["dispersion", "--from", "200", "--to", "10", "--step", "1"]);
+    let o = run_with(
+        PAPER,
+        &["dispersion", "--from", "200", "--to", "10", "--step", "1"],
+    );
     assert_rejected(&o, &["`--to`", "10", "empty or reversed"]);
-    let o = run_with(PAPER, &["dispersion", "--from", "0", "--to", "10", "--step", "0"]);
+    let o = run_with(
+        PAPER,
+        &["dispersion", "--from", "0", "--to", "10", "--step", "0"],
+    );
     assert_rejected(&o, &["`--step`", "> 0"]);
-    let o = run_with(PAPER, &["receptance", "--from", "-5", "--to", "10", "--step", "1"]);
+    let o = run_with(
+        PAPER,
+        &["receptance", "--from", "-5", "--to", "10", "--step", "1"],
+    );
     assert_rejected(&o, &["`--from`", "-5", ">= 0"]);
     let o = run_with(PAPER, &["bands", "--to", "-1"]);
     assert_rejected(&o, &["`--to`", "-1"]);
@@ -116,23 +166,70 @@ fn empty_or_reversed_frequency_range_is_rejected() {
 
 #[test]
 fn timoshenko_rail_without_shear_data_is_rejected() {
-    let text = replace(PAPER_TIMOSHENKO, "shear_modulus = 8.1e10       # G [Pa]\n", "");
+    let text = replace(
+        PAPER_TIMOSHENKO,
+        "shear_modulus = 8.1e10       # G [Pa]\n",
+        "",
+    );
     assert_rejected(&receptance(&text), &["`rail.shear_modulus`", "Timoshenko"]);
     let text = replace(PAPER, "beam = \"euler-bernoulli\"", "beam = \"timoshenko\"");
     assert_rejected(&receptance(&text), &["shear_modulus"]);
     let text = replace(PAPER, "beam = \"euler-bernoulli\"", "beam = \"rayleigh\"");
-    assert_rejected(&receptance(&text), &["unknown variant `rayleigh`", "euler-bernoulli", "timoshenko"]);
+    assert_rejected(
+        &receptance(&text),
+        &[
+            "unknown variant `rayleigh`",
+            "euler-bernoulli",
+            "timoshenko",
+        ],
+    );
 }
 
 #[test]
 fn position_outside_the_track_is_rejected() {
-    let o = run_with(PAPER, &["receptance", "--from", "1", "--to", "10", "--step", "1", "--at", "1e9"]);
+    let o = run_with(
+        PAPER,
+        &[
+            "receptance",
+            "--from",
+            "1",
+            "--to",
+            "10",
+            "--step",
+            "1",
+            "--at",
+            "1e9",
+        ],
+    );
     assert_rejected(&o, &["`--at`", "1e9", "finite position"]);
-    let o = run_with(PAPER, &["receptance", "--from", "1", "--to", "10", "--step", "1", "--at", "middle"]);
+    let o = run_with(
+        PAPER,
+        &[
+            "receptance",
+            "--from",
+            "1",
+            "--to",
+            "10",
+            "--step",
+            "1",
+            "--at",
+            "middle",
+        ],
+    );
     assert_rejected(&o, &["`--at`", "middle", "sleeper, midspan"]);
     let o = run_with(
         PAPER,
-        &["receptance", "--from", "1", "--to", "10", "--step", "1", "--response", "inf"],
+        &[
+            "receptance",
+            "--from",
+            "1",
+            "--to",
+            "10",
+            "--step",
+            "1",
+            "--response",
+            "inf",
+        ],
     );
     assert_rejected(&o, &["`--response`", "inf"]);
 }
@@ -176,8 +273,21 @@ fn json_output_has_the_documented_shape() {
     assert_eq!(edge["adjacent_rail_points"], "out-of-phase");
     let d = run(&["dispersion", "--from", "0", "--to", "100", "--step", "10"]);
     assert_eq!(d["frequency_hz"].as_array().unwrap().len(), 11);
-    assert_eq!(d["waves"][1]["decay_db_per_m"].as_array().unwrap().len(), 11);
-    let r = run(&["receptance", "--from", "0", "--to", "100", "--step", "50", "--at", "midspan"]);
+    assert_eq!(
+        d["waves"][1]["decay_db_per_m"].as_array().unwrap().len(),
+        11
+    );
+    let r = run(&[
+        "receptance",
+        "--from",
+        "0",
+        "--to",
+        "100",
+        "--step",
+        "50",
+        "--at",
+        "midspan",
+    ]);
     assert_eq!(r["rail"]["re"].as_array().unwrap().len(), 3);
     assert!(r["rail"]["re"][0].as_f64().unwrap() > 0.0);
     assert_eq!(r["sleeper"]["im"].as_array().unwrap().len(), 3);

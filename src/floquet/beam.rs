@@ -143,12 +143,12 @@ impl BeamField {
         let l = spacing;
         // A_s[i][j] = A[i][j] S_i / S_j with S = diag(1, l, l^2/EI, l^3/EI).
         let entries = [
-            C64::new(1.0 / l, 0.0),      // (0,1): w' = phi
-            inv_k * ei / (l * l * l),    // (0,3): w' += V / K*
-            ei / (ei_c * l),             // (1,2): phi' = M / EI*
-            C64::new(-j * l / ei, 0.0),  // (2,1): M' = -J phi
-            C64::new(-1.0 / l, 0.0),     // (2,3): M' -= V
-            -m * (l * l * l) / ei,       // (3,0): V' = -m w
+            C64::new(1.0 / l, 0.0),     // (0,1): w' = phi
+            inv_k * ei / (l * l * l),   // (0,3): w' += V / K*
+            ei / (ei_c * l),            // (1,2): phi' = M / EI*
+            C64::new(-j * l / ei, 0.0), // (2,1): M' = -J phi
+            C64::new(-1.0 / l, 0.0),    // (2,3): M' -= V
+            -m * (l * l * l) / ei,      // (3,0): V' = -m w
         ];
         let p = j / ei_c + m * inv_k;
         let q = m * j * inv_k / ei_c - m / ei_c;

@@ -3,5 +3,7 @@
 
 pub mod atomic;
 pub mod floquet_report;
+pub mod hdf5;
 pub mod plot;
+pub mod run_plots;
 pub mod validation_report;

@@ -104,7 +104,7 @@ pub fn paper_checks(track: &Track) -> Result<Vec<CheckRow>> {
                 let mut ok = (edge.frequency_hz - expected).abs() <= check.tolerance_hz;
                 let mut mode = Vec::new();
                 let phase_matches = |want: &Option<String>, got: Phase| {
-                    want.as_ref().is_none_or(|w| w == got.as_str())
+                    want.as_ref().map_or(true, |w| w == got.as_str())
                 };
                 if let Some(w) = &check.sleeper_vs_rail {
                     mode.push(format!(
