@@ -27,6 +27,7 @@ pub mod error;
 pub mod floquet;
 pub mod output;
 pub mod scenario;
+pub mod signal;
 pub mod support;
 pub mod timedomain;
 pub mod track;

@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod fft;
 pub mod floquet;
 pub mod run;
 pub mod validate;
@@ -30,6 +31,8 @@ pub enum Command {
     PadStudy(floquet::PadStudyArgs),
     /// Time-domain simulation of a run scenario (impulse, harmonic or moving loads).
     Run(run::RunArgs),
+    /// Receptance from a run's force and displacement histories (FFT).
+    FftReceptance(fft::FftArgs),
     /// Reproduce the paper's numbers and cross-check the solvers; writes a report.
     Validate(validate::ValidateArgs),
 }
@@ -86,6 +89,7 @@ pub fn main() -> i32 {
         Command::Wave(a) => floquet::wave(a),
         Command::PadStudy(a) => floquet::pad_study(a),
         Command::Run(a) => run::execute(a),
+        Command::FftReceptance(a) => fft::execute(a),
         Command::Validate(a) => validate::execute(a),
     };
     match result {
