@@ -8,7 +8,7 @@ use serde_json::json;
 
 use super::{CliResult, Failure};
 use trackdyn::floquet::ReceptanceSweep;
-use trackdyn::output::{atomic, floquet_report as report, hdf5, plot};
+use trackdyn::output::{floquet_report as report, hdf5};
 use trackdyn::signal::{fft_receptance, FftOptions};
 
 #[derive(Debug, Args)]
@@ -24,24 +24,12 @@ pub struct FftArgs {
     /// Zero padding factor (interpolation only): 1, 2, 4, ...
     #[arg(long, default_value_t = 1)]
     pub padding: usize,
-    /// Print the JSON result to stdout instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Also write the JSON result to this file (atomically).
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
-    /// Write PNG and SVG plots into this folder.
-    #[arg(long, value_name = "DIR")]
-    pub plot: Option<PathBuf>,
-    /// Replace existing output files.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: super::floquet::OutputOptions,
 }
 
 pub fn execute(a: FftArgs) -> CliResult {
-    if let Some(out) = &a.out {
-        atomic::check_writable(out, a.force)?;
-    }
+    a.output.check_writable()?;
     let data = hdf5::read_probes(&a.result)?;
     if data.load.force.columns != 1 {
         return Err(Failure::input(format!(
@@ -107,34 +95,23 @@ pub fn execute(a: FftArgs) -> CliResult {
     value["record_resolution_hz"] = json!(r.record_resolution_hz);
     value["tail_ratio"] = json!(r.tail_ratio);
     value["sleeper_x_m"] = json!(data.probes.sleeper_x[index]);
-    if let Some(dir) = &a.plot {
-        let title = format!(
-            "FFT receptance, load at x = {} m, probe at x = {} m",
-            position[0], a.probe
-        );
-        plot::write_figure(
-            &report::receptance_figure(&sweep, &title),
-            dir,
-            "fft_receptance",
-            a.force,
-        )?;
-    }
-    let text = serde_json::to_string(&value).map_err(|e| Failure {
-        message: e.to_string(),
-        code: 1,
-    })?;
-    if let Some(out) = &a.out {
-        atomic::write_bytes(out, a.force, format!("{text}\n").as_bytes())?;
-    }
-    if a.json {
-        super::print_stdout(&format!("{text}\n"));
-    } else {
-        let mut s = format!(
-            "usable band 0-{:.1} Hz (force spectrum within 40 dB of its peak); frequency step {:.3} Hz, record resolution {:.3} Hz; tail {:.1e} of peak\n",
-            r.usable_band_hz[1], r.frequency_step_hz, r.record_resolution_hz, r.tail_ratio
-        );
-        s += &report::receptance_table(&sweep);
-        super::print_stdout(&s);
-    }
-    Ok(())
+    let title = format!(
+        "FFT receptance, load at x = {} m, probe at x = {} m",
+        position[0], a.probe
+    );
+    let table = format!(
+        "usable band 0-{:.1} Hz (force spectrum within 40 dB of its peak); frequency step {:.3} Hz, record resolution {:.3} Hz; tail {:.1e} of peak\n{}",
+        r.usable_band_hz[1],
+        r.frequency_step_hz,
+        r.record_resolution_hz,
+        r.tail_ratio,
+        report::receptance_table(&sweep)
+    );
+    let figure = report::receptance_figure(&sweep, &title);
+    super::floquet::finish(
+        &a.output,
+        value,
+        table,
+        vec![(figure, "fft_receptance".into())],
+    )
 }

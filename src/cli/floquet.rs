@@ -15,6 +15,13 @@ use trackdyn::scenario::Scenario;
 pub struct Common {
     /// Scenario file (TOML) with [rail], [pad], [sleeper], [ballast].
     pub scenario: PathBuf,
+    #[command(flatten)]
+    pub output: OutputOptions,
+}
+
+/// Where and how a result is written.
+#[derive(Debug, Args)]
+pub struct OutputOptions {
     /// Print the machine-readable result (JSON) to stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -148,11 +155,18 @@ pub struct PadStudyArgs {
 
 fn load(common: &Common) -> Result<Scenario, Failure> {
     let scenario = Scenario::from_file(&common.scenario)?;
-    // Refuse existing outputs before any work is done.
-    if let Some(out) = &common.out {
-        atomic::check_writable(out, common.force)?;
-    }
+    common.output.check_writable()?;
     Ok(scenario)
+}
+
+impl OutputOptions {
+    /// Refuses an existing output file before any work is done.
+    pub fn check_writable(&self) -> Result<(), Failure> {
+        if let Some(out) = &self.out {
+            atomic::check_writable(out, self.force)?;
+        }
+        Ok(())
+    }
 }
 
 /// Parses `sleeper`, `midspan` or a number of metres.
@@ -169,8 +183,9 @@ fn position(text: &str, spacing: f64) -> Result<f64, Failure> {
     }
 }
 
-fn finish(
-    common: &Common,
+/// Writes the plots and the JSON file, and prints the table (or the JSON).
+pub fn finish(
+    common: &OutputOptions,
     json: Value,
     table: String,
     figures: Vec<(plot::Figure, String)>,
@@ -212,7 +227,7 @@ pub fn bands(a: BandsArgs) -> CliResult {
     let scenario = load(&a.common)?;
     let bands = floquet::bands(&scenario.track, a.to).map_err(|e| rename_key(e, "to", "--to"))?;
     let mut figures = Vec::new();
-    if a.common.plot.is_some() {
+    if a.common.output.plot.is_some() {
         let step = (a.to / 2000.0).max(0.05);
         let grid = floquet::frequency_grid(0.0, a.to, step)?;
         let d = floquet::dispersion(&scenario.track.undamped(), &grid)?;
@@ -222,7 +237,7 @@ pub fn bands(a: BandsArgs) -> CliResult {
         ));
     }
     finish(
-        &a.common,
+        &a.common.output,
         report::bands_json(&bands),
         report::bands_table(&bands),
         figures,
@@ -236,7 +251,7 @@ pub fn dispersion(a: DispersionArgs) -> CliResult {
     let fig = report::dispersion_figure(&d, &stem_of(&a.common.scenario));
     let stem = format!("{}_dispersion", stem_of(&a.common.scenario));
     finish(
-        &a.common,
+        &a.common.output,
         report::dispersion_json(&d),
         report::dispersion_table(&d),
         vec![(fig, stem)],
@@ -258,7 +273,7 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     let fig = report::receptance_figure(&sweep, &title);
     let stem = format!("{}_receptance", stem_of(&a.common.scenario));
     finish(
-        &a.common,
+        &a.common.output,
         report::receptance_json(&sweep, force_x, response_x),
         report::receptance_table(&sweep),
         vec![(fig, stem)],
@@ -293,7 +308,7 @@ pub fn wave(a: WaveArgs) -> CliResult {
         message: e.to_string(),
         code: 1,
     })?;
-    finish(&a.common, json, table, vec![(fig, stem)])
+    finish(&a.common.output, json, table, vec![(fig, stem)])
 }
 
 pub fn pad_study(a: PadStudyArgs) -> CliResult {
@@ -314,7 +329,7 @@ pub fn pad_study(a: PadStudyArgs) -> CliResult {
     let fig = report::pad_study_figure(&grid, &a.pad_stiffness, &stiffness, &title);
     let stem = format!("{}_pad_study", stem_of(&a.common.scenario));
     finish(
-        &a.common,
+        &a.common.output,
         report::pad_study_json(&grid, force_x, &a.pad_stiffness, &stiffness),
         report::pad_study_table(&grid, &a.pad_stiffness, &stiffness),
         vec![(fig, stem)],
