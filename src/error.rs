@@ -59,6 +59,14 @@ pub enum Error {
     /// A numerical failure (singular system, blow-up).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A run was cancelled by its caller (cancel flag, e.g. Ctrl-C).
+    #[error("run cancelled at step {step} (t = {time} s)")]
+    Cancelled {
+        /// The last completed step.
+        step: usize,
+        /// Its time [s].
+        time: f64,
+    },
     /// Output writing failed (HDF5, plot, JSON).
     #[error("output: {0}")]
     Output(String),

@@ -24,11 +24,13 @@
 //! ```
 
 pub mod error;
+pub mod fe;
 pub mod floquet;
-pub mod timedomain;
+pub mod newmark;
 pub mod output;
 pub mod scenario;
 pub mod support;
+pub mod timedomain;
 pub mod track;
 
 pub use error::{Error, Result};

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::timedomain::scenario::{LoadTable, MeshTable, OutputTable, RunSpec, TimeTable};
 use crate::track::{Ballast, BeamTheory, Pad, Rail, Sleeper, Track};
 
 /// The `[rail]` table as written in a scenario file.
@@ -91,10 +92,12 @@ pub struct BallastTable {
     pub loss_factor: f64,
 }
 
-/// The track part of a scenario file.
+/// All tables of a scenario file: the track (`[rail]`, `[pad]`, `[sleeper]`, `[ballast]`) and,
+/// for a time-domain run, `[mesh]`, `[time]`, `[[load]]` and `[output]` (see
+/// [`crate::timedomain::scenario`]). A file without `[time]` is a frequency-domain scenario.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct TrackTables {
+pub struct ScenarioTables {
     /// `[rail]`.
     pub rail: RailTable,
     /// `[pad]`.
@@ -103,7 +106,19 @@ pub struct TrackTables {
     pub sleeper: SleeperTable,
     /// `[ballast]`.
     pub ballast: BallastTable,
+    /// `[mesh]` of a time-domain run.
+    pub mesh: Option<MeshTable>,
+    /// `[time]`: its presence makes the scenario a time-domain run.
+    pub time: Option<TimeTable>,
+    /// `[[load]]` tables of a time-domain run.
+    #[serde(default)]
+    pub load: Vec<LoadTable>,
+    /// `[output]` of a time-domain run.
+    pub output: Option<OutputTable>,
 }
+
+/// Former name of [`ScenarioTables`].
+pub type TrackTables = ScenarioTables;
 
 /// A parsed and checked scenario.
 #[derive(Debug, Clone)]
@@ -114,6 +129,8 @@ pub struct Scenario {
     pub text: String,
     /// The track.
     pub track: Track,
+    /// The time-domain run, when the file has a `[time]` table.
+    pub run: Option<RunSpec>,
 }
 
 impl Scenario {
@@ -128,26 +145,55 @@ impl Scenario {
 
     /// Parses and checks scenario text; `path` is used in messages only.
     pub fn from_str(text: &str, path: &Path) -> Result<Self> {
-        let tables: TrackTables = toml::from_str(text).map_err(|e| Error::Parse {
+        let tables: ScenarioTables = toml::from_str(text).map_err(|e| Error::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let track = tables
-            .to_track()
-            .map_err(|e| locate(e, text))
-            .map_err(|e| Error::InFile {
-                path: path.to_path_buf(),
-                source: Box::new(e),
-            })?;
+        let in_file = |e: Error| Error::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(locate(e, text)),
+        };
+        let track = tables.to_track().map_err(in_file)?;
+        let run = tables.run_spec(&track, path, text).map_err(in_file)?;
         Ok(Scenario {
             path: path.to_path_buf(),
             text: text.to_string(),
             track,
+            run,
         })
     }
 }
 
-impl TrackTables {
+impl ScenarioTables {
+    /// The time-domain run described by `[mesh]`, `[time]`, `[[load]]`, `[output]`: `None`
+    /// without `[time]` (a frequency-domain scenario); an error when the run tables are given
+    /// without `[time]` or do not check out against `track`.
+    pub fn run_spec(&self, track: &Track, path: &Path, text: &str) -> Result<Option<RunSpec>> {
+        match &self.time {
+            None => {
+                if self.mesh.is_some() || !self.load.is_empty() || self.output.is_some() {
+                    return Err(Error::MissingParameter {
+                        key: "time".into(),
+                        allowed: "[mesh], [[load]] and [output] describe a time-domain run and \
+                                  need a [time] table with step [s] and duration [s]"
+                            .into(),
+                    });
+                }
+                Ok(None)
+            }
+            Some(time) => RunSpec::from_tables(
+                self.mesh.as_ref(),
+                time,
+                &self.load,
+                self.output.as_ref(),
+                track,
+                path,
+                text,
+            )
+            .map(Some),
+        }
+    }
+
     /// Builds and checks the track.
     pub fn to_track(&self) -> Result<Track> {
         let r = &self.rail;
@@ -240,10 +286,12 @@ impl TrackTables {
         let b = &self.ballast;
         let per_length = |key: &str, v: f64, unit: &str| -> Result<f64> {
             crate::error::require_non_negative(key, v, unit)?;
-            s.length.map(|len| v * len).ok_or_else(|| Error::MissingParameter {
-                key: "sleeper.length".into(),
-                allowed: format!("{key} needs sleeper.length [m]"),
-            })
+            s.length
+                .map(|len| v * len)
+                .ok_or_else(|| Error::MissingParameter {
+                    key: "sleeper.length".into(),
+                    allowed: format!("{key} needs sleeper.length [m]"),
+                })
         };
         let either = |whole_key: &str,
                       whole: Option<f64>,
@@ -343,7 +391,12 @@ pub fn find_key_line(text: &str, dotted: &str) -> Option<usize> {
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.starts_with('[') {
-            let name = line.trim_start_matches('[').split(']').next().unwrap_or("").trim();
+            let name = line
+                .trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim();
             in_table = name == table_name;
             if in_table && line.starts_with("[[") {
                 in_table = index.map_or(seen == 0, |i| i == seen);

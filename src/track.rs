@@ -56,7 +56,11 @@ impl Rail {
         require_positive("rail.youngs_modulus", self.youngs_modulus, "[Pa]")?;
         require_positive("rail.second_moment", self.second_moment, "[m^4]")?;
         require_positive("rail.mass_per_length", self.mass_per_length, "[kg/m]")?;
-        require_non_negative("rail.damping_per_length", self.damping_per_length, "[N s/m^2]")?;
+        require_non_negative(
+            "rail.damping_per_length",
+            self.damping_per_length,
+            "[N s/m^2]",
+        )?;
         require_loss_factor("rail.loss_factor", self.loss_factor)?;
         if let BeamTheory::Timoshenko {
             shear_modulus,
@@ -292,7 +296,9 @@ impl Track {
 
     /// True when any hysteretic loss factor is non-zero (such a track has no time-domain model).
     pub fn has_loss_factors(&self) -> bool {
-        self.rail.loss_factor != 0.0 || self.pad.loss_factor != 0.0 || self.ballast.loss_factor != 0.0
+        self.rail.loss_factor != 0.0
+            || self.pad.loss_factor != 0.0
+            || self.ballast.loss_factor != 0.0
     }
 }
 
@@ -300,6 +306,10 @@ fn require_loss_factor(key: &str, value: f64) -> Result<()> {
     if value.is_finite() && (0.0..1.0).contains(&value) {
         Ok(())
     } else {
-        Err(Error::invalid(key, value, "must be a finite number in [0, 1) [-]"))
+        Err(Error::invalid(
+            key,
+            value,
+            "must be a finite number in [0, 1) [-]",
+        ))
     }
 }

@@ -44,14 +44,20 @@ pub struct Failure {
 impl From<trackdyn::Error> for Failure {
     fn from(e: trackdyn::Error) -> Self {
         let code = if e.is_input_error() { 2 } else { 1 };
-        Failure { message: e.to_string(), code }
+        Failure {
+            message: e.to_string(),
+            code,
+        }
     }
 }
 
 impl Failure {
     /// A bad-input failure (exit code 2).
     pub fn input(message: impl Into<String>) -> Self {
-        Failure { message: message.into(), code: 2 }
+        Failure {
+            message: message.into(),
+            code: 2,
+        }
     }
 }
 

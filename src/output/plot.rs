@@ -46,11 +46,21 @@ pub struct Series {
 impl Series {
     /// A solid line.
     pub fn line(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
-        Series { label: label.into(), x, y, style: Style::Line }
+        Series {
+            label: label.into(),
+            x,
+            y,
+            style: Style::Line,
+        }
     }
     /// Markers.
     pub fn markers(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
-        Series { label: label.into(), x, y, style: Style::Markers }
+        Series {
+            label: label.into(),
+            x,
+            y,
+            style: Style::Markers,
+        }
     }
 }
 
@@ -85,7 +95,12 @@ pub struct Figure {
 impl Figure {
     /// A figure of the given panels, 1000 px wide, 420 px per panel.
     pub fn new(panels: Vec<Panel>) -> Self {
-        Figure { panels, width: 1000, panel_height: 420, shared_y: false }
+        Figure {
+            panels,
+            width: 1000,
+            panel_height: 420,
+            shared_y: false,
+        }
     }
 }
 
@@ -101,13 +116,19 @@ const COLOURS: [RGBColor; 6] = [
 fn data_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     (lo <= hi).then_some((lo, hi))
 }
 
 fn padded((lo, hi): (f64, f64)) -> (f64, f64) {
     let span = hi - lo;
-    let pad = if span > 0.0 { 0.05 * span } else { lo.abs().max(1e-30) * 0.1 };
+    let pad = if span > 0.0 {
+        0.05 * span
+    } else {
+        lo.abs().max(1e-30) * 0.1
+    };
     (lo - pad, hi + pad)
 }
 
@@ -124,13 +145,20 @@ where
     let err = |e: &dyn std::fmt::Display| Error::Output(format!("plot: {e}"));
     area.fill(&WHITE).map_err(|e| err(&e))?;
     let shared = if figure.shared_y {
-        data_range(figure.panels.iter().filter_map(panel_y_range).flat_map(|(a, b)| [a, b]))
+        data_range(
+            figure
+                .panels
+                .iter()
+                .filter_map(panel_y_range)
+                .flat_map(|(a, b)| [a, b]),
+        )
     } else {
         None
     };
     let areas = area.split_evenly((figure.panels.len().max(1), 1));
     for (panel, sub) in figure.panels.iter().zip(areas.iter()) {
-        let x = data_range(panel.series.iter().flat_map(|s| s.x.iter().copied())).unwrap_or((0.0, 1.0));
+        let x =
+            data_range(panel.series.iter().flat_map(|s| s.x.iter().copied())).unwrap_or((0.0, 1.0));
         let x = if x.1 > x.0 { x } else { padded(x) };
         let y = panel
             .y_range
@@ -158,19 +186,22 @@ where
         let mut legend = false;
         for (i, s) in panel.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
-            let points: Vec<(f64, f64)> = s
-                .x
-                .iter()
-                .zip(&s.y)
-                .filter(|(a, b)| a.is_finite() && b.is_finite())
-                .map(|(a, b)| (*a, *b))
-                .collect();
+            let points: Vec<(f64, f64)> =
+                s.x.iter()
+                    .zip(&s.y)
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .map(|(a, b)| (*a, *b))
+                    .collect();
             let anno = match s.style {
                 Style::Line => chart
                     .draw_series(LineSeries::new(points, colour.stroke_width(2)))
                     .map_err(|e| err(&e))?,
                 Style::Markers => chart
-                    .draw_series(points.into_iter().map(|p| Circle::new(p, 4, colour.filled())))
+                    .draw_series(
+                        points
+                            .into_iter()
+                            .map(|p| Circle::new(p, 4, colour.filled())),
+                    )
                     .map_err(|e| err(&e))?,
             };
             if !s.label.is_empty() {
@@ -212,7 +243,10 @@ fn format_tick(v: f64) -> String {
 /// replaced only with `force`). Returns the two paths.
 pub fn write_figure(figure: &Figure, dir: &Path, stem: &str, force: bool) -> Result<Vec<PathBuf>> {
     register_font();
-    let (w, h) = (figure.width, figure.panel_height * figure.panels.len().max(1) as u32);
+    let (w, h) = (
+        figure.width,
+        figure.panel_height * figure.panels.len().max(1) as u32,
+    );
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
     atomic::check_writable(&png, force)?;
@@ -232,7 +266,10 @@ pub fn write_figure(figure: &Figure, dir: &Path, stem: &str, force: bool) -> Res
         .ok_or_else(|| Error::Output("plot: pixel buffer size".into()))?;
     let mut png_bytes = Vec::new();
     image
-        .write_to(&mut std::io::Cursor::new(&mut png_bytes), image::ImageOutputFormat::Png)
+        .write_to(
+            &mut std::io::Cursor::new(&mut png_bytes),
+            image::ImageOutputFormat::Png,
+        )
         .map_err(|e| Error::Output(format!("plot: PNG encoding: {e}")))?;
     atomic::write_bytes(&png, force, &png_bytes)?;
     atomic::write_bytes(&svg, force, svg_text.as_bytes())?;

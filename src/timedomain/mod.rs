@@ -7,6 +7,12 @@
 
 use crate::error::Result;
 
+pub mod scenario;
+pub mod simulation;
+
+pub use scenario::RunSpec;
+pub use simulation::Simulation;
+
 /// What the user asked to record (`[output]` table of a run scenario).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutputSettings {

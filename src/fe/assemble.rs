@@ -1,0 +1,120 @@
+//! Assembly of the semi-discrete track model `M a + C v + K u = f(t)`.
+//!
+//! Rail elements from [`crate::fe::element`] (stiffness, consistent mass, consistent damping of
+//! the rail's viscous damping per length, plus the absorbing zones of [`crate::fe::absorb`]);
+//! at every sleeper a pad spring-dashpot between the rail deflection above it and the sleeper,
+//! the (half) sleeper mass, and a ballast spring-dashpot from the sleeper to the ground. DOF
+//! numbering as in [`crate::fe::mesh`]. The matrices are assembled in COO form and converted to
+//! CSC with nalgebra-sparse (duplicates summed); both triangles are stored.
+
+use nalgebra_sparse::{CooMatrix, CscMatrix};
+
+use crate::error::Result;
+use crate::fe::absorb::AbsorbingZone;
+use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
+use crate::fe::mesh::Mesh;
+use crate::support::Support;
+use crate::track::Track;
+
+/// The assembled semi-discrete model of a finite track.
+#[derive(Debug, Clone)]
+pub struct TrackModel {
+    /// The mesh.
+    pub mesh: Mesh,
+    /// The rail section.
+    pub section: BeamSection,
+    /// The per-rail support (pad, half sleeper, half ballast).
+    pub support: Support,
+    /// The absorbing zones.
+    pub absorbing: AbsorbingZone,
+    /// Mass matrix [kg, kg m, kg m^2].
+    pub mass: CscMatrix<f64>,
+    /// Viscous damping matrix [N s/m, ...].
+    pub damping: CscMatrix<f64>,
+    /// Stiffness matrix [N/m, ...].
+    pub stiffness: CscMatrix<f64>,
+}
+
+fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
+    if factor == 0.0 {
+        return;
+    }
+    for i in 0..4 {
+        for j in 0..4 {
+            coo.push(dofs[i], dofs[j], factor * matrix[i][j]);
+        }
+    }
+}
+
+fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
+    coo.push(a, a, value);
+    coo.push(b, b, value);
+    coo.push(a, b, -value);
+    coo.push(b, a, -value);
+}
+
+impl TrackModel {
+    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`.
+    /// Loss factors are ignored here (the caller rejects them for time-domain runs).
+    pub fn new(track: &Track, mesh: Mesh, absorbing: AbsorbingZone) -> Result<Self> {
+        track.validate()?;
+        absorbing.validate(mesh.start(), mesh.end())?;
+        let section = BeamSection::of_rail(&track.rail);
+        let support = track.support();
+        let n = mesh.dof_count();
+        let mut m = CooMatrix::new(n, n);
+        let mut c = CooMatrix::new(n, n);
+        let mut k = CooMatrix::new(n, n);
+        let h = mesh.element_length();
+        let (start, end) = (mesh.start(), mesh.end());
+        let plain = weighted_element_matrices(&section, h, 0.0, &|_| 1.0);
+        let profile = |x: f64| absorbing.profile(x, start, end);
+        for e in 0..mesh.element_count() {
+            let dofs = [
+                mesh.deflection_dof(e),
+                mesh.rotation_dof(e),
+                mesh.deflection_dof(e + 1),
+                mesh.rotation_dof(e + 1),
+            ];
+            add_element(&mut k, &dofs, &plain.stiffness, 1.0);
+            add_element(&mut m, &dofs, &plain.mass, 1.0);
+            add_element(
+                &mut c,
+                &dofs,
+                &plain.translational_shape,
+                section.damping_per_length,
+            );
+            let x0 = mesh.node_x(e);
+            if profile(x0) > 0.0 || profile(x0 + h) > 0.0 {
+                let zone = weighted_element_matrices(&section, h, x0, &profile);
+                add_element(&mut c, &dofs, &zone.mass, absorbing.mass_damping);
+                add_element(&mut c, &dofs, &zone.stiffness, absorbing.stiffness_damping);
+            }
+        }
+        for s in 0..mesh.sleepers {
+            let rail = mesh.deflection_dof(mesh.sleeper_node(s));
+            let sleeper = mesh.sleeper_dof(s);
+            add_spring(&mut k, rail, sleeper, support.pad_stiffness);
+            add_spring(&mut c, rail, sleeper, support.pad_damping);
+            m.push(sleeper, sleeper, support.sleeper_mass);
+            k.push(sleeper, sleeper, support.ballast_stiffness);
+            let zone_damping =
+                absorbing.mass_damping * profile(mesh.sleeper_x(s)) * support.sleeper_mass;
+            c.push(sleeper, sleeper, support.ballast_damping + zone_damping);
+        }
+        Ok(TrackModel {
+            mesh,
+            section,
+            support,
+            absorbing,
+            mass: CscMatrix::from(&m),
+            damping: CscMatrix::from(&c),
+            stiffness: CscMatrix::from(&k),
+        })
+    }
+
+    /// Number of degrees of freedom.
+    pub fn dof_count(&self) -> usize {
+        self.mesh.dof_count()
+    }
+}

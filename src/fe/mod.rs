@@ -1,0 +1,15 @@
+//! Finite-element model of a long but finite track: mesh, rail elements, assembly, loads and
+//! absorbing ends. This is the model description; the integrator is [`crate::newmark`] and the
+//! run driver [`crate::timedomain::simulation`].
+
+pub mod absorb;
+pub mod assemble;
+pub mod element;
+pub mod loads;
+pub mod mesh;
+
+pub use absorb::AbsorbingZone;
+pub use assemble::TrackModel;
+pub use element::BeamSection;
+pub use loads::{Load, LoadKind, PulseShape};
+pub use mesh::Mesh;

@@ -1,0 +1,700 @@
+//! Newmark-beta integration of `M a + C v + K u = f(t)`, factor once, step many.
+//!
+//! With time step `dt` and parameters `beta`, `gamma` (Newmark 1959; Bathe, "Finite Element
+//! Procedures", 2nd ed., Table 9.3), each step solves
+//!
+//! ```text
+//! K_eff u_{n+1} = f_{n+1} + M p_n + C q_n,     K_eff = K + a1 C + a0 M
+//! p_n = a0 u_n + a2 v_n + a3 a_n,              q_n = a1 u_n + a4 v_n + a5 a_n
+//! a0 = 1/(beta dt^2), a1 = gamma/(beta dt), a2 = 1/(beta dt), a3 = 1/(2 beta) - 1,
+//! a4 = gamma/beta - 1, a5 = dt/2 (gamma/beta - 2)
+//! a_{n+1} = a0 u_{n+1} - p_n,                  v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1})
+//! ```
+//!
+//! The two combined state vectors `p`, `q` make the right-hand side one product by `M` and one by
+//! `C`, fused in a single pass. The effective stiffness is formed once from the **same** `M` and
+//! `C` that the right-hand side uses (a mismatch makes the average-acceleration scheme unstable
+//! after hundreds of steps), and factored once. Unconditional stability needs
+//! `2 beta >= gamma >= 1/2` (Hughes, "The Finite Element Method", 1987, sec. 9.1).
+//!
+//! Two exact solvers of `K_eff`:
+//! - [`SolverKind::FaerCholesky`]: faer's sparse Cholesky (AMD ordering), general, the reference;
+//! - [`SolverKind::BlockChain`]: the structure of the track. Each sleeper DOF couples only to the
+//!   rail deflection above it, so it is eliminated into it (static condensation of a 1x1 block);
+//!   what remains is block-tridiagonal in 2x2 rail-node blocks, factored once as a block
+//!   `L D L^T` and solved by a forward and a backward block sweep. The same structure gives the
+//!   fused block product for the right-hand side.
+//!
+//! Every step is allocation-free.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+use nalgebra_sparse::CscMatrix;
+
+use crate::error::{Error, Result};
+use crate::fe::mesh::Mesh;
+
+/// Newmark parameters and time step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewmarkParameters {
+    /// Time step [s].
+    pub time_step: f64,
+    /// `beta` [-] (1/4: average acceleration, the trapezoidal rule).
+    pub beta: f64,
+    /// `gamma` [-] (1/2: no numerical damping).
+    pub gamma: f64,
+}
+
+impl NewmarkParameters {
+    /// Average acceleration (`beta = 1/4`, `gamma = 1/2`) with time step `time_step` [s].
+    pub fn average_acceleration(time_step: f64) -> Self {
+        NewmarkParameters {
+            time_step,
+            beta: 0.25,
+            gamma: 0.5,
+        }
+    }
+
+    /// Checks `dt > 0` and the unconditional stability condition `2 beta >= gamma >= 1/2`.
+    /// Errors name the scenario keys `time.step`, `time.beta`, `time.gamma`.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_positive("time.step", self.time_step, "[s]")?;
+        if !(self.gamma.is_finite() && self.gamma >= 0.5) {
+            return Err(Error::invalid(
+                "time.gamma",
+                self.gamma,
+                "Newmark is unconditionally stable only for gamma >= 1/2 (and 2 beta >= gamma); \
+                 default 0.5",
+            ));
+        }
+        if !(self.beta.is_finite() && 2.0 * self.beta >= self.gamma) {
+            return Err(Error::invalid(
+                "time.beta",
+                self.beta,
+                &format!(
+                    "Newmark is unconditionally stable only for 2 beta >= gamma (here gamma = {}, \
+                     so beta >= {}); default 0.25",
+                    self.gamma,
+                    0.5 * self.gamma
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The integration constants `[a0, a1, a2, a3, a4, a5]` of the module docs.
+    pub fn coefficients(&self) -> [f64; 6] {
+        let (dt, b, g) = (self.time_step, self.beta, self.gamma);
+        [
+            1.0 / (b * dt * dt),
+            g / (b * dt),
+            1.0 / (b * dt),
+            0.5 / b - 1.0,
+            g / b - 1.0,
+            0.5 * dt * (g / b - 2.0),
+        ]
+    }
+}
+
+/// Which exact solver factors the effective stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverKind {
+    /// faer sparse Cholesky with AMD ordering: any symmetric positive definite matrix.
+    FaerCholesky,
+    /// Sleeper condensation and block-tridiagonal `L D L^T` on the track's chain structure.
+    BlockChain,
+}
+
+fn faer_view(a: &CscMatrix<f64>) -> Result<SparseColMatRef<'_, usize, f64>> {
+    let (offsets, indices, values) = a.csc_data();
+    let symbolic =
+        SymbolicSparseColMatRef::new_checked(a.nrows(), a.ncols(), offsets, None, indices);
+    Ok(SparseColMatRef::new(symbolic, values))
+}
+
+/// faer sparse Cholesky `L L^T` of a symmetric positive definite matrix (lower triangle read),
+/// with a solve that allocates nothing.
+pub struct FaerCholesky {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    scratch: MemBuffer,
+}
+
+impl FaerCholesky {
+    /// Factors `a` (square, symmetric positive definite, both triangles stored).
+    pub fn new(a: &CscMatrix<f64>) -> Result<Self> {
+        let view = faer_view(a)?;
+        let symbolic = factorize_symbolic_cholesky(
+            view.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|e| Error::Numerical(format!("symbolic Cholesky failed: {e:?}")))?;
+        let mut values = vec![0.0; symbolic.len_val()];
+        let mut factor_scratch = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut values,
+                view,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut factor_scratch),
+                Default::default(),
+            )
+            .map_err(|e| {
+                Error::Numerical(format!(
+                    "Cholesky factorisation failed (matrix not positive definite): {e:?}"
+                ))
+            })?;
+        let scratch = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Ok(FaerCholesky {
+            symbolic,
+            values,
+            scratch,
+        })
+    }
+
+    /// Solves `A x = rhs` in place, allocation-free.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        let llt = LltRef::new(&self.symbolic, &self.values);
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
+    }
+}
+
+/// A symmetric matrix with the track's chain structure, stored by 2x2 rail-node blocks
+/// (row-major `[a00, a01, a10, a11]`) plus the sleeper entries.
+#[derive(Debug, Clone)]
+pub struct ChainMatrix {
+    /// Diagonal node blocks, one per rail node.
+    pub diagonal: Vec<[f64; 4]>,
+    /// Blocks `(i, i + 1)` coupling node `i` to node `i + 1`.
+    pub upper: Vec<[f64; 4]>,
+    /// Rail node above each sleeper.
+    pub sleeper_node: Vec<usize>,
+    /// Diagonal entry of each sleeper DOF.
+    pub sleeper_diagonal: Vec<f64>,
+    /// Entry coupling each sleeper to the rail deflection above it.
+    pub sleeper_coupling: Vec<f64>,
+}
+
+fn csc_get(a: &CscMatrix<f64>, row: usize, col: usize) -> f64 {
+    let (offsets, indices, values) = a.csc_data();
+    let range = offsets[col]..offsets[col + 1];
+    match indices[range.clone()].binary_search(&row) {
+        Ok(k) => values[range.start + k],
+        Err(_) => 0.0,
+    }
+}
+
+impl ChainMatrix {
+    /// Extracts the blocks of `a` (DOFs numbered as in [`Mesh`]), checking that every stored
+    /// entry fits the chain structure and that `a` is exactly symmetric.
+    pub fn from_csc(a: &CscMatrix<f64>, mesh: &Mesh) -> Result<Self> {
+        let nodes = mesh.node_count();
+        let rail_dofs = 2 * nodes;
+        if a.nrows() != mesh.dof_count() || a.ncols() != mesh.dof_count() {
+            return Err(Error::Numerical(format!(
+                "matrix is {}x{}, the mesh has {} DOFs",
+                a.nrows(),
+                a.ncols(),
+                mesh.dof_count()
+            )));
+        }
+        let sleeper_of_dof = |dof: usize| dof.checked_sub(rail_dofs);
+        for (row, col, &value) in a.triplet_iter() {
+            let fits = match (sleeper_of_dof(row), sleeper_of_dof(col)) {
+                (None, None) => (row / 2).abs_diff(col / 2) <= 1,
+                (Some(s), Some(t)) => s == t,
+                (Some(s), None) => col == mesh.deflection_dof(mesh.sleeper_node(s)),
+                (None, Some(s)) => row == mesh.deflection_dof(mesh.sleeper_node(s)),
+            };
+            if !fits && value != 0.0 {
+                return Err(Error::Numerical(format!(
+                    "entry ({row}, {col}) breaks the chain structure of the track"
+                )));
+            }
+            if value != csc_get(a, col, row) {
+                return Err(Error::Numerical(format!(
+                    "matrix is not exactly symmetric at ({row}, {col})"
+                )));
+            }
+        }
+        let block = |i: usize, j: usize| {
+            [
+                csc_get(a, 2 * i, 2 * j),
+                csc_get(a, 2 * i, 2 * j + 1),
+                csc_get(a, 2 * i + 1, 2 * j),
+                csc_get(a, 2 * i + 1, 2 * j + 1),
+            ]
+        };
+        let sleeper_node: Vec<usize> = (0..mesh.sleepers).map(|s| mesh.sleeper_node(s)).collect();
+        Ok(ChainMatrix {
+            diagonal: (0..nodes).map(|i| block(i, i)).collect(),
+            upper: (0..nodes - 1).map(|i| block(i, i + 1)).collect(),
+            sleeper_diagonal: (0..mesh.sleepers)
+                .map(|s| csc_get(a, mesh.sleeper_dof(s), mesh.sleeper_dof(s)))
+                .collect(),
+            sleeper_coupling: (0..mesh.sleepers)
+                .map(|s| csc_get(a, 2 * sleeper_node[s], mesh.sleeper_dof(s)))
+                .collect(),
+            sleeper_node,
+        })
+    }
+}
+
+#[inline(always)]
+fn mul(b: &[f64; 4], x0: f64, x1: f64) -> (f64, f64) {
+    (b[0] * x0 + b[1] * x1, b[2] * x0 + b[3] * x1)
+}
+
+#[inline(always)]
+fn mul_transposed(b: &[f64; 4], x0: f64, x1: f64) -> (f64, f64) {
+    (b[0] * x0 + b[2] * x1, b[1] * x0 + b[3] * x1)
+}
+
+/// Fused product `y = M p + C q` for two chain matrices, one pass over the rail nodes.
+#[derive(Debug, Clone)]
+pub struct ChainPairProduct {
+    /// Interleaved blocks per node: `[M_ii, C_ii, M_i,i+1, C_i,i+1]`.
+    blocks: Vec<[[f64; 4]; 4]>,
+    sleeper_node: Vec<usize>,
+    /// Per sleeper `[M_ss, C_ss, M_rs, C_rs]`.
+    sleeper: Vec<[f64; 4]>,
+}
+
+impl ChainPairProduct {
+    /// Builds the fused product of `mass` and `damping`.
+    pub fn new(mass: &ChainMatrix, damping: &ChainMatrix) -> Self {
+        let nodes = mass.diagonal.len();
+        let zero = [0.0; 4];
+        let blocks = (0..nodes)
+            .map(|i| {
+                [
+                    mass.diagonal[i],
+                    damping.diagonal[i],
+                    *mass.upper.get(i).unwrap_or(&zero),
+                    *damping.upper.get(i).unwrap_or(&zero),
+                ]
+            })
+            .collect();
+        let sleeper = (0..mass.sleeper_node.len())
+            .map(|s| {
+                [
+                    mass.sleeper_diagonal[s],
+                    damping.sleeper_diagonal[s],
+                    mass.sleeper_coupling[s],
+                    damping.sleeper_coupling[s],
+                ]
+            })
+            .collect();
+        ChainPairProduct {
+            blocks,
+            sleeper_node: mass.sleeper_node.clone(),
+            sleeper,
+        }
+    }
+
+    /// `y = M p + C q` (overwrites `y`).
+    pub fn apply(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
+        let nodes = self.blocks.len();
+        let rail = 2 * nodes;
+        let (p_rail, p_sleeper) = p.split_at(rail);
+        let (q_rail, q_sleeper) = q.split_at(rail);
+        let (y_rail, y_sleeper) = y.split_at_mut(rail);
+        // Contribution of the block (i-1, i) transposed, carried from the previous node.
+        let (mut carry0, mut carry1) = (0.0, 0.0);
+        for i in 0..nodes {
+            let b = &self.blocks[i];
+            let (p0, p1) = (p_rail[2 * i], p_rail[2 * i + 1]);
+            let (q0, q1) = (q_rail[2 * i], q_rail[2 * i + 1]);
+            let (m0, m1) = mul(&b[0], p0, p1);
+            let (c0, c1) = mul(&b[1], q0, q1);
+            let mut y0 = carry0 + m0 + c0;
+            let mut y1 = carry1 + m1 + c1;
+            if i + 1 < nodes {
+                let (pn0, pn1) = (p_rail[2 * i + 2], p_rail[2 * i + 3]);
+                let (qn0, qn1) = (q_rail[2 * i + 2], q_rail[2 * i + 3]);
+                let (mu0, mu1) = mul(&b[2], pn0, pn1);
+                let (cu0, cu1) = mul(&b[3], qn0, qn1);
+                y0 += mu0 + cu0;
+                y1 += mu1 + cu1;
+                let (mt0, mt1) = mul_transposed(&b[2], p0, p1);
+                let (ct0, ct1) = mul_transposed(&b[3], q0, q1);
+                carry0 = mt0 + ct0;
+                carry1 = mt1 + ct1;
+            }
+            y_rail[2 * i] = y0;
+            y_rail[2 * i + 1] = y1;
+        }
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            let [m_ss, c_ss, m_rs, c_rs] = self.sleeper[s];
+            let r = 2 * node;
+            y_sleeper[s] =
+                m_ss * p_sleeper[s] + c_ss * q_sleeper[s] + m_rs * p_rail[r] + c_rs * q_rail[r];
+            y_rail[r] += m_rs * p_sleeper[s] + c_rs * q_sleeper[s];
+        }
+    }
+}
+
+/// Exact solver of a symmetric positive definite chain matrix: sleeper condensation, then block
+/// `L D L^T` of the block-tridiagonal rail system (module docs).
+#[derive(Debug, Clone)]
+pub struct ChainSolver {
+    /// `D_i^{-1}` per node (row-major 2x2).
+    inverse_pivots: Vec<[f64; 4]>,
+    /// `L_i = A_{i,i-1} D_{i-1}^{-1}` per node (entry 0 unused).
+    lower: Vec<[f64; 4]>,
+    sleeper_node: Vec<usize>,
+    /// Per sleeper: coupling / diagonal.
+    sleeper_ratio: Vec<f64>,
+    /// Per sleeper: 1 / diagonal.
+    sleeper_inverse: Vec<f64>,
+}
+
+fn inverse2(a: &[f64; 4]) -> Option<[f64; 4]> {
+    let det = a[0] * a[3] - a[1] * a[2];
+    if !(a[0] > 0.0 && det > 0.0 && det.is_finite()) {
+        return None;
+    }
+    Some([a[3] / det, -a[1] / det, -a[2] / det, a[0] / det])
+}
+
+fn matmul2(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] + a[1] * b[2],
+        a[0] * b[1] + a[1] * b[3],
+        a[2] * b[0] + a[3] * b[2],
+        a[2] * b[1] + a[3] * b[3],
+    ]
+}
+
+fn transpose2(a: &[f64; 4]) -> [f64; 4] {
+    [a[0], a[2], a[1], a[3]]
+}
+
+impl ChainSolver {
+    /// Factors the chain matrix `a`; fails if it is not positive definite.
+    pub fn new(a: &ChainMatrix) -> Result<Self> {
+        let nodes = a.diagonal.len();
+        let mut diagonal = a.diagonal.clone();
+        let mut sleeper_ratio = Vec::with_capacity(a.sleeper_node.len());
+        let mut sleeper_inverse = Vec::with_capacity(a.sleeper_node.len());
+        for (s, &node) in a.sleeper_node.iter().enumerate() {
+            let d = a.sleeper_diagonal[s];
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(Error::Numerical(format!(
+                    "sleeper {s}: non-positive diagonal {d} in the effective stiffness"
+                )));
+            }
+            let c = a.sleeper_coupling[s];
+            diagonal[node][0] -= c * c / d;
+            sleeper_ratio.push(c / d);
+            sleeper_inverse.push(1.0 / d);
+        }
+        let mut inverse_pivots = Vec::with_capacity(nodes);
+        let mut lower = vec![[0.0; 4]; nodes];
+        let not_pd = |i: usize| {
+            Error::Numerical(format!(
+                "effective stiffness is not positive definite (block pivot of rail node {i})"
+            ))
+        };
+        inverse_pivots.push(inverse2(&diagonal[0]).ok_or_else(|| not_pd(0))?);
+        for i in 1..nodes {
+            let coupling = transpose2(&a.upper[i - 1]); // A_{i,i-1}
+            let l = matmul2(&coupling, &inverse_pivots[i - 1]);
+            let update = matmul2(&l, &a.upper[i - 1]);
+            let mut d = diagonal[i];
+            for k in 0..4 {
+                d[k] -= update[k];
+            }
+            // Keep the pivot exactly symmetric.
+            let off = 0.5 * (d[1] + d[2]);
+            d[1] = off;
+            d[2] = off;
+            inverse_pivots.push(inverse2(&d).ok_or_else(|| not_pd(i))?);
+            lower[i] = l;
+        }
+        Ok(ChainSolver {
+            inverse_pivots,
+            lower,
+            sleeper_node: a.sleeper_node.clone(),
+            sleeper_ratio,
+            sleeper_inverse,
+        })
+    }
+
+    /// Solves `A x = rhs` in place, allocation-free.
+    pub fn solve_in_place(&self, rhs: &mut [f64]) {
+        let nodes = self.inverse_pivots.len();
+        let (rail, sleeper) = rhs.split_at_mut(2 * nodes);
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            rail[2 * node] -= self.sleeper_ratio[s] * sleeper[s];
+        }
+        // Forward sweep: y_i = b_i - L_i y_{i-1}.
+        let (mut y0, mut y1) = (rail[0], rail[1]);
+        for i in 1..nodes {
+            let (l0, l1) = mul(&self.lower[i], y0, y1);
+            y0 = rail[2 * i] - l0;
+            y1 = rail[2 * i + 1] - l1;
+            rail[2 * i] = y0;
+            rail[2 * i + 1] = y1;
+        }
+        // Backward sweep: x_i = D_i^{-1} y_i - L_{i+1}^T x_{i+1}.
+        let last = nodes - 1;
+        let (mut x0, mut x1) = mul(
+            &self.inverse_pivots[last],
+            rail[2 * last],
+            rail[2 * last + 1],
+        );
+        rail[2 * last] = x0;
+        rail[2 * last + 1] = x1;
+        for i in (0..last).rev() {
+            let (d0, d1) = mul(&self.inverse_pivots[i], rail[2 * i], rail[2 * i + 1]);
+            let (l0, l1) = mul_transposed(&self.lower[i + 1], x0, x1);
+            x0 = d0 - l0;
+            x1 = d1 - l1;
+            rail[2 * i] = x0;
+            rail[2 * i + 1] = x1;
+        }
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            sleeper[s] =
+                self.sleeper_inverse[s] * sleeper[s] - self.sleeper_ratio[s] * rail[2 * node];
+        }
+    }
+}
+
+/// `y += a x` for a CSC matrix (column scatter).
+pub fn csc_mul_add(a: &CscMatrix<f64>, x: &[f64], y: &mut [f64]) {
+    let (offsets, indices, values) = a.csc_data();
+    for col in 0..a.ncols() {
+        let xj = x[col];
+        if xj == 0.0 {
+            continue;
+        }
+        for k in offsets[col]..offsets[col + 1] {
+            y[indices[k]] += values[k] * xj;
+        }
+    }
+}
+
+/// `a M + b C + K` with the pattern union (both triangles).
+pub fn effective_stiffness(
+    mass: &CscMatrix<f64>,
+    damping: &CscMatrix<f64>,
+    stiffness: &CscMatrix<f64>,
+    mass_factor: f64,
+    damping_factor: f64,
+) -> CscMatrix<f64> {
+    let n = stiffness.nrows();
+    let mut coo = nalgebra_sparse::CooMatrix::new(n, n);
+    for (matrix, factor) in [
+        (stiffness, 1.0),
+        (damping, damping_factor),
+        (mass, mass_factor),
+    ] {
+        for (i, j, &v) in matrix.triplet_iter() {
+            coo.push(i, j, factor * v);
+        }
+    }
+    CscMatrix::from(&coo)
+}
+
+enum Solver {
+    Faer(FaerCholesky),
+    Chain(ChainSolver),
+}
+
+enum RightHandSide {
+    General {
+        mass: CscMatrix<f64>,
+        damping: CscMatrix<f64>,
+    },
+    Chain(ChainPairProduct),
+}
+
+/// The Newmark integrator of one semi-discrete model: factored effective stiffness and state.
+pub struct Newmark {
+    parameters: NewmarkParameters,
+    coefficients: [f64; 6],
+    solver: Solver,
+    right_hand_side: RightHandSide,
+    displacement: Vec<f64>,
+    velocity: Vec<f64>,
+    acceleration: Vec<f64>,
+    combined_mass: Vec<f64>,
+    combined_damping: Vec<f64>,
+    work: Vec<f64>,
+    steps: usize,
+}
+
+impl Newmark {
+    /// Assembles and factors `K_eff` once. `mesh` is needed for [`SolverKind::BlockChain`]
+    /// (it describes the DOF numbering); the state starts at rest.
+    pub fn new(
+        mass: &CscMatrix<f64>,
+        damping: &CscMatrix<f64>,
+        stiffness: &CscMatrix<f64>,
+        parameters: NewmarkParameters,
+        solver: SolverKind,
+        mesh: Option<&Mesh>,
+    ) -> Result<Self> {
+        parameters.validate()?;
+        let coefficients = parameters.coefficients();
+        let effective =
+            effective_stiffness(mass, damping, stiffness, coefficients[0], coefficients[1]);
+        let n = stiffness.nrows();
+        let (solver, right_hand_side) = match solver {
+            SolverKind::FaerCholesky => (
+                Solver::Faer(FaerCholesky::new(&effective)?),
+                RightHandSide::General {
+                    mass: mass.clone(),
+                    damping: damping.clone(),
+                },
+            ),
+            SolverKind::BlockChain => {
+                let mesh = mesh.ok_or_else(|| {
+                    Error::Numerical("the block chain solver needs the mesh".into())
+                })?;
+                let chain = ChainMatrix::from_csc(&effective, mesh)?;
+                let product = ChainPairProduct::new(
+                    &ChainMatrix::from_csc(mass, mesh)?,
+                    &ChainMatrix::from_csc(damping, mesh)?,
+                );
+                (
+                    Solver::Chain(ChainSolver::new(&chain)?),
+                    RightHandSide::Chain(product),
+                )
+            }
+        };
+        Ok(Newmark {
+            parameters,
+            coefficients,
+            solver,
+            right_hand_side,
+            displacement: vec![0.0; n],
+            velocity: vec![0.0; n],
+            acceleration: vec![0.0; n],
+            combined_mass: vec![0.0; n],
+            combined_damping: vec![0.0; n],
+            work: vec![0.0; n],
+            steps: 0,
+        })
+    }
+
+    /// Sets the state: displacement [m, rad] and velocity [m/s, rad/s]; the acceleration is
+    /// computed from the equation of motion, `M a = f - C v - K u` (one solve with `M`).
+    pub fn set_state(
+        &mut self,
+        mass: &CscMatrix<f64>,
+        damping: &CscMatrix<f64>,
+        stiffness: &CscMatrix<f64>,
+        displacement: &[f64],
+        velocity: &[f64],
+        force: &[f64],
+    ) -> Result<()> {
+        let n = self.displacement.len();
+        if displacement.len() != n || velocity.len() != n || force.len() != n {
+            return Err(Error::Numerical("state vectors of the wrong length".into()));
+        }
+        let mut residual: Vec<f64> = force.to_vec();
+        let minus_u: Vec<f64> = displacement.iter().map(|x| -x).collect();
+        let minus_v: Vec<f64> = velocity.iter().map(|x| -x).collect();
+        csc_mul_add(stiffness, &minus_u, &mut residual);
+        csc_mul_add(damping, &minus_v, &mut residual);
+        if residual.iter().any(|r| *r != 0.0) {
+            FaerCholesky::new(mass)?.solve_in_place(&mut residual);
+        }
+        self.displacement.copy_from_slice(displacement);
+        self.velocity.copy_from_slice(velocity);
+        self.acceleration.copy_from_slice(&residual);
+        self.update_combined();
+        self.steps = 0;
+        Ok(())
+    }
+
+    fn update_combined(&mut self) {
+        let [a0, a1, a2, a3, a4, a5] = self.coefficients;
+        for i in 0..self.displacement.len() {
+            let (u, v, a) = (self.displacement[i], self.velocity[i], self.acceleration[i]);
+            self.combined_mass[i] = a0 * u + a2 * v + a3 * a;
+            self.combined_damping[i] = a1 * u + a4 * v + a5 * a;
+        }
+    }
+
+    /// Advances one step. `add_force` must add the load vector at the new time `f_{n+1}` [N, N m]
+    /// into the slice it is given (which already holds the rest of the right-hand side).
+    /// Allocation-free.
+    pub fn step(&mut self, add_force: impl FnOnce(&mut [f64])) {
+        match &self.right_hand_side {
+            RightHandSide::Chain(product) => {
+                product.apply(&self.combined_mass, &self.combined_damping, &mut self.work)
+            }
+            RightHandSide::General { mass, damping } => {
+                self.work.fill(0.0);
+                csc_mul_add(mass, &self.combined_mass, &mut self.work);
+                csc_mul_add(damping, &self.combined_damping, &mut self.work);
+            }
+        }
+        add_force(&mut self.work);
+        match &mut self.solver {
+            Solver::Chain(solver) => solver.solve_in_place(&mut self.work),
+            Solver::Faer(solver) => solver.solve_in_place(&mut self.work),
+        }
+        let [a0, a1, a2, a3, a4, a5] = self.coefficients;
+        let dt = self.parameters.time_step;
+        let (g0, g1) = (
+            dt * (1.0 - self.parameters.gamma),
+            dt * self.parameters.gamma,
+        );
+        for i in 0..self.work.len() {
+            let u = self.work[i];
+            let a = a0 * u - self.combined_mass[i];
+            let v = self.velocity[i] + g0 * self.acceleration[i] + g1 * a;
+            self.displacement[i] = u;
+            self.velocity[i] = v;
+            self.acceleration[i] = a;
+            self.combined_mass[i] = a0 * u + a2 * v + a3 * a;
+            self.combined_damping[i] = a1 * u + a4 * v + a5 * a;
+        }
+        self.steps += 1;
+    }
+
+    /// Displacement vector [m, rad].
+    pub fn displacement(&self) -> &[f64] {
+        &self.displacement
+    }
+
+    /// Velocity vector [m/s, rad/s].
+    pub fn velocity(&self) -> &[f64] {
+        &self.velocity
+    }
+
+    /// Acceleration vector [m/s^2, rad/s^2].
+    pub fn acceleration(&self) -> &[f64] {
+        &self.acceleration
+    }
+
+    /// Steps taken since the state was set.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The parameters.
+    pub fn parameters(&self) -> NewmarkParameters {
+        self.parameters
+    }
+}

@@ -1,0 +1,407 @@
+//! The run driver: builds the finite-element model of a [`RunSpec`] on a track, integrates it
+//! with [`Newmark`], and hands probe rows and snapshots to a [`Recorder`]. No I/O here.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::error::{Error, Result};
+use crate::fe::assemble::TrackModel;
+use crate::fe::loads::{consistent_load, interpolate_deflection};
+use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
+use crate::track::Track;
+
+/// A probe: where it interpolates the rail and which sleeper it watches.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    dofs: [usize; 4],
+    weights: [f64; 4],
+    rail_at_sleeper: usize,
+    sleeper_dof: usize,
+}
+
+/// One load's consistent nodal load at the current step: DOFs and values [N, N m].
+#[derive(Debug, Clone, Copy, Default)]
+struct NodalLoad {
+    dofs: [usize; 4],
+    values: [f64; 4],
+}
+
+/// A time-domain simulation of one run on one track: assembled model, factored integrator,
+/// current state and the preallocated buffers of the recorder rows.
+pub struct Simulation {
+    model: TrackModel,
+    spec: RunSpec,
+    newmark: Newmark,
+    initial_displacement: Vec<f64>,
+    probes: Vec<Probe>,
+    nodal_loads: Vec<NodalLoad>,
+    load_force: Vec<f64>,
+    load_position: Vec<f64>,
+    rail_displacement: Vec<f64>,
+    rail_velocity: Vec<f64>,
+    sleeper_displacement: Vec<f64>,
+    pad_force: Vec<f64>,
+    ballast_force: Vec<f64>,
+    snapshot_rail: Vec<f64>,
+    step: usize,
+}
+
+impl Simulation {
+    /// Builds the model of `spec` on `track`, factors the integrator with the structure-aware
+    /// block solver and sets the initial state (at rest, or the static deflection under the
+    /// loads at t = 0 when `spec.time.start_from_static`).
+    pub fn new(track: &Track, spec: &RunSpec) -> Result<Simulation> {
+        Self::with_solver(track, spec, SolverKind::BlockChain)
+    }
+
+    /// As [`Simulation::new`] with a chosen solver of the effective stiffness.
+    pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
+        spec.validate(track)?;
+        let mesh = spec.mesh(track)?;
+        let model = TrackModel::new(track, mesh, spec.mesh.absorbing)?;
+        let newmark = Newmark::new(
+            &model.mass,
+            &model.damping,
+            &model.stiffness,
+            spec.time.newmark(),
+            solver,
+            Some(&model.mesh),
+        )?;
+        let probes = spec
+            .output
+            .probes
+            .iter()
+            .map(|&x| {
+                let (dofs, weights) = consistent_load(&mesh, &model.section, x)?;
+                let sleeper = mesh.nearest_sleeper(x);
+                Ok(Probe {
+                    dofs,
+                    weights,
+                    rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
+                    sleeper_dof: mesh.sleeper_dof(sleeper),
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let n_probes = probes.len();
+        let n_loads = spec.loads.len();
+        let mut simulation = Simulation {
+            initial_displacement: vec![0.0; model.dof_count()],
+            snapshot_rail: vec![0.0; mesh.node_count()],
+            model,
+            spec: spec.clone(),
+            newmark,
+            probes,
+            nodal_loads: vec![NodalLoad::default(); n_loads],
+            load_force: vec![0.0; n_loads],
+            load_position: vec![0.0; n_loads],
+            rail_displacement: vec![0.0; n_probes],
+            rail_velocity: vec![0.0; n_probes],
+            sleeper_displacement: vec![0.0; n_probes],
+            pad_force: vec![0.0; n_probes],
+            ballast_force: vec![0.0; n_probes],
+            step: 0,
+        };
+        if spec.time.start_from_static {
+            let force = simulation.load_vector(0.0)?;
+            let mut u = force.clone();
+            FaerCholesky::new(&simulation.model.stiffness)?.solve_in_place(&mut u);
+            simulation.initial_displacement = u;
+        }
+        simulation.reset()?;
+        Ok(simulation)
+    }
+
+    /// Returns to the initial state (t = 0).
+    pub fn reset(&mut self) -> Result<()> {
+        let force = self.load_vector(0.0)?;
+        let zero = vec![0.0; self.model.dof_count()];
+        self.newmark.set_state(
+            &self.model.mass,
+            &self.model.damping,
+            &self.model.stiffness,
+            &self.initial_displacement,
+            &zero,
+            &force,
+        )?;
+        self.step = 0;
+        Ok(())
+    }
+
+    /// The assembled model.
+    pub fn model(&self) -> &TrackModel {
+        &self.model
+    }
+
+    /// The run specification.
+    pub fn spec(&self) -> &RunSpec {
+        &self.spec
+    }
+
+    /// Current time [s].
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.spec.time.step
+    }
+
+    /// Steps taken since t = 0.
+    pub fn step_index(&self) -> usize {
+        self.step
+    }
+
+    /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::fe::mesh`]).
+    pub fn displacement(&self) -> &[f64] {
+        self.newmark.displacement()
+    }
+
+    /// Current velocity vector [m/s, rad/s].
+    pub fn velocity(&self) -> &[f64] {
+        self.newmark.velocity()
+    }
+
+    /// Current rail deflection at `x` [m] by shape-function interpolation [m].
+    pub fn rail_displacement_at(&self, x: f64) -> Result<f64> {
+        interpolate_deflection(
+            &self.model.mesh,
+            &self.model.section,
+            self.newmark.displacement(),
+            x,
+        )
+    }
+
+    /// Full load vector at time `t` [s] [N, N m] (allocates; for the initial state).
+    fn load_vector(&mut self, t: f64) -> Result<Vec<f64>> {
+        self.update_loads(t)?;
+        let mut f = vec![0.0; self.model.dof_count()];
+        for load in &self.nodal_loads {
+            for k in 0..4 {
+                f[load.dofs[k]] += load.values[k];
+            }
+        }
+        Ok(f)
+    }
+
+    /// Evaluates every load at time `t` [s] into the nodal-load buffers; errors when a load is
+    /// off the meshed track.
+    fn update_loads(&mut self, t: f64) -> Result<()> {
+        for (i, load) in self.spec.loads.iter().enumerate() {
+            let x = load.position(t);
+            let force = load.force(t);
+            let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, x)
+                .map_err(|_| {
+                    Error::Numerical(format!(
+                        "load[{i}] left the meshed track [{}, {}] m at t = {t} s (x = {x} m)",
+                        self.model.mesh.start(),
+                        self.model.mesh.end()
+                    ))
+                })?;
+            self.load_force[i] = force;
+            self.load_position[i] = x;
+            self.nodal_loads[i] = NodalLoad {
+                dofs,
+                values: weights.map(|w| w * force),
+            };
+        }
+        Ok(())
+    }
+
+    /// Advances one time step (allocation-free). Errors when a load leaves the track or the
+    /// solution stops being finite (blow-up), naming the step and the time.
+    pub fn advance(&mut self) -> Result<()> {
+        let t = (self.step + 1) as f64 * self.spec.time.step;
+        self.update_loads(t)?;
+        let loads = &self.nodal_loads;
+        self.newmark.step(|f| {
+            for load in loads {
+                for k in 0..4 {
+                    f[load.dofs[k]] += load.values[k];
+                }
+            }
+        });
+        self.step += 1;
+        let u = self.newmark.displacement();
+        let full_check = self.step % 64 == 0;
+        let finite = if full_check {
+            u.iter().all(|x| x.is_finite())
+        } else {
+            u[0].is_finite() && u[u.len() / 2].is_finite() && u[u.len() - 1].is_finite()
+        };
+        if !finite {
+            return Err(Error::Numerical(format!(
+                "the solution blew up (non-finite displacement) at step {} (t = {} s)",
+                self.step, t
+            )));
+        }
+        Ok(())
+    }
+
+    /// Fills the probe buffers from the current state.
+    fn sample_probes(&mut self) -> Result<()> {
+        let u = self.newmark.displacement();
+        let v = self.newmark.velocity();
+        let support = self.model.support;
+        for (i, probe) in self.probes.iter().enumerate() {
+            let mut w = 0.0;
+            let mut wv = 0.0;
+            for k in 0..4 {
+                w += probe.weights[k] * u[probe.dofs[k]];
+                wv += probe.weights[k] * v[probe.dofs[k]];
+            }
+            let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
+            let (wr, vr) = (u[probe.rail_at_sleeper], v[probe.rail_at_sleeper]);
+            self.rail_displacement[i] = w;
+            self.rail_velocity[i] = wv;
+            self.sleeper_displacement[i] = us;
+            self.pad_force[i] = support.pad_stiffness * (wr - us) + support.pad_damping * (vr - vs);
+            self.ballast_force[i] = support.ballast_stiffness * us + support.ballast_damping * vs;
+            if !(w.is_finite() && wv.is_finite()) {
+                return Err(Error::Numerical(format!(
+                    "the solution blew up (non-finite probe value) at step {} (t = {} s)",
+                    self.step,
+                    self.time()
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// What a run of this simulation records.
+    pub fn layout(&self) -> RecordLayout {
+        let mesh = &self.model.mesh;
+        RecordLayout {
+            probe_x: self.spec.output.probes.clone(),
+            probe_sleeper_x: self
+                .spec
+                .output
+                .probes
+                .iter()
+                .map(|&x| mesh.sleeper_x(mesh.nearest_sleeper(x)))
+                .collect(),
+            rail_x: mesh.node_positions(),
+            sleeper_x: mesh.sleeper_positions(),
+            load_count: self.spec.loads.len(),
+            expected_rows: self.spec.step_count() / self.spec.output.every + 1,
+            expected_snapshots: self.spec.output.snapshot_times.len(),
+            time_step: self.spec.time.step,
+            scenario_text: self.spec.scenario_text.clone(),
+        }
+    }
+
+    fn record_row(&mut self, recorder: &mut dyn Recorder, max: &mut f64) -> Result<()> {
+        self.sample_probes()?;
+        let t = self.time();
+        for x in &self.rail_displacement {
+            *max = max.max(x.abs());
+        }
+        recorder.probe_row(&ProbeRow {
+            time: t,
+            load_force: &self.load_force,
+            load_position: &self.load_position,
+            rail_displacement: &self.rail_displacement,
+            rail_velocity: &self.rail_velocity,
+            sleeper_displacement: &self.sleeper_displacement,
+            pad_force: &self.pad_force,
+            ballast_force: &self.ballast_force,
+        })
+    }
+
+    fn record_snapshot(&mut self, recorder: &mut dyn Recorder, max: &mut f64) -> Result<()> {
+        let u = self.newmark.displacement();
+        let nodes = self.snapshot_rail.len();
+        for node in 0..nodes {
+            self.snapshot_rail[node] = u[2 * node];
+            *max = max.max(u[2 * node].abs());
+        }
+        if !self.snapshot_rail.iter().all(|x| x.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "the solution blew up (non-finite displacement) at step {} (t = {} s)",
+                self.step,
+                self.time()
+            )));
+        }
+        recorder.snapshot(&Snapshot {
+            time: self.time(),
+            rail_displacement: &self.snapshot_rail,
+            sleeper_displacement: &u[2 * nodes..],
+        })
+    }
+
+    /// Runs from t = 0 to the end: `recorder.begin`, a probe row at t = 0 and every
+    /// `output.every`-th step, snapshots at the first step at or after each requested time,
+    /// `recorder.finish`. `progress(done, total)` is called now and then (steps); setting
+    /// `cancel` stops the run promptly with [`Error::Cancelled`].
+    pub fn run(
+        &mut self,
+        recorder: &mut dyn Recorder,
+        progress: &mut dyn FnMut(usize, usize),
+        cancel: &AtomicBool,
+    ) -> Result<RunSummary> {
+        self.reset()?;
+        let total = self.spec.step_count();
+        let every = self.spec.output.every;
+        let snapshot_steps = self.spec.snapshot_steps();
+        let layout = self.layout();
+        recorder.begin(&layout)?;
+        let started = std::time::Instant::now();
+        let mut max = 0.0f64;
+        let mut next_snapshot = 0usize;
+        self.update_loads(0.0)?;
+        self.record_row(recorder, &mut max)?;
+        while next_snapshot < snapshot_steps.len() && snapshot_steps[next_snapshot] == 0 {
+            self.record_snapshot(recorder, &mut max)?;
+            next_snapshot += 1;
+        }
+        let report_every = (total / 500).max(1);
+        progress(0, total);
+        for k in 1..=total {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Cancelled {
+                    step: self.step,
+                    time: self.time(),
+                });
+            }
+            self.advance()?;
+            if k % every == 0 {
+                self.record_row(recorder, &mut max)?;
+            }
+            while next_snapshot < snapshot_steps.len() && snapshot_steps[next_snapshot] == k {
+                self.record_snapshot(recorder, &mut max)?;
+                next_snapshot += 1;
+            }
+            if k % report_every == 0 || k == total {
+                progress(k, total);
+            }
+        }
+        if !self.newmark.displacement().iter().all(|x| x.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "the solution blew up (non-finite displacement) by step {} (t = {} s)",
+                self.step,
+                self.time()
+            )));
+        }
+        let summary = RunSummary {
+            steps: total,
+            wall_time: started.elapsed().as_secs_f64(),
+            max_rail_displacement: max,
+        };
+        recorder.finish(&summary)?;
+        Ok(summary)
+    }
+}
+
+/// Static deflection of the rail [m] at `response_x` [m] under point forces `(x [m], F [N])`,
+/// on the meshed `model` (one sparse Cholesky solve of `K u = f`).
+pub fn static_deflection(
+    model: &TrackModel,
+    forces: &[(f64, f64)],
+    response_x: f64,
+) -> Result<f64> {
+    let mut f = vec![0.0; model.dof_count()];
+    for &(x, force) in forces {
+        let (dofs, weights) = consistent_load(&model.mesh, &model.section, x)?;
+        for k in 0..4 {
+            f[dofs[k]] += force * weights[k];
+        }
+    }
+    FaerCholesky::new(&model.stiffness)?.solve_in_place(&mut f);
+    interpolate_deflection(&model.mesh, &model.section, &f, response_x)
+}
