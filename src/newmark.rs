@@ -256,14 +256,64 @@ impl ChainMatrix {
     }
 }
 
-#[inline(always)]
-fn mul(b: &[f64; 4], x0: f64, x1: f64) -> (f64, f64) {
-    (b[0] * x0 + b[1] * x1, b[2] * x0 + b[3] * x1)
+/// Multiply-add `a b + c`: fused (one rounding) where the CPU has FMA, plain otherwise. The
+/// hot loops are compiled twice, with and without FMA, and chosen at run time; both are exact
+/// to round-off (they differ in the last bits only).
+trait MultiplyAdd {
+    fn madd(a: f64, b: f64, c: f64) -> f64;
 }
 
+struct Plain;
+impl MultiplyAdd for Plain {
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+struct Fused;
+#[cfg(target_arch = "x86_64")]
+impl MultiplyAdd for Fused {
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+fn has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// `b x + c` for a 2x2 row-major block.
 #[inline(always)]
-fn mul_transposed(b: &[f64; 4], x0: f64, x1: f64) -> (f64, f64) {
-    (b[0] * x0 + b[2] * x1, b[1] * x0 + b[3] * x1)
+fn mul_add<A: MultiplyAdd>(b: &[f64; 4], x0: f64, x1: f64, c0: f64, c1: f64) -> (f64, f64) {
+    (
+        A::madd(b[1], x1, A::madd(b[0], x0, c0)),
+        A::madd(b[3], x1, A::madd(b[2], x0, c1)),
+    )
+}
+
+/// `b^T x + c` for a 2x2 row-major block.
+#[inline(always)]
+fn mul_transposed_add<A: MultiplyAdd>(
+    b: &[f64; 4],
+    x0: f64,
+    x1: f64,
+    c0: f64,
+    c1: f64,
+) -> (f64, f64) {
+    (
+        A::madd(b[2], x1, A::madd(b[0], x0, c0)),
+        A::madd(b[3], x1, A::madd(b[1], x0, c1)),
+    )
 }
 
 /// Fused product `y = M p + C q` for two chain matrices, one pass over the rail nodes.
@@ -274,6 +324,7 @@ pub struct ChainPairProduct {
     sleeper_node: Vec<usize>,
     /// Per sleeper `[M_ss, C_ss, M_rs, C_rs]`.
     sleeper: Vec<[f64; 4]>,
+    fma: bool,
 }
 
 impl ChainPairProduct {
@@ -305,64 +356,103 @@ impl ChainPairProduct {
             blocks,
             sleeper_node: mass.sleeper_node.clone(),
             sleeper,
+            fma: has_fma(),
         }
     }
 
     /// `y = M p + C q` (overwrites `y`).
     pub fn apply(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: the CPU has AVX2 and FMA (checked at construction).
+            unsafe { self.apply_fma(p, q, y) };
+            return;
+        }
+        self.apply_generic::<Plain>(p, q, y);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn apply_fma(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
+        self.apply_generic::<Fused>(p, q, y);
+    }
+
+    #[inline(always)]
+    fn apply_generic<A: MultiplyAdd>(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
         let nodes = self.blocks.len();
         let rail = 2 * nodes;
         let (p_rail, p_sleeper) = p.split_at(rail);
         let (q_rail, q_sleeper) = q.split_at(rail);
         let (y_rail, y_sleeper) = y.split_at_mut(rail);
+        let p_nodes = p_rail.chunks_exact(2);
+        let q_nodes = q_rail.chunks_exact(2);
         // Contribution of the block (i-1, i) transposed, carried from the previous node.
         let (mut carry0, mut carry1) = (0.0, 0.0);
-        for i in 0..nodes {
-            let b = &self.blocks[i];
-            let (p0, p1) = (p_rail[2 * i], p_rail[2 * i + 1]);
-            let (q0, q1) = (q_rail[2 * i], q_rail[2 * i + 1]);
-            let (m0, m1) = mul(&b[0], p0, p1);
-            let (c0, c1) = mul(&b[1], q0, q1);
-            let mut y0 = carry0 + m0 + c0;
-            let mut y1 = carry1 + m1 + c1;
-            if i + 1 < nodes {
-                let (pn0, pn1) = (p_rail[2 * i + 2], p_rail[2 * i + 3]);
-                let (qn0, qn1) = (q_rail[2 * i + 2], q_rail[2 * i + 3]);
-                let (mu0, mu1) = mul(&b[2], pn0, pn1);
-                let (cu0, cu1) = mul(&b[3], qn0, qn1);
-                y0 += mu0 + cu0;
-                y1 += mu1 + cu1;
-                let (mt0, mt1) = mul_transposed(&b[2], p0, p1);
-                let (ct0, ct1) = mul_transposed(&b[3], q0, q1);
-                carry0 = mt0 + ct0;
-                carry1 = mt1 + ct1;
+        let mut p_next = p_rail.chunks_exact(2).skip(1);
+        let mut q_next = q_rail.chunks_exact(2).skip(1);
+        for (((b, pi), qi), yi) in self
+            .blocks
+            .iter()
+            .zip(p_nodes)
+            .zip(q_nodes)
+            .zip(y_rail.chunks_exact_mut(2))
+        {
+            let (p0, p1) = (pi[0], pi[1]);
+            let (q0, q1) = (qi[0], qi[1]);
+            let (m0, m1) = mul_add::<A>(&b[0], p0, p1, carry0, carry1);
+            let (mut y0, mut y1) = mul_add::<A>(&b[1], q0, q1, m0, m1);
+            if let (Some(pn), Some(qn)) = (p_next.next(), q_next.next()) {
+                let (u0, u1) = mul_add::<A>(&b[2], pn[0], pn[1], y0, y1);
+                (y0, y1) = mul_add::<A>(&b[3], qn[0], qn[1], u0, u1);
+                let (t0, t1) = mul_transposed_add::<A>(&b[2], p0, p1, 0.0, 0.0);
+                (carry0, carry1) = mul_transposed_add::<A>(&b[3], q0, q1, t0, t1);
             }
-            y_rail[2 * i] = y0;
-            y_rail[2 * i + 1] = y1;
+            yi[0] = y0;
+            yi[1] = y1;
         }
         for (s, &node) in self.sleeper_node.iter().enumerate() {
             let [m_ss, c_ss, m_rs, c_rs] = self.sleeper[s];
             let r = 2 * node;
-            y_sleeper[s] =
-                m_ss * p_sleeper[s] + c_ss * q_sleeper[s] + m_rs * p_rail[r] + c_rs * q_rail[r];
-            y_rail[r] += m_rs * p_sleeper[s] + c_rs * q_sleeper[s];
+            y_sleeper[s] = A::madd(
+                c_rs,
+                q_rail[r],
+                A::madd(
+                    m_rs,
+                    p_rail[r],
+                    A::madd(c_ss, q_sleeper[s], m_ss * p_sleeper[s]),
+                ),
+            );
+            y_rail[r] = A::madd(c_rs, q_sleeper[s], A::madd(m_rs, p_sleeper[s], y_rail[r]));
         }
     }
 }
 
-/// Exact solver of a symmetric positive definite chain matrix: sleeper condensation, then block
-/// `L D L^T` of the block-tridiagonal rail system (module docs).
+/// Exact solver of a symmetric positive definite chain matrix: sleeper condensation, then a
+/// **twisted** (two-ended) block `L D L^T` of the block-tridiagonal rail system: one
+/// elimination runs from the left end and one from the right end, meeting at the middle node.
+/// The two sweeps are independent and interleaved in one loop, which halves the length of the
+/// dependency chain that bounds the solve time. (Twisted factorisations: Meurant, SIAM J.
+/// Matrix Anal. Appl. 13 (1992) 707, "burn at both ends".)
+///
+/// Left part (nodes `0..m`): `P_0 = D_0`, `L_i = A_{i,i-1} P_{i-1}^{-1}`, `P_i = D_i - L_i A_{i-1,i}`.
+/// Right part (nodes `m+1..N`): `Q_{N-1} = D_{N-1}`, `R_i = A_{i,i+1} Q_{i+1}^{-1}`,
+/// `Q_i = D_i - R_i A_{i+1,i}`. Middle: `T_m = D_m - L_m A_{m-1,m} - R_m A_{m+1,m}`.
 #[derive(Debug, Clone)]
 pub struct ChainSolver {
-    /// `D_i^{-1}` per node (row-major 2x2).
+    /// Inverse pivots `P_i^{-1}`, `T_m^{-1}`, `Q_i^{-1}` per node (row-major 2x2).
     inverse_pivots: Vec<[f64; 4]>,
-    /// `L_i = A_{i,i-1} D_{i-1}^{-1}` per node (entry 0 unused).
+    /// `L_i` for `1 <= i <= m`, `R_i` for `m < i < N - 1` (row-major 2x2).
     lower: Vec<[f64; 4]>,
+    /// `R_m`.
+    middle_right: [f64; 4],
+    /// Meeting node `m`.
+    middle: usize,
     sleeper_node: Vec<usize>,
     /// Per sleeper: coupling / diagonal.
     sleeper_ratio: Vec<f64>,
     /// Per sleeper: 1 / diagonal.
     sleeper_inverse: Vec<f64>,
+    fma: bool,
 }
 
 fn inverse2(a: &[f64; 4]) -> Option<[f64; 4]> {
@@ -386,10 +476,24 @@ fn transpose2(a: &[f64; 4]) -> [f64; 4] {
     [a[0], a[2], a[1], a[3]]
 }
 
+fn subtract2(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    let mut d = [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]];
+    // Keep the pivot exactly symmetric.
+    let off = 0.5 * (d[1] + d[2]);
+    d[1] = off;
+    d[2] = off;
+    d
+}
+
 impl ChainSolver {
     /// Factors the chain matrix `a`; fails if it is not positive definite.
     pub fn new(a: &ChainMatrix) -> Result<Self> {
         let nodes = a.diagonal.len();
+        if nodes < 3 {
+            return Err(Error::Numerical(
+                "the chain solver needs at least 3 rail nodes".into(),
+            ));
+        }
         let mut diagonal = a.diagonal.clone();
         let mut sleeper_ratio = Vec::with_capacity(a.sleeper_node.len());
         let mut sleeper_inverse = Vec::with_capacity(a.sleeper_node.len());
@@ -405,74 +509,161 @@ impl ChainSolver {
             sleeper_ratio.push(c / d);
             sleeper_inverse.push(1.0 / d);
         }
-        let mut inverse_pivots = Vec::with_capacity(nodes);
-        let mut lower = vec![[0.0; 4]; nodes];
         let not_pd = |i: usize| {
             Error::Numerical(format!(
                 "effective stiffness is not positive definite (block pivot of rail node {i})"
             ))
         };
-        inverse_pivots.push(inverse2(&diagonal[0]).ok_or_else(|| not_pd(0))?);
-        for i in 1..nodes {
-            let coupling = transpose2(&a.upper[i - 1]); // A_{i,i-1}
-            let l = matmul2(&coupling, &inverse_pivots[i - 1]);
-            let update = matmul2(&l, &a.upper[i - 1]);
-            let mut d = diagonal[i];
-            for k in 0..4 {
-                d[k] -= update[k];
-            }
-            // Keep the pivot exactly symmetric.
-            let off = 0.5 * (d[1] + d[2]);
-            d[1] = off;
-            d[2] = off;
-            inverse_pivots.push(inverse2(&d).ok_or_else(|| not_pd(i))?);
+        let m = (nodes - 1) / 2;
+        let mut inverse_pivots = vec![[0.0; 4]; nodes];
+        let mut lower = vec![[0.0; 4]; nodes];
+        inverse_pivots[0] = inverse2(&diagonal[0]).ok_or_else(|| not_pd(0))?;
+        for i in 1..m {
+            let l = matmul2(&transpose2(&a.upper[i - 1]), &inverse_pivots[i - 1]);
+            let pivot = subtract2(&diagonal[i], &matmul2(&l, &a.upper[i - 1]));
+            inverse_pivots[i] = inverse2(&pivot).ok_or_else(|| not_pd(i))?;
             lower[i] = l;
         }
+        let last = nodes - 1;
+        inverse_pivots[last] = inverse2(&diagonal[last]).ok_or_else(|| not_pd(last))?;
+        for i in (m + 1..last).rev() {
+            let r = matmul2(&a.upper[i], &inverse_pivots[i + 1]);
+            let pivot = subtract2(&diagonal[i], &matmul2(&r, &transpose2(&a.upper[i])));
+            inverse_pivots[i] = inverse2(&pivot).ok_or_else(|| not_pd(i))?;
+            lower[i] = r;
+        }
+        let l_m = matmul2(&transpose2(&a.upper[m - 1]), &inverse_pivots[m - 1]);
+        let r_m = matmul2(&a.upper[m], &inverse_pivots[m + 1]);
+        let left = matmul2(&l_m, &a.upper[m - 1]);
+        let right = matmul2(&r_m, &transpose2(&a.upper[m]));
+        let pivot = subtract2(&subtract2(&diagonal[m], &left), &right);
+        inverse_pivots[m] = inverse2(&pivot).ok_or_else(|| not_pd(m))?;
+        lower[m] = l_m;
         Ok(ChainSolver {
             inverse_pivots,
             lower,
+            middle_right: r_m,
+            middle: m,
             sleeper_node: a.sleeper_node.clone(),
             sleeper_ratio,
             sleeper_inverse,
+            fma: has_fma(),
         })
     }
 
     /// Solves `A x = rhs` in place, allocation-free.
     pub fn solve_in_place(&self, rhs: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: the CPU has AVX2 and FMA (checked at construction).
+            unsafe { self.solve_fma(rhs) };
+            return;
+        }
+        self.solve_generic::<Plain>(rhs);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn solve_fma(&self, rhs: &mut [f64]) {
+        self.solve_generic::<Fused>(rhs);
+    }
+
+    #[inline(always)]
+    fn solve_generic<A: MultiplyAdd>(&self, rhs: &mut [f64]) {
         let nodes = self.inverse_pivots.len();
+        let m = self.middle;
+        let last = nodes - 1;
         let (rail, sleeper) = rhs.split_at_mut(2 * nodes);
         for (s, &node) in self.sleeper_node.iter().enumerate() {
-            rail[2 * node] -= self.sleeper_ratio[s] * sleeper[s];
+            rail[2 * node] = A::madd(-self.sleeper_ratio[s], sleeper[s], rail[2 * node]);
         }
-        // Forward sweep: y_i = b_i - L_i y_{i-1}.
-        let (mut y0, mut y1) = (rail[0], rail[1]);
-        for i in 1..nodes {
-            let (l0, l1) = mul(&self.lower[i], y0, y1);
-            y0 = rail[2 * i] - l0;
-            y1 = rail[2 * i + 1] - l1;
-            rail[2 * i] = y0;
-            rail[2 * i + 1] = y1;
+        let lower = &self.lower;
+        let pivots = &self.inverse_pivots;
+        // Forward sweeps from both ends, interleaved: y_i = b_i - L_i y_{i-1} (left),
+        // z_i = b_i - R_i z_{i+1} (right).
+        let (mut l0, mut l1) = (rail[0], rail[1]);
+        let (mut r0, mut r1) = (rail[2 * last], rail[2 * last + 1]);
+        let left_count = m - 1; // nodes 1..m
+        let right_count = last - 1 - m; // nodes last-1 down to m+1
+        let common = left_count.min(right_count);
+        for k in 1..=common {
+            let i = k;
+            let j = last - k;
+            let (a0, a1) = mul_add::<A>(&lower[i], -l0, -l1, rail[2 * i], rail[2 * i + 1]);
+            let (b0, b1) = mul_add::<A>(&lower[j], -r0, -r1, rail[2 * j], rail[2 * j + 1]);
+            (l0, l1) = (a0, a1);
+            (r0, r1) = (b0, b1);
+            rail[2 * i] = a0;
+            rail[2 * i + 1] = a1;
+            rail[2 * j] = b0;
+            rail[2 * j + 1] = b1;
         }
-        // Backward sweep: x_i = D_i^{-1} y_i - L_{i+1}^T x_{i+1}.
-        let last = nodes - 1;
-        let (mut x0, mut x1) = mul(
-            &self.inverse_pivots[last],
-            rail[2 * last],
-            rail[2 * last + 1],
-        );
-        rail[2 * last] = x0;
-        rail[2 * last + 1] = x1;
-        for i in (0..last).rev() {
-            let (d0, d1) = mul(&self.inverse_pivots[i], rail[2 * i], rail[2 * i + 1]);
-            let (l0, l1) = mul_transposed(&self.lower[i + 1], x0, x1);
-            x0 = d0 - l0;
-            x1 = d1 - l1;
-            rail[2 * i] = x0;
-            rail[2 * i + 1] = x1;
+        for i in common + 1..=left_count {
+            (l0, l1) = mul_add::<A>(&lower[i], -l0, -l1, rail[2 * i], rail[2 * i + 1]);
+            rail[2 * i] = l0;
+            rail[2 * i + 1] = l1;
+        }
+        for k in common + 1..=right_count {
+            let j = last - k;
+            (r0, r1) = mul_add::<A>(&lower[j], -r0, -r1, rail[2 * j], rail[2 * j + 1]);
+            rail[2 * j] = r0;
+            rail[2 * j + 1] = r1;
+        }
+        // Middle node: x_m = T_m^{-1} (b_m - L_m y_{m-1} - R_m z_{m+1}).
+        let (c0, c1) = mul_add::<A>(&lower[m], -l0, -l1, rail[2 * m], rail[2 * m + 1]);
+        let (c0, c1) = mul_add::<A>(&self.middle_right, -r0, -r1, c0, c1);
+        let (xm0, xm1) = mul_add::<A>(&pivots[m], c0, c1, 0.0, 0.0);
+        rail[2 * m] = xm0;
+        rail[2 * m + 1] = xm1;
+        // Backward sweeps outwards from the middle, interleaved:
+        // x_i = P_i^{-1} y_i - L_{i+1}^T x_{i+1} (left), x_j = Q_j^{-1} z_j - R_{j-1}^T x_{j-1} (right).
+        let (mut l0, mut l1) = (xm0, xm1);
+        let (mut r0, mut r1) = (xm0, xm1);
+        let left_back = m; // nodes m-1 down to 0
+        let right_back = last - m; // nodes m+1 up to last
+        let common = left_back.min(right_back);
+        for k in 1..=common {
+            let i = m - k;
+            let j = m + k;
+            let right_block = if k == 1 {
+                &self.middle_right
+            } else {
+                &lower[j - 1]
+            };
+            let (d0, d1) = mul_add::<A>(&pivots[i], rail[2 * i], rail[2 * i + 1], 0.0, 0.0);
+            let (e0, e1) = mul_add::<A>(&pivots[j], rail[2 * j], rail[2 * j + 1], 0.0, 0.0);
+            (l0, l1) = mul_transposed_add::<A>(&lower[i + 1], -l0, -l1, d0, d1);
+            (r0, r1) = mul_transposed_add::<A>(right_block, -r0, -r1, e0, e1);
+            rail[2 * i] = l0;
+            rail[2 * i + 1] = l1;
+            rail[2 * j] = r0;
+            rail[2 * j + 1] = r1;
+        }
+        for k in common + 1..=left_back {
+            let i = m - k;
+            let (d0, d1) = mul_add::<A>(&pivots[i], rail[2 * i], rail[2 * i + 1], 0.0, 0.0);
+            (l0, l1) = mul_transposed_add::<A>(&lower[i + 1], -l0, -l1, d0, d1);
+            rail[2 * i] = l0;
+            rail[2 * i + 1] = l1;
+        }
+        for k in common + 1..=right_back {
+            let j = m + k;
+            let right_block = if k == 1 {
+                &self.middle_right
+            } else {
+                &lower[j - 1]
+            };
+            let (e0, e1) = mul_add::<A>(&pivots[j], rail[2 * j], rail[2 * j + 1], 0.0, 0.0);
+            (r0, r1) = mul_transposed_add::<A>(right_block, -r0, -r1, e0, e1);
+            rail[2 * j] = r0;
+            rail[2 * j + 1] = r1;
         }
         for (s, &node) in self.sleeper_node.iter().enumerate() {
-            sleeper[s] =
-                self.sleeper_inverse[s] * sleeper[s] - self.sleeper_ratio[s] * rail[2 * node];
+            sleeper[s] = A::madd(
+                -self.sleeper_ratio[s],
+                rail[2 * node],
+                self.sleeper_inverse[s] * sleeper[s],
+            );
         }
     }
 }
@@ -510,7 +701,46 @@ pub fn effective_stiffness(
             coo.push(i, j, factor * v);
         }
     }
-    CscMatrix::from(&coo)
+    crate::fe::assemble::symmetrized(&CscMatrix::from(&coo))
+}
+
+/// The state vectors updated after each solve.
+struct State<'a> {
+    displacement: &'a [f64],
+    velocity: &'a mut [f64],
+    acceleration: &'a mut [f64],
+    combined_mass: &'a mut [f64],
+    combined_damping: &'a mut [f64],
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn update_fma(state: State<'_>, coefficients: [f64; 6], dt: f64, gamma: f64) {
+    update_generic::<Fused>(state, coefficients, dt, gamma);
+}
+
+/// `a_{n+1} = a0 u_{n+1} - p_n`, `v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1})`, then the
+/// combined vectors `p`, `q` of the new state (module docs).
+#[inline(always)]
+fn update_generic<A: MultiplyAdd>(state: State<'_>, coefficients: [f64; 6], dt: f64, gamma: f64) {
+    let [a0, a1, a2, a3, a4, a5] = coefficients;
+    let (g0, g1) = (dt * (1.0 - gamma), dt * gamma);
+    for ((((u, v), a), p), q) in state
+        .displacement
+        .iter()
+        .zip(state.velocity.iter_mut())
+        .zip(state.acceleration.iter_mut())
+        .zip(state.combined_mass.iter_mut())
+        .zip(state.combined_damping.iter_mut())
+    {
+        let u = *u;
+        let a_new = A::madd(a0, u, -*p);
+        let v_new = A::madd(g1, a_new, A::madd(g0, *a, *v));
+        *v = v_new;
+        *a = a_new;
+        *p = A::madd(a3, a_new, A::madd(a2, v_new, a0 * u));
+        *q = A::madd(a5, a_new, A::madd(a4, v_new, a1 * u));
+    }
 }
 
 enum Solver {
@@ -539,6 +769,7 @@ pub struct Newmark {
     combined_damping: Vec<f64>,
     work: Vec<f64>,
     steps: usize,
+    fma: bool,
 }
 
 impl Newmark {
@@ -592,6 +823,7 @@ impl Newmark {
             combined_damping: vec![0.0; n],
             work: vec![0.0; n],
             steps: 0,
+            fma: has_fma(),
         })
     }
 
@@ -654,22 +886,25 @@ impl Newmark {
             Solver::Chain(solver) => solver.solve_in_place(&mut self.work),
             Solver::Faer(solver) => solver.solve_in_place(&mut self.work),
         }
-        let [a0, a1, a2, a3, a4, a5] = self.coefficients;
-        let dt = self.parameters.time_step;
-        let (g0, g1) = (
-            dt * (1.0 - self.parameters.gamma),
-            dt * self.parameters.gamma,
-        );
-        for i in 0..self.work.len() {
-            let u = self.work[i];
-            let a = a0 * u - self.combined_mass[i];
-            let v = self.velocity[i] + g0 * self.acceleration[i] + g1 * a;
-            self.displacement[i] = u;
-            self.velocity[i] = v;
-            self.acceleration[i] = a;
-            self.combined_mass[i] = a0 * u + a2 * v + a3 * a;
-            self.combined_damping[i] = a1 * u + a4 * v + a5 * a;
+        // The solution is the new displacement: swap it in (the old one is not needed).
+        std::mem::swap(&mut self.displacement, &mut self.work);
+        let coefficients = self.coefficients;
+        let (dt, gamma) = (self.parameters.time_step, self.parameters.gamma);
+        let state = State {
+            displacement: &self.displacement,
+            velocity: &mut self.velocity,
+            acceleration: &mut self.acceleration,
+            combined_mass: &mut self.combined_mass,
+            combined_damping: &mut self.combined_damping,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: the CPU has AVX2 and FMA (checked at construction).
+            unsafe { update_fma(state, coefficients, dt, gamma) };
+            self.steps += 1;
+            return;
         }
+        update_generic::<Plain>(state, coefficients, dt, gamma);
         self.steps += 1;
     }
 

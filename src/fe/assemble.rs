@@ -53,6 +53,33 @@ fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
     coo.push(b, a, -value);
 }
 
+/// `(A + A^T) / 2` of a matrix with a symmetric pattern, so that the result is bitwise
+/// symmetric. The COO to CSC conversion sums duplicate entries in an order that may differ
+/// between `(i, j)` and `(j, i)`, which leaves differences of a few ulps; the solvers (block
+/// `L D L^T` reads the upper blocks, Cholesky the lower triangle) need one exact matrix.
+pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
+    let transpose = a.transpose();
+    let (offsets, indices, values) = a.csc_data();
+    let (t_offsets, t_indices, t_values) = transpose.csc_data();
+    let mut out = a.clone();
+    {
+        let out_values = out.values_mut();
+        for col in 0..a.ncols() {
+            let range = offsets[col]..offsets[col + 1];
+            let t_range = t_offsets[col]..t_offsets[col + 1];
+            for k in range {
+                let row = indices[k];
+                let mirror = match t_indices[t_range.clone()].binary_search(&row) {
+                    Ok(p) => t_values[t_range.start + p],
+                    Err(_) => 0.0,
+                };
+                out_values[k] = 0.5 * (values[k] + mirror);
+            }
+        }
+    }
+    out
+}
+
 impl TrackModel {
     /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`.
     /// Loss factors are ignored here (the caller rejects them for time-domain runs).
@@ -107,9 +134,9 @@ impl TrackModel {
             section,
             support,
             absorbing,
-            mass: CscMatrix::from(&m),
-            damping: CscMatrix::from(&c),
-            stiffness: CscMatrix::from(&k),
+            mass: symmetrized(&CscMatrix::from(&m)),
+            damping: symmetrized(&CscMatrix::from(&c)),
+            stiffness: symmetrized(&CscMatrix::from(&k)),
         })
     }
 

@@ -1,0 +1,78 @@
+//! The structure-aware block solver (sleeper condensation + block-tridiagonal L D L^T, fused
+//! M p + C q product) gives the same Newmark history as the general reference, faer's sparse
+//! Cholesky with CSC products, to 1e-10 relative (both are exact; only round-off differs).
+
+mod common;
+
+use trackdyn::newmark::SolverKind;
+use trackdyn::timedomain::Simulation;
+
+fn history_difference(run_tables: &str, steps: usize) -> (f64, f64) {
+    let scenario = common::parse(run_tables).unwrap();
+    let spec = scenario.run.as_ref().unwrap();
+    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
+    let mut faer =
+        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let mut worst = 0.0f64;
+    let mut peak = 0.0f64;
+    for _ in 0..steps {
+        chain.advance().unwrap();
+        faer.advance().unwrap();
+        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
+            worst = worst.max((a - b).abs());
+            peak = peak.max(b.abs());
+        }
+    }
+    (worst, peak)
+}
+
+/// Impulse on a 61-sleeper Timoshenko track with absorbing zones (damping matrix not
+/// proportional, sleeper damping in the zones): 3,000 steps, every DOF compared at every step.
+#[test]
+fn block_solver_equals_faer_cholesky_to_1e_10() {
+    let run = r#"
+[mesh]
+sleepers = 61
+elements_per_span = 6
+absorbing_length = 9.0
+[time]
+step = 2.0e-5
+duration = 0.06
+[[load]]
+kind = "impulse"
+peak = 1.0e4
+duration = 4.0e-4
+at = 0.1
+"#;
+    let (worst, peak) = history_difference(run, 3000);
+    assert!(peak > 1e-6, "{peak}");
+    assert!(
+        worst <= 1e-10 * peak,
+        "max difference {worst:e} for peak {peak:e}"
+    );
+}
+
+/// Same with a moving load started from the static solution (faer Cholesky of K in both).
+#[test]
+fn block_solver_equals_faer_cholesky_for_a_moving_load() {
+    let run = r#"
+[mesh]
+sleepers = 41
+elements_per_span = 3
+absorbing_length = 6.0
+[time]
+step = 5.0e-5
+duration = 0.1
+[[load]]
+kind = "moving"
+force = 1.0e5
+speed = 50.0
+start = -2.0
+"#;
+    let (worst, peak) = history_difference(run, 2000);
+    assert!(peak > 1e-5, "{peak}");
+    assert!(
+        worst <= 1e-10 * peak,
+        "max difference {worst:e} for peak {peak:e}"
+    );
+}
