@@ -144,10 +144,15 @@ impl Mesh {
         Some((element, xi))
     }
 
-    /// Index of the sleeper nearest `x` [m] (clamped to the mesh).
+    /// Index of the sleeper nearest `x` [m] (clamped to the mesh). A point exactly half-way
+    /// between two sleepers (to 1e-9 of a span) takes the one nearer the middle sleeper, so
+    /// that the choice is mirror-symmetric about x = 0.
     pub fn nearest_sleeper(&self, x: f64) -> usize {
-        let s = ((x - self.start()) / self.sleeper_spacing).round();
-        s.clamp(0.0, (self.sleepers - 1) as f64) as usize
+        let spans = x.abs() / self.sleeper_spacing;
+        let offset = (spans - 0.5 - 1e-9).ceil().max(0.0);
+        let middle = ((self.sleepers - 1) / 2) as f64;
+        let index = middle + offset.copysign(x);
+        index.clamp(0.0, (self.sleepers - 1) as f64) as usize
     }
 }
 
@@ -172,6 +177,13 @@ mod tests {
         assert!((xi - 0.5).abs() < 1e-12);
         assert!(mesh.locate(1.3).is_none());
         assert_eq!(mesh.locate(-1.2).unwrap().0, 0);
+        assert_eq!(mesh.nearest_sleeper(0.3), 2);
+        assert_eq!(mesh.nearest_sleeper(-0.3), 2);
+        assert_eq!(mesh.nearest_sleeper(0.31), 3);
+        assert_eq!(mesh.nearest_sleeper(-0.31), 1);
+        assert_eq!(mesh.nearest_sleeper(-0.9), 1);
+        assert_eq!(mesh.nearest_sleeper(0.0), 2);
+        assert_eq!(mesh.nearest_sleeper(-9.0), 0);
     }
 
     #[test]
