@@ -5,11 +5,13 @@
 pub mod absorb;
 pub mod assemble;
 pub mod element;
+pub mod frequency;
 pub mod loads;
 pub mod mesh;
 
 pub use absorb::AbsorbingZone;
 pub use assemble::TrackModel;
 pub use element::BeamSection;
+pub use frequency::FrequencyResponse;
 pub use loads::{Load, LoadKind, PulseShape};
 pub use mesh::Mesh;

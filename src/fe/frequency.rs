@@ -1,0 +1,126 @@
+//! Frequency-domain solve of the same assembled semi-discrete model: with time dependence
+//! `exp(+i w t)` the displacement amplitudes satisfy `(K - w^2 M + i w C) U = F`. The complex
+//! dynamic stiffness is symmetric but not Hermitian, so it is factored with faer's sparse LU
+//! (`sp_lu`); a Cholesky would be an `L L^H` factorisation of the wrong matrix. The symbolic LU is
+//! computed once and reused over a frequency sweep.
+//!
+//! Used to check receptances of the finite-element track against the Floquet solver, and to
+//! separate time-step error from mesh error: Newmark's trapezoidal rule reproduces this
+//! receptance at the warped frequency `w_d = (2 / dt) tan(w dt / 2)` (physics notes).
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::Mat;
+use num_complex::Complex64 as C64;
+
+use crate::error::{Error, Result};
+use crate::fe::assemble::TrackModel;
+use crate::fe::loads::consistent_load;
+
+/// Frequency-domain solver of a [`TrackModel`], with its symbolic LU kept for sweeps.
+pub struct FrequencyResponse<'a> {
+    model: &'a TrackModel,
+    /// Union pattern of M, C, K as (row, col) pairs, in a fixed order.
+    pattern: Vec<(usize, usize)>,
+    /// Values of K, M, C on `pattern`.
+    stiffness: Vec<f64>,
+    mass: Vec<f64>,
+    damping: Vec<f64>,
+    symbolic: Option<SymbolicLu<usize>>,
+}
+
+impl<'a> FrequencyResponse<'a> {
+    /// Prepares the solver of `model` (no factorisation yet).
+    pub fn new(model: &'a TrackModel) -> Self {
+        let mut entries: std::collections::BTreeMap<(usize, usize), [f64; 3]> = Default::default();
+        for (k, matrix) in [&model.stiffness, &model.mass, &model.damping]
+            .iter()
+            .enumerate()
+        {
+            for (i, j, &v) in matrix.triplet_iter() {
+                entries.entry((j, i)).or_insert([0.0; 3])[k] += v;
+            }
+        }
+        let mut pattern = Vec::with_capacity(entries.len());
+        let (mut stiffness, mut mass, mut damping) = (Vec::new(), Vec::new(), Vec::new());
+        for ((j, i), [k, m, c]) in entries {
+            pattern.push((i, j));
+            stiffness.push(k);
+            mass.push(m);
+            damping.push(c);
+        }
+        FrequencyResponse {
+            model,
+            pattern,
+            stiffness,
+            mass,
+            damping,
+            symbolic: None,
+        }
+    }
+
+    /// Factors the dynamic stiffness `K - w^2 M + i w C` at `frequency` [Hz].
+    fn factor(&mut self, frequency: f64) -> Result<Lu<usize, C64>> {
+        let omega = 2.0 * std::f64::consts::PI * frequency;
+        let triplets: Vec<Triplet<usize, usize, C64>> = self
+            .pattern
+            .iter()
+            .enumerate()
+            .map(|(k, &(i, j))| {
+                Triplet::new(
+                    i,
+                    j,
+                    C64::new(
+                        self.stiffness[k] - omega * omega * self.mass[k],
+                        omega * self.damping[k],
+                    ),
+                )
+            })
+            .collect();
+        let n = self.model.dof_count();
+        let matrix = SparseColMat::<usize, C64>::try_new_from_triplets(n, n, &triplets)
+            .map_err(|e| Error::Numerical(format!("dynamic stiffness assembly: {e:?}")))?;
+        if self.symbolic.is_none() {
+            self.symbolic = Some(
+                SymbolicLu::try_new(matrix.symbolic())
+                    .map_err(|e| Error::Numerical(format!("symbolic LU: {e:?}")))?,
+            );
+        }
+        let symbolic = self.symbolic.clone().expect("set above");
+        Lu::try_new_with_symbolic(symbolic, matrix.as_ref()).map_err(|e| {
+            Error::Numerical(format!(
+                "LU of the dynamic stiffness at {frequency} Hz failed (singular?): {e:?}"
+            ))
+        })
+    }
+
+    /// Complex displacement amplitudes [m, rad] of every DOF under a unit point force at
+    /// `force_x` [m] at `frequency` [Hz] (`frequency = 0` is the static solution).
+    pub fn response(&mut self, frequency: f64, force_x: f64) -> Result<Vec<C64>> {
+        if !(frequency.is_finite() && frequency >= 0.0) {
+            return Err(Error::invalid(
+                "frequency",
+                frequency,
+                "must be a finite number >= 0 [Hz]",
+            ));
+        }
+        let lu = self.factor(frequency)?;
+        let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, force_x)?;
+        let n = self.model.dof_count();
+        let mut rhs = Mat::<C64>::zeros(n, 1);
+        for k in 0..4 {
+            rhs[(dofs[k], 0)] += C64::new(weights[k], 0.0);
+        }
+        let x = lu.solve(&rhs);
+        Ok((0..n).map(|i| x[(i, 0)]).collect())
+    }
+
+    /// Transfer receptance `w(response_x) / F(force_x)` [m/N] of the finite-element model at
+    /// `frequency` [Hz], rail deflection interpolated with the element shape functions.
+    pub fn receptance(&mut self, frequency: f64, force_x: f64, response_x: f64) -> Result<C64> {
+        let u = self.response(frequency, force_x)?;
+        let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, response_x)?;
+        Ok((0..4).map(|k| u[dofs[k]] * weights[k]).sum())
+    }
+}
