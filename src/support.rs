@@ -91,7 +91,6 @@ impl Support {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::track::Track;
 
     /// Per-rail values of the physics notes: m_s = 144.998 kg, k_b = 1.7995e8 N/m,
