@@ -317,10 +317,17 @@ fn mul_transposed_add<A: MultiplyAdd>(
 }
 
 /// Fused product `y = M p + C q` for two chain matrices, one pass over the rail nodes.
+///
+/// The blocks of a node, `[M_ii, C_ii, M_i,i+1, C_i,i+1]`, are stored once per distinct set
+/// and indexed per node: the interior of the track repeats one set (only the ends and the
+/// absorbing zones differ), so the product reads 4 bytes per node instead of 128 and its
+/// working set stays in cache on long tracks.
 #[derive(Debug, Clone)]
 pub struct ChainPairProduct {
-    /// Interleaved blocks per node: `[M_ii, C_ii, M_i,i+1, C_i,i+1]`.
-    blocks: Vec<[[f64; 4]; 4]>,
+    /// Distinct block sets `[M_ii, C_ii, M_i,i+1, C_i,i+1]`.
+    table: Vec<[[f64; 4]; 4]>,
+    /// Index into `table` per rail node.
+    index: Vec<u32>,
     sleeper_node: Vec<usize>,
     /// Per sleeper `[M_ss, C_ss, M_rs, C_rs]`.
     sleeper: Vec<[f64; 4]>,
@@ -332,14 +339,24 @@ impl ChainPairProduct {
     pub fn new(mass: &ChainMatrix, damping: &ChainMatrix) -> Self {
         let nodes = mass.diagonal.len();
         let zero = [0.0; 4];
-        let blocks = (0..nodes)
+        let mut table: Vec<[[f64; 4]; 4]> = Vec::new();
+        let mut lookup: std::collections::HashMap<[u64; 16], u32> = Default::default();
+        let index = (0..nodes)
             .map(|i| {
-                [
+                let blocks = [
                     mass.diagonal[i],
                     damping.diagonal[i],
                     *mass.upper.get(i).unwrap_or(&zero),
                     *damping.upper.get(i).unwrap_or(&zero),
-                ]
+                ];
+                let mut key = [0u64; 16];
+                for (k, v) in blocks.iter().flatten().enumerate() {
+                    key[k] = v.to_bits();
+                }
+                *lookup.entry(key).or_insert_with(|| {
+                    table.push(blocks);
+                    (table.len() - 1) as u32
+                })
             })
             .collect();
         let sleeper = (0..mass.sleeper_node.len())
@@ -353,7 +370,8 @@ impl ChainPairProduct {
             })
             .collect();
         ChainPairProduct {
-            blocks,
+            table,
+            index,
             sleeper_node: mass.sleeper_node.clone(),
             sleeper,
             fma: has_fma(),
@@ -379,7 +397,7 @@ impl ChainPairProduct {
 
     #[inline(always)]
     fn apply_generic<A: MultiplyAdd>(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
-        let nodes = self.blocks.len();
+        let nodes = self.index.len();
         let rail = 2 * nodes;
         let (p_rail, p_sleeper) = p.split_at(rail);
         let (q_rail, q_sleeper) = q.split_at(rail);
@@ -390,13 +408,14 @@ impl ChainPairProduct {
         let (mut carry0, mut carry1) = (0.0, 0.0);
         let mut p_next = p_rail.chunks_exact(2).skip(1);
         let mut q_next = q_rail.chunks_exact(2).skip(1);
-        for (((b, pi), qi), yi) in self
-            .blocks
+        for (((&set, pi), qi), yi) in self
+            .index
             .iter()
             .zip(p_nodes)
             .zip(q_nodes)
             .zip(y_rail.chunks_exact_mut(2))
         {
+            let b = &self.table[set as usize];
             let (p0, p1) = (pi[0], pi[1]);
             let (q0, q1) = (qi[0], qi[1]);
             let (m0, m1) = mul_add::<A>(&b[0], p0, p1, carry0, carry1);
