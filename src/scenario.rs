@@ -1,8 +1,10 @@
 //! Scenario files (TOML): the schema, its parsing and its checks.
 //!
 //! A scenario holds the track tables `[rail]`, `[pad]`, `[sleeper]`, `[ballast]` (see the
-//! README for every key, unit and default). Unknown keys are errors; every value is checked and
-//! an error names the key, the value, what is allowed and the file's line.
+//! README for every key, unit and default) and, for a time-domain run, `[mesh]`, `[time]`,
+//! `[[load]]` and `[output]` (keys, units and defaults in [`crate::timedomain::scenario`]); a
+//! file with `[time]` gives [`Scenario::run`]. Unknown keys are errors; every value is checked
+//! and an error names the key, the value, what is allowed and the file's line.
 
 use std::path::{Path, PathBuf};
 

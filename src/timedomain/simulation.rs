@@ -158,6 +158,12 @@ impl Simulation {
         self.newmark.velocity()
     }
 
+    /// Static rail deflection [m] at `response_x` [m] of this simulation's mesh under point
+    /// forces `(x [m], F [N])` (see [`static_deflection`]).
+    pub fn static_deflection(&self, forces: &[(f64, f64)], response_x: f64) -> Result<f64> {
+        static_deflection(&self.model, forces, response_x)
+    }
+
     /// Current rail deflection at `x` [m] by shape-function interpolation [m].
     pub fn rail_displacement_at(&self, x: f64) -> Result<f64> {
         interpolate_deflection(
