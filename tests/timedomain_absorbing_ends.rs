@@ -16,16 +16,21 @@ fn response_at_load(text: &str) -> Vec<f64> {
     common::run(&scenario).rail_history(0)
 }
 
-fn reflection(text: &str) -> (f64, f64) {
+/// Largest difference of the response at the load between the track of `text` and the same
+/// track twice as long, relative to the peak; and the peak [m] and the time of that largest
+/// difference [s] (the record is sampled every step of 2e-5 s).
+fn reflection(text: &str) -> (f64, f64, f64) {
     let short = response_at_load(text);
     let long = response_at_load(&text.replace("sleepers = 201", "sleepers = 401"));
     assert_eq!(short.len(), long.len());
     let peak = long.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let worst = short
+    let (at, worst) = short
         .iter()
         .zip(&long)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    (worst / peak, peak)
+        .map(|(a, b)| (a - b).abs())
+        .enumerate()
+        .fold((0, 0.0f64), |m, (i, d)| if d > m.1 { (i, d) } else { m });
+    (worst / peak, peak, at as f64 * 2.0e-5)
 }
 
 fn impulse_scenario() -> String {
@@ -35,8 +40,8 @@ fn impulse_scenario() -> String {
 
 #[test]
 fn impulse_response_at_the_load_differs_from_a_twice_longer_track_by_less_than_1_percent() {
-    let (relative, peak) = reflection(&impulse_scenario());
-    println!("Table 1 track: max difference {relative:.2e} of the peak {peak:.3e} m");
+    let (relative, peak, at) = reflection(&impulse_scenario());
+    println!("Table 1 track: max difference {relative:.2e} of the peak {peak:.3e} m at t = {at} s");
     assert!(relative < 1e-2, "{relative:e}");
 }
 
@@ -62,9 +67,9 @@ fn reflection_of_the_undamped_track() {
                 "elements_per_span = 10 ",
                 &format!("elements_per_span = 10\n{zone}\n#"),
             );
-        let (relative, peak) = reflection(&text);
+        let (relative, peak, at) = reflection(&text);
         println!(
-            "undamped track, {zone:?}: max difference {relative:.2e} of the peak {peak:.3e} m"
+            "undamped track, {zone:?}: max difference {relative:.2e} of the peak {peak:.3e} m at t = {at} s"
         );
     }
 }

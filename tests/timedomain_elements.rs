@@ -108,9 +108,10 @@ fn simply_supported_timoshenko_beam_frequencies_within_0_1_percent_with_10_eleme
 }
 
 /// The interdependent interpolation element has a constant shear strain in each element (its
-/// shape functions are static solutions), so under inertia loading its frequencies converge
-/// as h^2, not h^4 like the Hermite Euler-Bernoulli element: halving the element length
-/// divides the error by 4. On a short thick beam (L = 1.2 m, shear lowers the first frequency
+/// shape functions are static solutions), so the shear energy of a vibration mode, whose shear
+/// strain varies along the element, is approximated to O(h^2) and the frequencies converge as
+/// h^2, not h^4 like the Hermite Euler-Bernoulli element: halving the element length divides
+/// the error by 4 (with or without rotary inertia; checked). On a short thick beam (L = 1.2 m, shear lowers the first frequency
 /// by ~10 %) 10 elements give 0.06 % on mode 1 and 0.64 % on mode 2 (1068.7 Hz, the
 /// pinned-pinned frequency of a 0.6 m span); at 10 elements per 0.6 m span the pinned-pinned
 /// frequency is 0.16 % high.
