@@ -24,7 +24,9 @@
 //! ```
 
 pub mod error;
+pub mod fe;
 pub mod floquet;
+pub mod newmark;
 pub mod output;
 pub mod scenario;
 pub mod signal;

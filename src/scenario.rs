@@ -1,14 +1,17 @@
 //! Scenario files (TOML): the schema, its parsing and its checks.
 //!
 //! A scenario holds the track tables `[rail]`, `[pad]`, `[sleeper]`, `[ballast]` (see the
-//! README for every key, unit and default). Unknown keys are errors; every value is checked and
-//! an error names the key, the value, what is allowed and the file's line.
+//! README for every key, unit and default) and, for a time-domain run, `[mesh]`, `[time]`,
+//! `[[load]]` and `[output]` (keys, units and defaults in [`crate::timedomain::scenario`]); a
+//! file with `[time]` gives [`Scenario::run`]. Unknown keys are errors; every value is checked
+//! and an error names the key, the value, what is allowed and the file's line.
 
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::timedomain::scenario::{LoadTable, MeshTable, OutputTable, RunSpec, TimeTable};
 use crate::track::{Ballast, BeamTheory, Pad, Rail, Sleeper, Track};
 
 /// The `[rail]` table as written in a scenario file.
@@ -91,10 +94,12 @@ pub struct BallastTable {
     pub loss_factor: f64,
 }
 
-/// The track part of a scenario file.
+/// All tables of a scenario file: the track (`[rail]`, `[pad]`, `[sleeper]`, `[ballast]`) and,
+/// for a time-domain run, `[mesh]`, `[time]`, `[[load]]` and `[output]` (see
+/// [`crate::timedomain::scenario`]). A file without `[time]` is a frequency-domain scenario.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct TrackTables {
+pub struct ScenarioTables {
     /// `[rail]`.
     pub rail: RailTable,
     /// `[pad]`.
@@ -103,7 +108,19 @@ pub struct TrackTables {
     pub sleeper: SleeperTable,
     /// `[ballast]`.
     pub ballast: BallastTable,
+    /// `[mesh]` of a time-domain run.
+    pub mesh: Option<MeshTable>,
+    /// `[time]`: its presence makes the scenario a time-domain run.
+    pub time: Option<TimeTable>,
+    /// `[[load]]` tables of a time-domain run.
+    #[serde(default)]
+    pub load: Vec<LoadTable>,
+    /// `[output]` of a time-domain run.
+    pub output: Option<OutputTable>,
 }
+
+/// Former name of [`ScenarioTables`].
+pub type TrackTables = ScenarioTables;
 
 /// A parsed and checked scenario.
 #[derive(Debug, Clone)]
@@ -114,6 +131,8 @@ pub struct Scenario {
     pub text: String,
     /// The track.
     pub track: Track,
+    /// The time-domain run, when the file has a `[time]` table.
+    pub run: Option<RunSpec>,
 }
 
 impl Scenario {
@@ -128,26 +147,55 @@ impl Scenario {
 
     /// Parses and checks scenario text; `path` is used in messages only.
     pub fn from_str(text: &str, path: &Path) -> Result<Self> {
-        let tables: TrackTables = toml::from_str(text).map_err(|e| Error::Parse {
+        let tables: ScenarioTables = toml::from_str(text).map_err(|e| Error::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let track = tables
-            .to_track()
-            .map_err(|e| locate(e, text))
-            .map_err(|e| Error::InFile {
-                path: path.to_path_buf(),
-                source: Box::new(e),
-            })?;
+        let in_file = |e: Error| Error::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(locate(e, text)),
+        };
+        let track = tables.to_track().map_err(in_file)?;
+        let run = tables.run_spec(&track, path, text).map_err(in_file)?;
         Ok(Scenario {
             path: path.to_path_buf(),
             text: text.to_string(),
             track,
+            run,
         })
     }
 }
 
-impl TrackTables {
+impl ScenarioTables {
+    /// The time-domain run described by `[mesh]`, `[time]`, `[[load]]`, `[output]`: `None`
+    /// without `[time]` (a frequency-domain scenario); an error when the run tables are given
+    /// without `[time]` or do not check out against `track`.
+    pub fn run_spec(&self, track: &Track, path: &Path, text: &str) -> Result<Option<RunSpec>> {
+        match &self.time {
+            None => {
+                if self.mesh.is_some() || !self.load.is_empty() || self.output.is_some() {
+                    return Err(Error::MissingParameter {
+                        key: "time".into(),
+                        allowed: "[mesh], [[load]] and [output] describe a time-domain run and \
+                                  need a [time] table with step [s] and duration [s]"
+                            .into(),
+                    });
+                }
+                Ok(None)
+            }
+            Some(time) => RunSpec::from_tables(
+                self.mesh.as_ref(),
+                time,
+                &self.load,
+                self.output.as_ref(),
+                track,
+                path,
+                text,
+            )
+            .map(Some),
+        }
+    }
+
     /// Builds and checks the track.
     pub fn to_track(&self) -> Result<Track> {
         let r = &self.rail;

@@ -63,23 +63,23 @@ pub struct Prepared {
 /// (bad keys or values) must come back as `trackdyn::Error`s whose `is_input_error()` is true,
 /// so that they exit with code 2 before any file is created.
 fn simulate(path: &Path) -> Result<Prepared, Failure> {
-    // At merge, roughly:
-    //     let scenario = trackdyn::scenario::RunScenario::from_file(path)?;
-    //     let mut simulation = trackdyn::timedomain::Simulation::new(&scenario.track, &scenario.run)?;
-    //     return Ok(Prepared {
-    //         output: scenario.run.output.clone(),
-    //         load_count: scenario.run.loads.len(),
-    //         run: Box::new(move |recorder, progress, cancel| {
-    //             simulation.run(recorder, progress, cancel)
-    //         }),
-    //     });
-    // (`RecordLayout::scenario_text` must be the scenario file's text.)
-    Err(Failure {
-        message: format!(
-            "cannot run {}: the time-domain simulator is not part of this build yet",
+    let scenario = trackdyn::scenario::Scenario::from_file(path)?;
+    let Some(spec) = scenario.run.clone() else {
+        return Err(Failure::input(format!(
+            "{}: not a run scenario: it has no [time] table (see scenarios/impulse_above_sleeper.toml); frequency-domain commands take it as it is",
             path.display()
-        ),
-        code: 1,
+        )));
+    };
+    let mut simulation = trackdyn::timedomain::simulation::Simulation::new(&scenario.track, &spec)
+        .map_err(|e| trackdyn::scenario::locate(e, &scenario.text))
+        .map_err(|e| trackdyn::Error::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(e),
+        })?;
+    Ok(Prepared {
+        output: spec.output.clone(),
+        load_count: spec.loads.len(),
+        run: Box::new(move |recorder, progress, cancel| simulation.run(recorder, progress, cancel)),
     })
 }
 // ================================================================================
