@@ -2,6 +2,8 @@
 //! cross-checks between the solvers. Each check yields a [`CheckRow`]: what was expected, what
 //! was computed, the deviation, the fixed tolerance and whether it passed.
 
+pub mod cross;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
