@@ -1,0 +1,101 @@
+//! The user's path through the time domain, end to end with the binary: `trackdyn run` of a
+//! shipped impulse scenario, then `trackdyn fft-receptance` of its result file, compared with
+//! the Floquet receptance (independent solver) — and `trackdyn validate --quick`.
+
+use std::path::Path;
+use std::process::Command;
+
+use trackdyn::floquet::Receptance;
+use trackdyn::track::Track;
+
+fn trackdyn() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+}
+
+#[test]
+fn run_then_fft_receptance_matches_floquet_within_half_a_decibel() {
+    let dir = tempfile::tempdir().unwrap();
+    let result = dir.path().join("impulse.h5");
+    let scenario =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/impulse_above_sleeper.toml");
+    let o = trackdyn()
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&result)
+        .arg("--plot")
+        .arg(dir.path().join("plots"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = String::from_utf8_lossy(&o.stdout);
+    assert!(summary.contains("25000 steps"), "{summary}");
+    assert!(result.exists());
+    assert!(dir.path().join("plots/snapshots_01.png").exists());
+    // A second run without --force must not replace the file.
+    let again = trackdyn()
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&result)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2));
+
+    let o = trackdyn()
+        .arg("fft-receptance")
+        .arg(&result)
+        .args(["--probe", "0", "--to", "2500", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["usable_band_hz"][1].as_f64().unwrap() > 2500.0);
+    assert!(v["tail_ratio"].as_f64().unwrap() < 1e-3);
+    let f = v["frequency_hz"].as_array().unwrap();
+    let re = v["rail"]["re"].as_array().unwrap();
+    let im = v["rail"]["im"].as_array().unwrap();
+    let track = Track::paper_table1_timoshenko();
+    let receptance = Receptance::new(&track);
+    let mut checked = 0;
+    for k in (0..f.len()).step_by(25) {
+        let freq = f[k].as_f64().unwrap();
+        if freq < 30.0 {
+            continue;
+        }
+        let h = trackdyn::C64::new(re[k].as_f64().unwrap(), im[k].as_f64().unwrap());
+        let reference = receptance.point(freq, 0.0).unwrap();
+        let db = 20.0 * (h.norm() / reference.norm()).log10();
+        assert!(db.abs() < 0.5, "{freq} Hz: {db} dB");
+        checked += 1;
+    }
+    assert!(checked > 40);
+    // A probe the run does not have is a clear input error.
+    let o = trackdyn()
+        .arg("fft-receptance")
+        .arg(&result)
+        .args(["--probe", "0.45"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--probe"));
+}
+
+#[test]
+fn validate_quick_passes_and_prints_one_table() {
+    let o = trackdyn()
+        .args(["validate", "--quick", "--no-report"])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{out}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(out.contains(" 0 failed"), "{out}");
+    assert!(out.contains("impulse FFT receptance"), "{out}");
+    assert!(out.contains("Table 2"), "{out}");
+}
