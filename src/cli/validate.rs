@@ -28,6 +28,14 @@ pub struct ValidateArgs {
 
 pub fn execute(a: ValidateArgs) -> CliResult {
     let start = Instant::now();
+    // A spinner on stderr while the runs go (indicatif hides it when stderr is no terminal).
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.set_message(if a.quick {
+        "running the quick checks"
+    } else {
+        "running every check and the convergence study"
+    });
+    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
     let track = Track::paper_table1();
     let mut rows = validation::paper_checks(&track)?;
     let settings = cross::RunSettings::default();
@@ -43,6 +51,7 @@ pub fn execute(a: ValidateArgs) -> CliResult {
     } else {
         cross::convergence_study(&settings)?
     };
+    spinner.finish_and_clear();
     super::print_stdout(&validation_report::table(&rows));
     let elapsed = start.elapsed().as_secs_f64();
     super::print_stdout(&format!("checks took {elapsed:.1} s\n"));
