@@ -9,7 +9,10 @@
 //! - [`floquet`]: the infinite periodic track in the frequency domain — dispersion relation,
 //!   passing and stopping bands, band-edge modes, Floquet wave shapes, exact point and transfer
 //!   receptance and dynamic stiffness, pad-stiffness studies;
-//! - the time-domain finite-element simulator of a long finite track (Newmark-beta).
+//! - the time-domain finite-element simulator of a long finite track (Newmark-beta):
+//!   [`fe`] (mesh, Timoshenko and Euler-Bernoulli rail elements, assembly, loads, absorbing
+//!   ends, frequency-domain solve of the same model), [`newmark`] (the integrator and its
+//!   exact solvers) and [`timedomain`] (run scenarios and the run driver).
 //!
 //! Conventions: SI units inside, frequencies in Hz at the interface, time dependence
 //! `exp(+i w t)`, force and displacement positive downward (into the track), receptance

@@ -76,3 +76,52 @@ start = -2.0
         "max difference {worst:e} for peak {peak:e}"
     );
 }
+
+/// Same with the Euler-Bernoulli rail of `scenarios/paper_table1.toml` (no rotary inertia, no
+/// shear flexibility: the element is the Hermite cubic).
+#[test]
+fn block_solver_equals_faer_cholesky_for_an_euler_bernoulli_rail() {
+    let text = format!(
+        "{}\n{}",
+        common::euler_track_tables(),
+        r#"
+[mesh]
+sleepers = 41
+elements_per_span = 5
+absorbing_length = 6.0
+[time]
+step = 2.0e-5
+duration = 0.04
+[[load]]
+kind = "impulse"
+shape = "gaussian"
+peak = 1.0e4
+duration = 5.0e-4
+at = 0.3
+"#
+    );
+    let scenario =
+        trackdyn::scenario::Scenario::from_str(&text, std::path::Path::new("eb.toml")).unwrap();
+    assert_eq!(
+        scenario.track.rail.beam,
+        trackdyn::track::BeamTheory::EulerBernoulli
+    );
+    let spec = scenario.run.as_ref().unwrap();
+    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
+    let mut faer =
+        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    for _ in 0..2000 {
+        chain.advance().unwrap();
+        faer.advance().unwrap();
+        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
+            worst = worst.max((a - b).abs());
+            peak = peak.max(b.abs());
+        }
+    }
+    assert!(peak > 1e-7);
+    assert!(
+        worst <= 1e-10 * peak,
+        "max difference {worst:e} for peak {peak:e}"
+    );
+}

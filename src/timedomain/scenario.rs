@@ -19,7 +19,7 @@
 //! | `load.ramp` | s | 5 periods | harmonic: smooth ramp-in time |
 //! | `load.force`, `load.speed`, `load.start` | N, m/s, m | required | moving |
 //! | `load.frequency` | Hz | none | moving: a moving harmonic load `force cos(2 pi f t)` |
-//! | `output.file` | path | scenario name with `.h5` | result file |
+//! | `output.file` | path | the scenario's path with `.h5` | result file (a relative path is taken as written, i.e. from the working directory) |
 //! | `output.probes` | m | [] | probe positions |
 //! | `output.every` | - | 1 | record every n-th step |
 //! | `output.snapshots` | s | [] | snapshot times, ascending |
