@@ -50,3 +50,47 @@ start = -0.6
     assert!(checked >= 40);
     assert!(worst < 1e-2, "{worst:e}");
 }
+
+/// Several loads (a bogie: two axles 2.5 m apart) are superposed, and the run starts from the
+/// static deflection under both: at t = 0 the rail deflection equals the sum of the static
+/// deflections of each axle alone (linear superposition), and the first steps stay there.
+#[test]
+fn bogie_starts_from_the_superposed_static_deflection() {
+    let scenario = common::parse(
+        r#"
+[mesh]
+sleepers = 61
+elements_per_span = 10
+absorbing_length = 9.0
+[time]
+step = 5.0e-5
+duration = 0.01
+[[load]]
+kind = "moving"
+force = 1.0e5
+speed = 50.0
+start = -2.0
+[[load]]
+kind = "moving"
+force = 0.8e5
+speed = 50.0
+start = 0.5
+[output]
+probes = [-2.0, -0.75, 0.5]
+"#,
+    )
+    .unwrap();
+    let spec = scenario.run.as_ref().unwrap();
+    let simulation = Simulation::new(&scenario.track, spec).unwrap();
+    for x in [-2.0, -0.75, 0.5] {
+        let both = simulation.rail_displacement_at(x).unwrap();
+        let first = simulation.static_deflection(&[(-2.0, 1.0e5)], x).unwrap();
+        let second = simulation.static_deflection(&[(0.5, 0.8e5)], x).unwrap();
+        assert!((both - first - second).abs() < 1e-9 * both.abs(), "x = {x}");
+    }
+    let rec = common::run(&scenario);
+    assert_eq!(rec.load_force[0], vec![1.0e5, 0.8e5]);
+    assert_eq!(rec.load_position[0], vec![-2.0, 0.5]);
+    let end = rec.time.len() - 1;
+    assert!((rec.load_position[end][0] - (-2.0 + 50.0 * 0.01)).abs() < 1e-12);
+}
