@@ -21,11 +21,14 @@
 //! - [`SolverKind::FaerCholesky`]: faer's sparse Cholesky (AMD ordering), general, the reference;
 //! - [`SolverKind::BlockChain`]: the structure of the track. Each sleeper DOF couples only to the
 //!   rail deflection above it, so it is eliminated into it (static condensation of a 1x1 block);
-//!   what remains is block-tridiagonal in 2x2 rail-node blocks, factored once as a block
-//!   `L D L^T` and solved by a forward and a backward block sweep. The same structure gives the
-//!   fused block product for the right-hand side.
+//!   what remains is block-tridiagonal in 2x2 rail-node blocks, factored once as a twisted
+//!   (two-ended) block `L D L^T` ([`ChainSolver`]) and solved by forward sweeps from both ends
+//!   and backward sweeps from the middle. The same structure gives the fused block product for
+//!   the right-hand side ([`ChainPairProduct`]). Both are exact: the tests compare the history
+//!   with the faer reference to 1e-10.
 //!
-//! Every step is allocation-free.
+//! The hot loops are compiled twice, with and without FMA (AVX2 + FMA detected at run time); the
+//! two differ only in the last bits of round-off. Every step is allocation-free.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
