@@ -47,9 +47,9 @@ fn impulse_response_at_the_load_differs_from_a_twice_longer_track_by_less_than_1
 
 /// Measurement (not an acceptance criterion of the issue): the same comparison on the track
 /// with every damper removed (rail, pads, ballast), so that only the absorbing zones stop the
-/// waves; with plain free ends the reflections are total. Figures in BENCH_NOTES.md.
+/// waves; with plain free ends the reflections are total. Figures in benches/README.md.
 #[test]
-#[ignore = "measurement for BENCH_NOTES.md"]
+#[ignore = "measurement for benches/README.md"]
 fn reflection_of_the_undamped_track() {
     for zone in [
         "absorbing_length = 0.0",

@@ -25,7 +25,7 @@
 //!   which a reflection can come back.
 //!
 //! The reflection left by the defaults is measured in `tests/timedomain_absorbing_ends.rs`
-//! (impulse response at the load against a track twice as long) and in `BENCH_NOTES.md`.
+//! (impulse response at the load against a track twice as long) and in `benches/README.md`.
 //!
 //! A perfectly matched layer would absorb better for the same length; the graded damping is
 //! kept because it is symmetric and positive, so the effective stiffness of Newmark stays
