@@ -58,6 +58,7 @@ pub fn dispersion(track: &Track, frequencies_hz: &[f64]) -> Result<Dispersion> {
     }
     let pairs: Vec<[C64; 2]> = frequencies_hz
         .par_iter()
+        .with_min_len(256)
         .map(|&f| Cell::new(track, f).propagation_constants())
         .collect();
     Ok(Dispersion {

@@ -181,6 +181,7 @@ impl<'a> Receptance<'a> {
         check_position("response position", response_x)?;
         let pairs: Result<Vec<(C64, C64)>> = frequencies_hz
             .par_iter()
+            .with_min_len(64)
             .map(|&f| {
                 let loaded = LoadedTrack::new(self.track, f, force_x)?;
                 let sleeper = loaded.nearest_sleeper(force_x);
