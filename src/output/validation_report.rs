@@ -32,23 +32,45 @@ pub fn convergence_markdown(points: &[ConvergencePoint]) -> String {
     s
 }
 
-/// Plain-text table of check rows.
+/// Plain-text table of check rows, columns as wide as their widest entry.
 pub fn table(rows: &[CheckRow]) -> String {
-    let w = rows.iter().map(|r| r.name.len()).max().unwrap_or(5).max(5);
-    let mut s = format!(
-        "{:<w$}  {:>26}  {:>14}  {:>12}  {:>9}  {}\n",
-        "check", "expected", "computed", "deviation", "tolerance", "result"
-    );
-    for r in rows {
-        s += &format!(
-            "{:<w$}  {:>26}  {:>14}  {:>12}  {:>9}  {}\n",
-            r.name,
-            r.expected,
-            r.computed,
-            r.deviation,
-            r.tolerance,
-            if r.passed { "pass" } else { "FAIL" }
-        );
+    let head = [
+        "check",
+        "expected",
+        "computed",
+        "deviation",
+        "tolerance",
+        "result",
+    ];
+    let cells: Vec<[String; 6]> = rows
+        .iter()
+        .map(|r| {
+            [
+                r.name.clone(),
+                r.expected.clone(),
+                r.computed.clone(),
+                r.deviation.clone(),
+                r.tolerance.clone(),
+                if r.passed { "pass" } else { "FAIL" }.to_string(),
+            ]
+        })
+        .collect();
+    let mut widths = head.map(str::len);
+    for row in &cells {
+        for (w, c) in widths.iter_mut().zip(row) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |row: &[String]| {
+        let mut s = format!("{:<w$}", row[0], w = widths[0]);
+        for (c, w) in row.iter().zip(widths).skip(1) {
+            s += &format!("  {c:>w$}");
+        }
+        s + "\n"
+    };
+    let mut s = line(&head.map(String::from));
+    for row in &cells {
+        s += &line(row);
     }
     let failed = rows.iter().filter(|r| !r.passed).count();
     s += &format!(

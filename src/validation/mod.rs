@@ -87,10 +87,13 @@ pub fn paper_checks(track: &Track) -> Result<Vec<CheckRow>> {
                 }
             },
         };
-        let expected_text = match &check.expected {
+        let mut expected_text = match &check.expected {
             Expected::Value(v) => format!("{v:.2} Hz"),
             Expected::ClosedForm(name) => format!("{expected:.2} Hz ({name})"),
         };
+        if (check.paper_hz - expected).abs() > 1e-9 {
+            expected_text += &format!(", paper {:.1} Hz", check.paper_hz);
+        }
         let mut note = format!("paper: {:.1} Hz; {}", check.paper_hz, check.reason);
         let (computed, mut passed) = match check.kind.as_str() {
             "band-edge" => {
