@@ -26,6 +26,11 @@
 //! assert!(h.norm() > 0.0);
 //! ```
 
+#![warn(missing_docs)]
+// Units are written in brackets, `[m]`, `[N/m]`, as engineers write them; rustdoc would read
+// them as links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod error;
 pub mod fe;
 pub mod floquet;
