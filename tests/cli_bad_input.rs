@@ -291,6 +291,24 @@ fn json_output_has_the_documented_shape() {
     assert_eq!(r["rail"]["re"].as_array().unwrap().len(), 3);
     assert!(r["rail"]["re"][0].as_f64().unwrap() > 0.0);
     assert_eq!(r["sleeper"]["im"].as_array().unwrap().len(), 3);
+    assert_eq!(r["sleeper_x_m"], 0.0);
+    let far = run(&[
+        "receptance",
+        "--from",
+        "0",
+        "--to",
+        "100",
+        "--step",
+        "50",
+        "--sleeper",
+        "3",
+    ]);
+    assert!((far["sleeper_x_m"].as_f64().unwrap() - 1.8).abs() < 1e-12);
+    let (near, away) = (
+        r["sleeper"]["re"][0].as_f64().unwrap(),
+        far["sleeper"]["re"][0].as_f64().unwrap(),
+    );
+    assert!(away.abs() < near.abs(), "{away} vs {near}");
     let p = run(&["pad-study", "--from", "10", "--to", "20", "--step", "5"]);
     assert_eq!(p["curves"].as_array().unwrap().len(), 4);
 }

@@ -89,6 +89,10 @@ pub struct ReceptanceArgs {
     /// Rail response position [m] (transfer receptance); default: the force position.
     #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     pub response: Option<f64>,
+    /// Sleeper whose response is given, by index n (at x = n l); default: the one nearest the
+    /// force.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub sleeper: Option<i64>,
 }
 
 #[derive(Debug, Args)]
@@ -263,18 +267,27 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     let force_x = position(&a.at, scenario.track.sleeper_spacing())?;
     let response_x = a.response.unwrap_or(force_x);
     let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)?;
+    let spacing = scenario.track.sleeper_spacing();
+    let sleeper = a
+        .sleeper
+        .unwrap_or_else(|| floquet::receptance::nearest_sleeper(force_x, spacing));
     let sweep = Receptance::new(&scenario.track)
-        .sweep(&grid, force_x, response_x)
-        .map_err(|e| rename_key(e, "response position", "--response"))?;
+        .sweep_with_sleeper(&grid, force_x, response_x, sleeper)
+        .map_err(|e| rename_key(e, "response position", "--response"))
+        .map_err(|e| rename_key(e, "sleeper position", "--sleeper"))?;
     let title = format!(
-        "{} force at x = {force_x} m, rail at x = {response_x} m",
+        "{} force at x = {force_x} m, rail at x = {response_x} m, sleeper {sleeper}",
         stem_of(&a.common.scenario)
     );
     let fig = report::receptance_figure(&sweep, &title);
     let stem = format!("{}_receptance", stem_of(&a.common.scenario));
     finish(
         &a.common.output,
-        report::receptance_json(&sweep, force_x, response_x),
+        {
+            let mut json = report::receptance_json(&sweep, force_x, response_x);
+            json["sleeper_x_m"] = serde_json::json!(sleeper as f64 * spacing);
+            json
+        },
         report::receptance_table(&sweep),
         vec![(fig, stem)],
     )

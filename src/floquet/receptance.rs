@@ -144,7 +144,7 @@ pub struct ReceptanceSweep {
     pub frequency_hz: Vec<f64>,
     /// Rail receptance at the response point [m/N].
     pub rail: Vec<C64>,
-    /// Receptance of the sleeper nearest the force [m/N].
+    /// Receptance of the chosen sleeper (by default the one nearest the force) [m/N].
     pub sleeper: Vec<C64>,
 }
 
@@ -178,14 +178,30 @@ impl<'a> Receptance<'a> {
         force_x: f64,
         response_x: f64,
     ) -> Result<ReceptanceSweep> {
+        let sleeper = nearest_sleeper(force_x, self.track.sleeper_spacing());
+        self.sweep_with_sleeper(frequencies_hz, force_x, response_x, sleeper)
+    }
+
+    /// As [`Receptance::sweep`], with the response of sleeper `sleeper_index` (at
+    /// `sleeper_index * l`).
+    pub fn sweep_with_sleeper(
+        &self,
+        frequencies_hz: &[f64],
+        force_x: f64,
+        response_x: f64,
+        sleeper_index: i64,
+    ) -> Result<ReceptanceSweep> {
         check_position("response position", response_x)?;
+        check_position(
+            "sleeper position",
+            sleeper_index as f64 * self.track.sleeper_spacing(),
+        )?;
         let pairs: Result<Vec<(C64, C64)>> = frequencies_hz
             .par_iter()
             .with_min_len(64)
             .map(|&f| {
                 let loaded = LoadedTrack::new(self.track, f, force_x)?;
-                let sleeper = loaded.nearest_sleeper(force_x);
-                Ok((loaded.rail(response_x), loaded.sleeper(sleeper)))
+                Ok((loaded.rail(response_x), loaded.sleeper(sleeper_index)))
             })
             .collect();
         let (rail, sleeper) = pairs?.into_iter().unzip();
