@@ -188,3 +188,18 @@ fn sleeper_follows_rail_through_the_pad() {
     assert!((sleeper - rail * t).norm() < 1e-12 * rail.norm());
     assert!(sleeper.norm() < rail.norm());
 }
+
+/// The documented range of the wave method: up to 10 kHz it agrees with Brillouin-zone
+/// integration to 1e-8 for both beams (above about 20 kHz an Euler-Bernoulli rail's
+/// evanescent waves grow by e^(kl) > 1e7 per cell and its eigenvectors lose digits).
+#[test]
+fn wave_method_agrees_with_brillouin_zone_integration_up_to_10_khz() {
+    for track in [Track::paper_table1(), Track::paper_table1_timoshenko()] {
+        for f in [3000.0, 5000.0, 7500.0, 10000.0] {
+            let wave = Receptance::new(&track).transfer(f, 0.1, 0.7).unwrap();
+            let zone = bloch::transfer_receptance(&track, f, 0.1, 0.7, 1e-11).unwrap();
+            let err = (wave - zone).norm() / zone.norm();
+            assert!(err < 1e-8, "{f} Hz: {err:e}");
+        }
+    }
+}
