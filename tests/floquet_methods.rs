@@ -109,6 +109,7 @@ fn static_limit_equals_stiffness_method_solution() {
             let reference = static_long_beam(&track, midspan);
             assert!(floquet.im.abs() < 1e-12 * floquet.re.abs());
             let err = (floquet.re - reference).abs() / reference;
+            println!("x = {x}: Floquet {floquet}, stiffness method {reference}, relative {err:e}");
             assert!(err < 1e-6, "x = {x}: {floquet} vs {reference} ({err:e})");
             // And the receptance is continuous towards 0 Hz (at 1e-3 Hz the ballast damping
             // already adds 2.9e-6 relative: c_b w / k_b).
