@@ -103,3 +103,88 @@ pub struct RunSummary {
     /// Largest absolute rail displacement seen at any probe row or snapshot [m].
     pub max_rail_displacement: f64,
 }
+
+/// A [`Recorder`] that keeps everything in memory, row by row: for short runs (validation,
+/// tests, library users who post-process directly). Long runs should stream to a file instead
+/// (`output::hdf5::Hdf5Recorder`): this one grows with the number of rows.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct MemoryRecorder {
+    /// The layout given to [`Recorder::begin`].
+    pub layout: Option<RecordLayout>,
+    /// Time of each row [s].
+    pub time: Vec<f64>,
+    /// Force of each load, per row [N].
+    pub load_force: Vec<Vec<f64>>,
+    /// Position of each load, per row [m].
+    pub load_position: Vec<Vec<f64>>,
+    /// Rail displacement at each probe, per row [m].
+    pub rail_displacement: Vec<Vec<f64>>,
+    /// Rail velocity at each probe, per row [m/s].
+    pub rail_velocity: Vec<Vec<f64>>,
+    /// Displacement of the sleeper nearest each probe, per row [m].
+    pub sleeper_displacement: Vec<Vec<f64>>,
+    /// Pad force of that sleeper, per row [N].
+    pub pad_force: Vec<Vec<f64>>,
+    /// Ballast force under that sleeper, per row [N].
+    pub ballast_force: Vec<Vec<f64>>,
+    /// Time of each snapshot [s].
+    pub snapshot_time: Vec<f64>,
+    /// Rail displacement at every node, per snapshot [m].
+    pub snapshot_rail: Vec<Vec<f64>>,
+    /// Displacement of every sleeper, per snapshot [m].
+    pub snapshot_sleeper: Vec<Vec<f64>>,
+    /// The summary given to [`Recorder::finish`].
+    pub summary: Option<RunSummary>,
+}
+
+impl Recorder for MemoryRecorder {
+    fn begin(&mut self, layout: &RecordLayout) -> Result<()> {
+        self.layout = Some(layout.clone());
+        Ok(())
+    }
+    fn probe_row(&mut self, row: &ProbeRow<'_>) -> Result<()> {
+        self.time.push(row.time);
+        self.load_force.push(row.load_force.to_vec());
+        self.load_position.push(row.load_position.to_vec());
+        self.rail_displacement.push(row.rail_displacement.to_vec());
+        self.rail_velocity.push(row.rail_velocity.to_vec());
+        self.sleeper_displacement
+            .push(row.sleeper_displacement.to_vec());
+        self.pad_force.push(row.pad_force.to_vec());
+        self.ballast_force.push(row.ballast_force.to_vec());
+        Ok(())
+    }
+    fn snapshot(&mut self, snapshot: &Snapshot<'_>) -> Result<()> {
+        self.snapshot_time.push(snapshot.time);
+        self.snapshot_rail.push(snapshot.rail_displacement.to_vec());
+        self.snapshot_sleeper
+            .push(snapshot.sleeper_displacement.to_vec());
+        Ok(())
+    }
+    fn finish(&mut self, summary: &RunSummary) -> Result<()> {
+        self.summary = Some(summary.clone());
+        Ok(())
+    }
+}
+
+impl MemoryRecorder {
+    /// History of probe `probe`'s rail displacement [m].
+    pub fn rail_history(&self, probe: usize) -> Vec<f64> {
+        self.rail_displacement.iter().map(|r| r[probe]).collect()
+    }
+
+    /// History of the displacement of the sleeper nearest probe `probe` [m].
+    pub fn sleeper_history(&self, probe: usize) -> Vec<f64> {
+        self.sleeper_displacement.iter().map(|r| r[probe]).collect()
+    }
+
+    /// History of the summed force of all loads [N].
+    pub fn total_force_history(&self) -> Vec<f64> {
+        self.load_force.iter().map(|r| r.iter().sum()).collect()
+    }
+
+    /// History of the position of load `load` [m].
+    pub fn load_position_history(&self, load: usize) -> Vec<f64> {
+        self.load_position.iter().map(|r| r[load]).collect()
+    }
+}

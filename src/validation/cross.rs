@@ -15,7 +15,7 @@ use crate::floquet::{LoadedTrack, Receptance};
 use crate::signal::{fft_receptance, FftOptions};
 use crate::timedomain::scenario::{MeshSettings, RunSpec, TimeSettings};
 use crate::timedomain::simulation::{static_deflection, Simulation};
-use crate::timedomain::{OutputSettings, ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
+use crate::timedomain::{MemoryRecorder, OutputSettings};
 use crate::track::Track;
 
 /// Tolerances of the cross-checks (issue 4), fixed here; none may be widened to pass.
@@ -65,41 +65,6 @@ impl Default for RunSettings {
     }
 }
 
-/// Probe rows kept in memory (validation runs are short).
-#[derive(Debug, Default)]
-struct Collector {
-    time: Vec<f64>,
-    force: Vec<f64>,
-    load_position: Vec<f64>,
-    rail: Vec<Vec<f64>>,
-    sleeper: Vec<Vec<f64>>,
-}
-
-impl Recorder for Collector {
-    fn begin(&mut self, layout: &RecordLayout) -> Result<()> {
-        self.rail = vec![Vec::with_capacity(layout.expected_rows); layout.probe_x.len()];
-        self.sleeper = vec![Vec::with_capacity(layout.expected_rows); layout.probe_x.len()];
-        Ok(())
-    }
-    fn probe_row(&mut self, row: &ProbeRow<'_>) -> Result<()> {
-        self.time.push(row.time);
-        self.force.push(row.load_force.iter().sum());
-        self.load_position
-            .push(row.load_position.first().copied().unwrap_or(0.0));
-        for (j, w) in row.rail_displacement.iter().enumerate() {
-            self.rail[j].push(*w);
-            self.sleeper[j].push(row.sleeper_displacement[j]);
-        }
-        Ok(())
-    }
-    fn snapshot(&mut self, _: &Snapshot<'_>) -> Result<()> {
-        Ok(())
-    }
-    fn finish(&mut self, _: &RunSummary) -> Result<()> {
-        Ok(())
-    }
-}
-
 fn spec(
     settings: &RunSettings,
     duration: f64,
@@ -131,9 +96,9 @@ fn spec(
     }
 }
 
-fn simulate(track: &Track, spec: &RunSpec) -> Result<Collector> {
+fn simulate(track: &Track, spec: &RunSpec) -> Result<MemoryRecorder> {
     let mut sim = Simulation::new(track, spec)?;
-    let mut rec = Collector::default();
+    let mut rec = MemoryRecorder::default();
     sim.run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))?;
     Ok(rec)
 }
@@ -188,8 +153,8 @@ pub fn impulse_comparison(
     let dt = settings.time_step;
     let fft = fft_receptance(
         dt,
-        &run.force,
-        &[&run.rail[0], &run.sleeper[0]],
+        &run.total_force_history(),
+        &[&run.rail_history(0), &run.sleeper_history(0)],
         &FftOptions::default(),
     )?;
     let [lo, hi] = Tolerances::IMPULSE_BAND_HZ;
@@ -351,11 +316,11 @@ pub fn harmonic_rows(
             .map(|(t, x)| C64::from_polar(*x, -omega * t))
             .sum()
     };
-    let force = demodulate(&run.force);
+    let force = demodulate(&run.total_force_history());
     let receptance = Receptance::new(track);
     let mut rows = Vec::new();
     for (j, &x) in distances.iter().enumerate() {
-        let fe = demodulate(&run.rail[j]) / force;
+        let fe = demodulate(&run.rail_history(j)) / force;
         let floquet = receptance.transfer(frequency_hz, 0.0, x)?;
         let r = fe / floquet;
         let rel = r.norm() - 1.0;
@@ -397,14 +362,14 @@ pub fn moving_rows(track: &Track, label: &str, settings: &RunSettings) -> Result
         &spec(&settings, travel / speed, vec![load], vec![0.0], 10),
     )?;
     let receptance = Receptance::new(track);
-    let influence: Vec<f64> = run
-        .load_position
+    let positions = run.load_position_history(0);
+    let influence: Vec<f64> = positions
         .par_iter()
         .map(|&x| receptance.transfer(0.0, x, 0.0).map(|h| force * h.re))
         .collect::<Result<_>>()?;
     let peak = influence.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let (mut worst, mut at) = (0.0f64, 0.0);
-    for ((w, s), x) in run.rail[0].iter().zip(&influence).zip(&run.load_position) {
+    for ((w, s), x) in run.rail_history(0).iter().zip(&influence).zip(&positions) {
         if (w - s).abs() > worst {
             worst = (w - s).abs();
             at = *x;
