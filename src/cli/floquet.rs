@@ -78,14 +78,8 @@ pub struct ReceptanceArgs {
     pub common: Common,
     #[command(flatten)]
     pub range: Range,
-    /// Force position: `sleeper` (x = 0), `midspan` (x = l/2) or a position in metres.
-    #[arg(
-        long,
-        value_name = "sleeper|midspan|METRES",
-        default_value = "sleeper",
-        allow_negative_numbers = true
-    )]
-    pub at: String,
+    #[command(flatten)]
+    pub at: ForcePosition,
     /// Rail response position [m] (transfer receptance); default: the force position.
     #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     pub response: Option<f64>,
@@ -147,14 +141,8 @@ pub struct PadStudyArgs {
         allow_negative_numbers = true
     )]
     pub step: f64,
-    /// Force position: `sleeper`, `midspan` or metres.
-    #[arg(
-        long,
-        value_name = "sleeper|midspan|METRES",
-        default_value = "sleeper",
-        allow_negative_numbers = true
-    )]
-    pub at: String,
+    #[command(flatten)]
+    pub at: ForcePosition,
 }
 
 fn load(common: &Common) -> Result<Scenario, Failure> {
@@ -173,17 +161,32 @@ impl OutputOptions {
     }
 }
 
-/// Parses `sleeper`, `midspan` or a number of metres.
-fn position(text: &str, spacing: f64) -> Result<f64, Failure> {
-    match text {
-        "sleeper" => Ok(0.0),
-        "midspan" => Ok(0.5 * spacing),
-        other => match other.parse::<f64>() {
-            Ok(x) if x.is_finite() && x.abs() < 1e6 => Ok(x),
-            _ => Err(Failure::input(format!(
-                "invalid value for `--at`: {other} (allowed: sleeper, midspan, or a finite position in metres, |x| < 1e6)"
-            ))),
-        },
+/// Where the force acts: `--at sleeper|midspan|METRES`.
+#[derive(Debug, Args)]
+pub struct ForcePosition {
+    /// Force position: `sleeper` (x = 0), `midspan` (x = l/2) or a position in metres.
+    #[arg(
+        long = "at",
+        value_name = "sleeper|midspan|METRES",
+        default_value = "sleeper",
+        allow_negative_numbers = true
+    )]
+    pub text: String,
+}
+
+impl ForcePosition {
+    /// The position [m] on a track with sleeper spacing `spacing` [m].
+    pub fn metres(&self, spacing: f64) -> Result<f64, Failure> {
+        match self.text.as_str() {
+            "sleeper" => Ok(0.0),
+            "midspan" => Ok(0.5 * spacing),
+            other => match other.parse::<f64>() {
+                Ok(x) if x.is_finite() && x.abs() < 1e6 => Ok(x),
+                _ => Err(Failure::input(format!(
+                    "invalid value for `--at`: {other} (allowed: sleeper, midspan, or a finite position in metres, |x| < 1e6)"
+                ))),
+            },
+        }
     }
 }
 
@@ -264,7 +267,7 @@ pub fn dispersion(a: DispersionArgs) -> CliResult {
 
 pub fn receptance(a: ReceptanceArgs) -> CliResult {
     let scenario = load(&a.common)?;
-    let force_x = position(&a.at, scenario.track.sleeper_spacing())?;
+    let force_x = a.at.metres(scenario.track.sleeper_spacing())?;
     let response_x = a.response.unwrap_or(force_x);
     let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)?;
     let spacing = scenario.track.sleeper_spacing();
@@ -326,7 +329,7 @@ pub fn wave(a: WaveArgs) -> CliResult {
 
 pub fn pad_study(a: PadStudyArgs) -> CliResult {
     let scenario = load(&a.common)?;
-    let force_x = position(&a.at, scenario.track.sleeper_spacing())?;
+    let force_x = a.at.metres(scenario.track.sleeper_spacing())?;
     let grid = floquet::frequency_grid(a.from, a.to, a.step)?;
     if a.pad_stiffness.is_empty() {
         return Err(Failure::input(
