@@ -187,51 +187,34 @@ fn timoshenko_rail_without_shear_data_is_rejected() {
 
 #[test]
 fn position_outside_the_track_is_rejected() {
-    let o = run_with(
-        PAPER,
-        &[
-            "receptance",
-            "--from",
-            "1",
-            "--to",
-            "10",
-            "--step",
-            "1",
-            "--at",
-            "1e9",
-        ],
+    let receptance_with = |option: &str, value: &str| {
+        run_with(
+            PAPER,
+            &[
+                "receptance",
+                "--from",
+                "1",
+                "--to",
+                "10",
+                "--step",
+                "1",
+                option,
+                value,
+            ],
+        )
+    };
+    assert_rejected(
+        &receptance_with("--at", "1e9"),
+        &["`--at`", "1e9", "finite position"],
     );
-    assert_rejected(&o, &["`--at`", "1e9", "finite position"]);
-    let o = run_with(
-        PAPER,
-        &[
-            "receptance",
-            "--from",
-            "1",
-            "--to",
-            "10",
-            "--step",
-            "1",
-            "--at",
-            "middle",
-        ],
+    assert_rejected(
+        &receptance_with("--at", "middle"),
+        &["`--at`", "middle", "sleeper, midspan"],
     );
-    assert_rejected(&o, &["`--at`", "middle", "sleeper, midspan"]);
-    let o = run_with(
-        PAPER,
-        &[
-            "receptance",
-            "--from",
-            "1",
-            "--to",
-            "10",
-            "--step",
-            "1",
-            "--response",
-            "inf",
-        ],
+    assert_rejected(
+        &receptance_with("--response", "inf"),
+        &["`--response`", "inf"],
     );
-    assert_rejected(&o, &["`--response`", "inf"]);
 }
 
 #[test]
