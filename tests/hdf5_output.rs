@@ -372,6 +372,7 @@ fn aborted_recorder_leaves_no_final_and_no_temporary_file() {
                 rail_displacement: &zeros,
                 rail_velocity: &zeros,
                 sleeper_displacement: &zeros,
+                sleeper_roll: &[],
                 pad_force: &zeros,
                 ballast_force: &zeros,
             })
@@ -429,6 +430,7 @@ fn rows_that_do_not_match_the_layout_are_errors() {
         rail_displacement: &full,
         rail_velocity: &full,
         sleeper_displacement: &full,
+        sleeper_roll: &[],
         pad_force: &short,
         ballast_force: &full,
     };

@@ -14,8 +14,10 @@ use crate::error::Result;
 use crate::fe::absorb::AbsorbingZone;
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
+use crate::fe::two_rails::TwoRails;
+use crate::newmark::flexibility::ChainLayout;
 use crate::support::SupportElements;
-use crate::track::Track;
+use crate::track::{Rails, Track};
 
 /// The assembled semi-discrete model of a finite track.
 #[derive(Debug, Clone)]
@@ -34,6 +36,8 @@ pub struct TrackModel {
     pub damping: CscMatrix<f64>,
     /// Stiffness matrix [N/m, ...].
     pub stiffness: CscMatrix<f64>,
+    /// The two-rail description (DOFs of [`crate::fe::two_rails`]); `None` for one rail.
+    pub two_rails: Option<TwoRails>,
 }
 
 fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
@@ -47,11 +51,52 @@ fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatr
     }
 }
 
-fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
+pub(crate) fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
     coo.push(a, a, value);
     coo.push(b, b, value);
     coo.push(a, b, -value);
     coo.push(b, a, -value);
+}
+
+/// Adds the rail elements of `mesh` (stiffness, consistent mass, the rail's viscous damping and
+/// the absorbing zones' damping) to `k`, `m`, `c`, with the rail's DOFs numbered as in
+/// [`Mesh`] shifted by `offset` (0 for the one-rail model and the left rail, `2 n_nodes` for
+/// the right rail of a two-rail model).
+pub(crate) fn add_rail_elements(
+    k: &mut CooMatrix<f64>,
+    m: &mut CooMatrix<f64>,
+    c: &mut CooMatrix<f64>,
+    mesh: &Mesh,
+    section: &BeamSection,
+    absorbing: &AbsorbingZone,
+    offset: usize,
+) {
+    let h = mesh.element_length();
+    let (start, end) = (mesh.start(), mesh.end());
+    let plain = weighted_element_matrices(section, h, 0.0, &|_| 1.0);
+    let profile = |x: f64| absorbing.profile(x, start, end);
+    for e in 0..mesh.element_count() {
+        let dofs = [
+            offset + mesh.deflection_dof(e),
+            offset + mesh.rotation_dof(e),
+            offset + mesh.deflection_dof(e + 1),
+            offset + mesh.rotation_dof(e + 1),
+        ];
+        add_element(k, &dofs, &plain.stiffness, 1.0);
+        add_element(m, &dofs, &plain.mass, 1.0);
+        add_element(
+            c,
+            &dofs,
+            &plain.translational_shape,
+            section.damping_per_length,
+        );
+        let x0 = mesh.node_x(e);
+        if profile(x0) > 0.0 || profile(x0 + h) > 0.0 {
+            let zone = weighted_element_matrices(section, h, x0, &profile);
+            add_element(c, &dofs, &zone.mass, absorbing.mass_damping);
+            add_element(c, &dofs, &zone.stiffness, absorbing.stiffness_damping);
+        }
+    }
 }
 
 /// `(A + A^T) / 2` of a matrix with a symmetric pattern, so that the result is bitwise
@@ -96,36 +141,25 @@ impl TrackModel {
                  hysteretic loss factors",
             )
         })?;
+        if track.rails == Rails::Two {
+            let (matrices, two) =
+                crate::fe::two_rails::assemble(track, &mesh, &section, &absorbing, &support)?;
+            return Ok(TrackModel {
+                mesh,
+                section,
+                support,
+                absorbing,
+                mass: matrices.mass,
+                damping: matrices.damping,
+                stiffness: matrices.stiffness,
+                two_rails: Some(two),
+            });
+        }
         let n = mesh.dof_count();
         let mut m = CooMatrix::new(n, n);
         let mut c = CooMatrix::new(n, n);
         let mut k = CooMatrix::new(n, n);
-        let h = mesh.element_length();
-        let (start, end) = (mesh.start(), mesh.end());
-        let plain = weighted_element_matrices(&section, h, 0.0, &|_| 1.0);
-        let profile = |x: f64| absorbing.profile(x, start, end);
-        for e in 0..mesh.element_count() {
-            let dofs = [
-                mesh.deflection_dof(e),
-                mesh.rotation_dof(e),
-                mesh.deflection_dof(e + 1),
-                mesh.rotation_dof(e + 1),
-            ];
-            add_element(&mut k, &dofs, &plain.stiffness, 1.0);
-            add_element(&mut m, &dofs, &plain.mass, 1.0);
-            add_element(
-                &mut c,
-                &dofs,
-                &plain.translational_shape,
-                section.damping_per_length,
-            );
-            let x0 = mesh.node_x(e);
-            if profile(x0) > 0.0 || profile(x0 + h) > 0.0 {
-                let zone = weighted_element_matrices(&section, h, x0, &profile);
-                add_element(&mut c, &dofs, &zone.mass, absorbing.mass_damping);
-                add_element(&mut c, &dofs, &zone.stiffness, absorbing.stiffness_damping);
-            }
-        }
+        add_rail_elements(&mut k, &mut m, &mut c, &mesh, &section, &absorbing, 0);
         for s in 0..mesh.sleepers {
             let rail = mesh.deflection_dof(mesh.sleeper_node(s));
             let sleeper = mesh.sleeper_dof(s);
@@ -133,8 +167,9 @@ impl TrackModel {
             add_spring(&mut c, rail, sleeper, support.pad_damping);
             m.push(sleeper, sleeper, support.sleeper_mass);
             k.push(sleeper, sleeper, support.ballast_stiffness);
-            let zone_damping =
-                absorbing.mass_damping * profile(mesh.sleeper_x(s)) * support.sleeper_mass;
+            let zone_damping = absorbing.mass_damping
+                * absorbing.profile(mesh.sleeper_x(s), mesh.start(), mesh.end())
+                * support.sleeper_mass;
             c.push(sleeper, sleeper, support.ballast_damping + zone_damping);
         }
         Ok(TrackModel {
@@ -145,11 +180,73 @@ impl TrackModel {
             mass: symmetrized(&CscMatrix::from(&m)),
             damping: symmetrized(&CscMatrix::from(&c)),
             stiffness: symmetrized(&CscMatrix::from(&k)),
+            two_rails: None,
         })
     }
 
     /// Number of degrees of freedom.
     pub fn dof_count(&self) -> usize {
-        self.mesh.dof_count()
+        match &self.two_rails {
+            None => self.mesh.dof_count(),
+            Some(two) => crate::fe::two_rails::dof_count(&self.mesh, two.roll.is_some()),
+        }
+    }
+
+    /// Number of rails: 1 or 2.
+    pub fn rail_count(&self) -> usize {
+        if self.two_rails.is_some() {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// Offset added to a one-rail rail DOF ([`Mesh::deflection_dof`], [`Mesh::rotation_dof`])
+    /// to get the DOF of rail `rail` (0: the only or the left rail, 1: the right rail).
+    pub fn rail_offset(&self, rail: usize) -> usize {
+        crate::fe::two_rails::rail_offset(&self.mesh, rail)
+    }
+
+    /// DOF of the vertical displacement (bounce) of sleeper `sleeper`.
+    pub fn bounce_dof(&self, sleeper: usize) -> usize {
+        match self.two_rails {
+            None => self.mesh.sleeper_dof(sleeper),
+            Some(_) => crate::fe::two_rails::bounce_dof(&self.mesh, sleeper),
+        }
+    }
+
+    /// DOF of the roll of sleeper `sleeper`; `None` without roll (one rail, or
+    /// `sleeper.roll = false`).
+    pub fn roll_dof(&self, sleeper: usize) -> Option<usize> {
+        let two = self.two_rails.as_ref()?;
+        two.roll
+            .map(|_| crate::fe::two_rails::roll_dof(&self.mesh, sleeper))
+    }
+
+    /// The chain structure of the DOFs, for [`crate::newmark::flexibility`]: one rail node a
+    /// chain node of 2 DOFs and a sleeper a leaf of 1; on two rails a chain node holds both
+    /// rails' node (4 DOFs) and a leaf the sleeper's bounce and roll.
+    pub fn chain_layout(&self) -> ChainLayout {
+        let mesh = &self.mesh;
+        match &self.two_rails {
+            None => ChainLayout::of_mesh(mesh),
+            Some(two) => {
+                let right = self.rail_offset(1);
+                ChainLayout {
+                    block: 4,
+                    node_dofs: (0..mesh.node_count())
+                        .flat_map(|i| {
+                            let (w, r) = (mesh.deflection_dof(i), mesh.rotation_dof(i));
+                            [w, r, right + w, right + r]
+                        })
+                        .collect(),
+                    leaf_size: if two.roll.is_some() { 2 } else { 1 },
+                    leaf_dofs: (0..mesh.sleepers)
+                        .flat_map(|s| std::iter::once(self.bounce_dof(s)).chain(self.roll_dof(s)))
+                        .collect(),
+                    leaf_node: (0..mesh.sleepers).map(|s| mesh.sleeper_node(s)).collect(),
+                }
+            }
+        }
     }
 }

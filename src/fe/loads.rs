@@ -61,6 +61,38 @@ pub enum LoadKind {
     },
 }
 
+/// Which rail of a two-rail track a load acts on (`[[load]] rail`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LoadRail {
+    /// The left rail only (`y = -l_P / 2`).
+    Left,
+    /// The right rail only.
+    Right,
+    /// The same force on each rail at the same `x` (the only load of the one-rail model).
+    #[default]
+    Both,
+}
+
+impl LoadRail {
+    /// `"left"`, `"right"` or `"both"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LoadRail::Left => "left",
+            LoadRail::Right => "right",
+            LoadRail::Both => "both",
+        }
+    }
+
+    /// The factors of the load's force on the left and the right rail [-].
+    pub fn factors(self) -> [f64; 2] {
+        match self {
+            LoadRail::Left => [1.0, 0.0],
+            LoadRail::Right => [0.0, 1.0],
+            LoadRail::Both => [1.0, 1.0],
+        }
+    }
+}
+
 /// One load.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Load {

@@ -8,10 +8,11 @@ pub mod element;
 pub mod frequency;
 pub mod loads;
 pub mod mesh;
+pub mod two_rails;
 
 pub use absorb::AbsorbingZone;
 pub use assemble::TrackModel;
 pub use element::BeamSection;
 pub use frequency::FrequencyResponse;
-pub use loads::{Load, LoadKind, PulseShape};
+pub use loads::{Load, LoadKind, LoadRail, PulseShape};
 pub use mesh::Mesh;

@@ -30,11 +30,17 @@
 //! The hot loops are compiled twice, with and without FMA (AVX2 + FMA detected at run time); the
 //! two differ only in the last bits of round-off. Every step is allocation-free.
 //!
+//! - the families of a two-rail track with equal rails ([`families::FamilySolver`]): in
+//!   symmetric/antisymmetric coordinates `K_eff`, `M`, `C` are block-diagonal, each block a
+//!   one-rail chain with its own support; the step transforms, multiplies and solves the two
+//!   chains, and transforms back (exact, compared with faer on the full two-rail model).
+//!
 //! Files: this one holds the parameters and the integrator; [`reference`] the faer Cholesky
 //! solver, [`chain`] the block-chain matrix, product and twisted factorisation, [`kernels`] the
 //! multiply-add kernels compiled with and without FMA.
 
 pub mod chain;
+pub mod families;
 pub mod flexibility;
 pub mod kernels;
 pub mod local;
@@ -49,6 +55,7 @@ use kernels::Fused;
 use kernels::{has_fma, MultiplyAdd, Plain};
 
 pub use chain::{ChainMatrix, ChainPairProduct, ChainSolver};
+pub use families::FamilySolver;
 pub use reference::FaerCholesky;
 
 /// Newmark parameters and time step.
@@ -247,6 +254,7 @@ fn update_generic<A: MultiplyAdd>(state: State<'_>, coefficients: [f64; 6], dt: 
 enum Solver {
     Faer(FaerCholesky),
     Chain(ChainSolver),
+    Families(Box<FamilySolver>),
 }
 
 enum RightHandSide {
@@ -255,6 +263,8 @@ enum RightHandSide {
         damping: CscMatrix<f64>,
     },
     Chain(ChainPairProduct),
+    /// The product is the family solver's ([`FamilySolver::apply`]).
+    Families,
 }
 
 /// The Newmark integrator of one semi-discrete model: factored effective stiffness and state.
@@ -312,7 +322,52 @@ impl Newmark {
                 )
             }
         };
-        Ok(Newmark {
+        Ok(Self::from_parts(
+            parameters,
+            coefficients,
+            solver,
+            right_hand_side,
+            n,
+        ))
+    }
+
+    /// As [`Newmark::new`] for a two-rail track, solved exactly by its symmetric and
+    /// antisymmetric one-rail chains ([`families`]); `mass`, `damping`, `stiffness` are the
+    /// physical two-rail matrices (for the initial state), `families` their decomposition on
+    /// the one-rail `mesh`. The state is physical.
+    pub fn with_families(
+        stiffness: &CscMatrix<f64>,
+        families: &crate::fe::two_rails::FamilyModels,
+        mesh: &Mesh,
+        parameters: NewmarkParameters,
+    ) -> Result<Self> {
+        parameters.validate()?;
+        let coefficients = parameters.coefficients();
+        let solver = FamilySolver::new(families, mesh, coefficients[0], coefficients[1])?;
+        let n = stiffness.nrows();
+        if solver.dof_count() != n {
+            return Err(Error::Numerical(format!(
+                "the family solver has {} DOFs, the model {n}",
+                solver.dof_count()
+            )));
+        }
+        Ok(Self::from_parts(
+            parameters,
+            coefficients,
+            Solver::Families(Box::new(solver)),
+            RightHandSide::Families,
+            n,
+        ))
+    }
+
+    fn from_parts(
+        parameters: NewmarkParameters,
+        coefficients: [f64; 6],
+        solver: Solver,
+        right_hand_side: RightHandSide,
+        n: usize,
+    ) -> Self {
+        Newmark {
             parameters,
             coefficients,
             solver,
@@ -325,7 +380,7 @@ impl Newmark {
             work: vec![0.0; n],
             steps: 0,
             fma: has_fma(),
-        })
+        }
     }
 
     /// Sets the state: displacement [m, rad] and velocity [m/s, rad/s]; the acceleration is
@@ -386,6 +441,11 @@ impl Newmark {
             RightHandSide::Chain(product) => {
                 product.apply(&self.combined_mass, &self.combined_damping, &mut self.work)
             }
+            RightHandSide::Families => {
+                if let Solver::Families(solver) = &mut self.solver {
+                    solver.apply(&self.combined_mass, &self.combined_damping, &mut self.work)
+                }
+            }
             RightHandSide::General { mass, damping } => {
                 self.work.fill(0.0);
                 csc_mul_add(mass, &self.combined_mass, &mut self.work);
@@ -396,6 +456,7 @@ impl Newmark {
         match &mut self.solver {
             Solver::Chain(solver) => solver.solve_in_place(&mut self.work),
             Solver::Faer(solver) => solver.solve_in_place(&mut self.work),
+            Solver::Families(solver) => solver.solve_in_place(&mut self.work),
         }
         // The solution is the new displacement: swap it in (the old one is not needed).
         std::mem::swap(&mut self.displacement, &mut self.work);
@@ -450,6 +511,7 @@ impl Newmark {
         match &mut self.solver {
             Solver::Chain(solver) => solver.solve_in_place(rhs),
             Solver::Faer(solver) => solver.solve_in_place(rhs),
+            Solver::Families(solver) => solver.solve_in_place(rhs),
         }
     }
 

@@ -24,6 +24,22 @@
 //! | `/snapshots/x_sleeper` | sleepers | m |
 //! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
 //!
+//! On a two-rail track (`[track] rails = 2`) the rail quantities gain a last axis of 2 (left,
+//! right; a `rails` attribute `["left", "right"]` on each says so), the sleeper displacement is
+//! the bounce, the ballast force that of the whole sleeper, and the roll is added:
+//!
+//! | path | shape | units |
+//! | --- | --- | --- |
+//! | `/probes/rail_displacement` | rows x probes x 2 | m |
+//! | `/probes/rail_velocity` | rows x probes x 2 | m/s |
+//! | `/probes/pad_force` | rows x probes x 2 | N |
+//! | `/probes/sleeper_displacement` | rows x probes (bounce) | m |
+//! | `/probes/sleeper_roll` | rows x probes | rad |
+//! | `/snapshots/rail_displacement` | snapshots x rail nodes x 2 | m |
+//! | `/snapshots/sleeper_roll` | snapshots x sleepers | rad |
+//!
+//! Roll is positive when the left seat moves down. One-rail files are as in the first table.
+//!
 //! Every dataset has a `units` attribute (variable-length UTF-8 string) and a `description`.
 //! `/probes/sleeper_displacement`, `/probes/pad_force` and `/probes/ballast_force` carry
 //! `sleeper_x` [m], the position of the sleeper used for each probe. The root carries
@@ -87,6 +103,24 @@ const PROBE_SETS: [(&str, &str, &str); 5] = [
     ),
 ];
 
+/// Descriptions of the probe quantities of a two-rail run (same order as [`PROBE_SETS`]).
+const TWO_RAIL_DESCRIPTIONS: [&str; 5] = [
+    "rail displacement at each probe on each rail (last axis: left, right; attribute rails), \
+     positive downward",
+    "rail velocity at each probe on each rail (last axis: left, right; attribute rails), \
+     positive downward",
+    "bounce of the sleeper nearest each probe (see attribute sleeper_x), positive downward",
+    "force in the pad under each rail at the sleeper nearest each probe (last axis: left, \
+     right; attribute rails), positive in compression",
+    "vertical force in the ballast under the whole sleeper nearest each probe, positive in \
+     compression",
+];
+
+/// True for the probe quantities that have one value per rail.
+fn per_rail(name: &str) -> bool {
+    matches!(name, "rail_displacement" | "rail_velocity" | "pad_force")
+}
+
 /// Open datasets of a file being written.
 struct Datasets {
     time: Dataset,
@@ -94,9 +128,13 @@ struct Datasets {
     load_position: Dataset,
     /// In the order of [`PROBE_SETS`].
     probes: [Dataset; 5],
+    /// `/probes/sleeper_roll` (two rails).
+    probe_roll: Option<Dataset>,
     snapshot_time: Dataset,
     snapshot_rail: Dataset,
     snapshot_sleeper: Dataset,
+    /// `/snapshots/sleeper_roll` (two rails).
+    snapshot_roll: Option<Dataset>,
 }
 
 /// Bounded in-memory buffer of probe rows (row-major), allocated once in `begin`.
@@ -107,17 +145,22 @@ struct RowBuffer {
     load_position: Vec<f64>,
     /// In the order of [`PROBE_SETS`].
     probes: [Vec<f64>; 5],
+    /// Sleeper roll (two rails).
+    roll: Vec<f64>,
 }
 
 impl RowBuffer {
-    fn new(loads: usize, probes: usize) -> Self {
+    fn new(loads: usize, probes: usize, rails: usize) -> Self {
         let with = |width: usize| Vec::with_capacity(CHUNK_ROWS * width);
         RowBuffer {
             rows: 0,
             time: with(1),
             load_force: with(loads),
             load_position: with(loads),
-            probes: std::array::from_fn(|_| with(probes)),
+            probes: std::array::from_fn(|k| {
+                with(probes * if per_rail(PROBE_SETS[k].0) { rails } else { 1 })
+            }),
+            roll: with(if rails == 2 { probes } else { 0 }),
         }
     }
 
@@ -127,6 +170,7 @@ impl RowBuffer {
         self.load_force.clear();
         self.load_position.clear();
         self.probes.iter_mut().for_each(Vec::clear);
+        self.roll.clear();
     }
 }
 
@@ -137,6 +181,8 @@ struct Widths {
     probes: usize,
     rail_nodes: usize,
     sleepers: usize,
+    /// 1, or 2 (a last axis of 2 on the rail quantities, and the roll).
+    rails: usize,
 }
 
 /// A [`Recorder`] that streams a run into an HDF5 file (layout in the [module docs](self)).
@@ -189,7 +235,7 @@ impl Hdf5Recorder {
             force,
             file: Some(file),
             sets: None,
-            buffer: RowBuffer::new(0, 0),
+            buffer: RowBuffer::new(0, 0, 1),
             widths: None,
             rows_written: 0,
             snapshots_written: 0,
@@ -264,7 +310,14 @@ impl Hdf5Recorder {
             "/load/position",
         )?;
         for ((set, values), (name, _, _)) in sets.probes.iter().zip(&b.probes).zip(PROBE_SETS) {
-            append_2d(set, values, start, k, w.probes, name)?;
+            if w.rails == 2 && per_rail(name) {
+                append_3d(set, values, start, k, w.probes, 2, name)?;
+            } else {
+                append_2d(set, values, start, k, w.probes, name)?;
+            }
+        }
+        if let Some(set) = &sets.probe_roll {
+            append_2d(set, &b.roll, start, k, w.probes, "sleeper_roll")?;
         }
         self.rows_written = end;
         self.buffer.clear();
@@ -453,6 +506,56 @@ fn append_2d(
     set.write_slice(view, (start..end, ..)).map_err(h5err(name))
 }
 
+/// An empty 3-D dataset of `columns x depth` values per row, growing along its rows.
+fn growing_3d(
+    group: &Group,
+    name: &str,
+    chunk_rows: usize,
+    columns: usize,
+    depth: usize,
+    units: &str,
+    description: &str,
+) -> Result<Dataset> {
+    let column_extent = if columns > 0 {
+        Extent::fixed(columns)
+    } else {
+        Extent::resizable(0)
+    };
+    let set = group
+        .new_dataset::<f64>()
+        .chunk((chunk_rows.max(1), columns.max(1), depth))
+        .shape(SimpleExtents::from_vec(vec![
+            Extent::resizable(0),
+            column_extent,
+            Extent::fixed(depth),
+        ]))
+        .create(name)
+        .map_err(h5err(name))?;
+    describe(&set, units, description)?;
+    string_list_attr(&set, "rails", &["left".to_string(), "right".to_string()])?;
+    Ok(set)
+}
+
+fn append_3d(
+    set: &Dataset,
+    values: &[f64],
+    start: usize,
+    rows: usize,
+    columns: usize,
+    depth: usize,
+    name: &str,
+) -> Result<()> {
+    let end = start + rows;
+    set.resize((end, columns, depth)).map_err(h5err(name))?;
+    if columns == 0 {
+        return Ok(());
+    }
+    let view = ndarray::ArrayView3::from_shape((rows, columns, depth), values)
+        .map_err(|e| Error::Output(format!("HDF5: {name}: {e}")))?;
+    set.write_slice(view, (start..end, .., ..))
+        .map_err(h5err(name))
+}
+
 fn check_len(what: &str, got: usize, expected: usize, of: &str) -> Result<()> {
     if got == expected {
         Ok(())
@@ -479,7 +582,14 @@ impl Recorder for Hdf5Recorder {
             probes: layout.probe_x.len(),
             rail_nodes: layout.rail_x.len(),
             sleepers: layout.sleeper_x.len(),
+            rails: layout.rails.max(1),
         };
+        if widths.rails > 2 {
+            return Err(Error::Output(format!(
+                "HDF5 recorder: {} rails; a track has 1 or 2",
+                widths.rails
+            )));
+        }
         // Small runs get small chunks; an unknown row count (0) the full chunk length.
         let chunk_rows = match layout.expected_rows {
             0 => CHUNK_ROWS,
@@ -530,8 +640,29 @@ impl Recorder for Hdf5Recorder {
             "probe positions along the rail (x = 0 at the middle sleeper)",
         )?;
         let mut probe_sets = Vec::with_capacity(PROBE_SETS.len());
-        for (name, units, description) in PROBE_SETS {
-            let set = growing_2d(&probes, name, chunk_rows, widths.probes, units, description)?;
+        for (k, (name, units, description)) in PROBE_SETS.into_iter().enumerate() {
+            let set = if widths.rails == 2 && per_rail(name) {
+                growing_3d(
+                    &probes,
+                    name,
+                    chunk_rows,
+                    widths.probes,
+                    2,
+                    units,
+                    TWO_RAIL_DESCRIPTIONS[k],
+                )?
+            } else if widths.rails == 2 {
+                growing_2d(
+                    &probes,
+                    name,
+                    chunk_rows,
+                    widths.probes,
+                    units,
+                    TWO_RAIL_DESCRIPTIONS[k],
+                )?
+            } else {
+                growing_2d(&probes, name, chunk_rows, widths.probes, units, description)?
+            };
             if matches!(name, "sleeper_displacement" | "pad_force" | "ballast_force") {
                 set.new_attr_builder()
                     .with_data(layout.probe_sleeper_x.as_slice())
@@ -543,6 +674,24 @@ impl Recorder for Hdf5Recorder {
         let probe_sets: [Dataset; 5] = probe_sets
             .try_into()
             .map_err(|_| Error::Output("HDF5 recorder: probe datasets".into()))?;
+        let probe_roll = if widths.rails == 2 {
+            let set = growing_2d(
+                &probes,
+                "sleeper_roll",
+                chunk_rows,
+                widths.probes,
+                "rad",
+                "roll of the sleeper nearest each probe (see attribute sleeper_x), positive when \
+                 the left seat moves down",
+            )?;
+            set.new_attr_builder()
+                .with_data(layout.probe_sleeper_x.as_slice())
+                .create("sleeper_x")
+                .map_err(h5err("sleeper_x"))?;
+            Some(set)
+        } else {
+            None
+        };
 
         let snapshot_chunk = layout.expected_snapshots.clamp(1, 64);
         let snapshot_time = growing_1d(
@@ -559,14 +708,27 @@ impl Recorder for Hdf5Recorder {
             "m",
             "rail node positions",
         )?;
-        let snapshot_rail = growing_2d(
-            &snapshots,
-            "rail_displacement",
-            1,
-            widths.rail_nodes,
-            "m",
-            "rail displacement at every rail node, one row per snapshot, positive downward",
-        )?;
+        let snapshot_rail = if widths.rails == 2 {
+            growing_3d(
+                &snapshots,
+                "rail_displacement",
+                1,
+                widths.rail_nodes,
+                2,
+                "m",
+                "rail displacement at every rail node on each rail (last axis: left, right; \
+                 attribute rails), one row per snapshot, positive downward",
+            )?
+        } else {
+            growing_2d(
+                &snapshots,
+                "rail_displacement",
+                1,
+                widths.rail_nodes,
+                "m",
+                "rail displacement at every rail node, one row per snapshot, positive downward",
+            )?
+        };
         fixed_1d(
             &snapshots,
             "x_sleeper",
@@ -580,8 +742,25 @@ impl Recorder for Hdf5Recorder {
             1,
             widths.sleepers,
             "m",
-            "displacement of every sleeper, one row per snapshot, positive downward",
+            if widths.rails == 2 {
+                "bounce of every sleeper, one row per snapshot, positive downward"
+            } else {
+                "displacement of every sleeper, one row per snapshot, positive downward"
+            },
         )?;
+        let snapshot_roll = if widths.rails == 2 {
+            Some(growing_2d(
+                &snapshots,
+                "sleeper_roll",
+                1,
+                widths.sleepers,
+                "rad",
+                "roll of every sleeper, one row per snapshot, positive when the left seat moves \
+                 down",
+            )?)
+        } else {
+            None
+        };
 
         self.sets = Some(Datasets {
             time,
@@ -591,8 +770,10 @@ impl Recorder for Hdf5Recorder {
             snapshot_time,
             snapshot_rail,
             snapshot_sleeper,
+            probe_roll,
+            snapshot_roll,
         });
-        self.buffer = RowBuffer::new(widths.loads, widths.probes);
+        self.buffer = RowBuffer::new(widths.loads, widths.probes, widths.rails);
         self.widths = Some(widths);
         Ok(())
     }
@@ -609,8 +790,20 @@ impl Recorder for Hdf5Recorder {
             row.ballast_force,
         ];
         for (values, (name, _, _)) in quantities.iter().zip(PROBE_SETS) {
-            check_len(name, values.len(), w.probes, "probes")?;
+            let width = if per_rail(name) {
+                w.probes * w.rails
+            } else {
+                w.probes
+            };
+            check_len(name, values.len(), width, "probes x rails")?;
         }
+        let roll_width = if w.rails == 2 { w.probes } else { 0 };
+        check_len(
+            "sleeper_roll",
+            row.sleeper_roll.len(),
+            roll_width,
+            "probes (two rails)",
+        )?;
         let b = &mut self.buffer;
         b.time.push(row.time);
         b.load_force.extend_from_slice(row.load_force);
@@ -618,6 +811,7 @@ impl Recorder for Hdf5Recorder {
         for (buffer, values) in b.probes.iter_mut().zip(quantities) {
             buffer.extend_from_slice(values);
         }
+        b.roll.extend_from_slice(row.sleeper_roll);
         b.rows += 1;
         if b.rows == CHUNK_ROWS {
             self.flush_rows()?;
@@ -630,8 +824,14 @@ impl Recorder for Hdf5Recorder {
         check_len(
             "snapshot rail_displacement",
             snapshot.rail_displacement.len(),
-            w.rail_nodes,
-            "rail nodes",
+            w.rail_nodes * w.rails,
+            "rail nodes x rails",
+        )?;
+        check_len(
+            "snapshot sleeper_roll",
+            snapshot.sleeper_roll.len(),
+            if w.rails == 2 { w.sleepers } else { 0 },
+            "sleepers (two rails)",
         )?;
         check_len(
             "snapshot sleeper_displacement",
@@ -641,14 +841,36 @@ impl Recorder for Hdf5Recorder {
         )?;
         let n = self.snapshots_written;
         append_1d(&sets.snapshot_time, &[snapshot.time], n, "/snapshots/time")?;
-        append_2d(
-            &sets.snapshot_rail,
-            snapshot.rail_displacement,
-            n,
-            1,
-            w.rail_nodes,
-            "/snapshots/rail_displacement",
-        )?;
+        if w.rails == 2 {
+            append_3d(
+                &sets.snapshot_rail,
+                snapshot.rail_displacement,
+                n,
+                1,
+                w.rail_nodes,
+                2,
+                "/snapshots/rail_displacement",
+            )?;
+        } else {
+            append_2d(
+                &sets.snapshot_rail,
+                snapshot.rail_displacement,
+                n,
+                1,
+                w.rail_nodes,
+                "/snapshots/rail_displacement",
+            )?;
+        }
+        if let Some(set) = &sets.snapshot_roll {
+            append_2d(
+                set,
+                snapshot.sleeper_roll,
+                n,
+                1,
+                w.sleepers,
+                "/snapshots/sleeper_roll",
+            )?;
+        }
         append_2d(
             &sets.snapshot_sleeper,
             snapshot.sleeper_displacement,
@@ -731,6 +953,40 @@ pub struct ProbeHistory {
     pub pad_force: Table,
     /// Ballast force under the nearest sleeper [N], positive in compression.
     pub ballast_force: Table,
+    /// Number of rails of the run. On two rails `rail_displacement`, `rail_velocity` and
+    /// `pad_force` hold the **left** rail, [`ProbeHistory::right`] the right one,
+    /// `sleeper_displacement` the bounce and `ballast_force` the whole sleeper's.
+    pub rails: usize,
+    /// The right rail's histories (two rails).
+    pub right: Option<RailHistory>,
+    /// Roll of the nearest sleeper [rad] (two rails; empty on one rail).
+    pub sleeper_roll: Table,
+}
+
+/// The per-rail probe histories of one rail of a two-rail run (rows x probes).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RailHistory {
+    /// Rail displacement [m], positive downward.
+    pub rail_displacement: Table,
+    /// Rail velocity [m/s], positive downward.
+    pub rail_velocity: Table,
+    /// Pad force [N], positive in compression.
+    pub pad_force: Table,
+}
+
+impl ProbeHistory {
+    /// The displacement history of rail `rail` (0: the only or the left rail, 1: the right
+    /// rail) at probe `probe` [m].
+    pub fn rail_displacement_on(&self, rail: usize, probe: usize) -> Option<Vec<f64>> {
+        match rail {
+            0 => Some(self.rail_displacement.column(probe)),
+            1 => self
+                .right
+                .as_ref()
+                .map(|r| r.rail_displacement.column(probe)),
+            _ => None,
+        }
+    }
 }
 
 /// Snapshots of the whole track (rows: snapshots).
@@ -744,8 +1000,12 @@ pub struct SnapshotSet {
     pub rail_displacement: Table,
     /// Sleeper positions [m].
     pub x_sleeper: Vec<f64>,
-    /// Sleeper displacement [m], positive downward (snapshots x sleepers).
+    /// Sleeper displacement (two rails: bounce) [m], positive downward (snapshots x sleepers).
     pub sleeper_displacement: Table,
+    /// On two rails `rail_displacement` is the left rail and this the right one.
+    pub right_rail_displacement: Option<Table>,
+    /// Sleeper roll [rad] (two rails; empty on one rail).
+    pub sleeper_roll: Table,
 }
 
 /// Everything a result file holds, read back by [`read_run`] (or [`read_probes`]).
@@ -820,6 +1080,39 @@ impl Reader<'_> {
             columns,
             values,
         })
+    }
+
+    /// A per-rail dataset: `rows x columns` on one rail, `rows x columns x 2` on two rails,
+    /// split into the left (or only) and the right rail.
+    fn rail_tables(
+        &self,
+        name: &str,
+        rows: usize,
+        columns: usize,
+        rails: usize,
+    ) -> Result<(Table, Option<Table>)> {
+        if rails == 1 {
+            return Ok((self.table(name, rows, columns)?, None));
+        }
+        let set = self.dataset(name)?;
+        let shape = set.shape();
+        if shape != [rows, columns, 2] {
+            return Err(self.err(
+                name,
+                format!("expected shape [{rows}, {columns}, 2], found {shape:?}"),
+            ));
+        }
+        let values = if rows * columns == 0 {
+            Vec::new()
+        } else {
+            set.read_raw::<f64>().map_err(|e| self.err(name, e))?
+        };
+        let side = |r: usize| Table {
+            rows,
+            columns,
+            values: values.iter().skip(r).step_by(2).copied().collect(),
+        };
+        Ok((side(0), Some(side(1))))
     }
 
     fn string_attr(&self, name: &str) -> Result<String> {
@@ -900,22 +1193,58 @@ fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
         force: r.table("load/force", rows, loads)?,
         position: r.table("load/position", rows, loads)?,
     };
+    let rails = if r.dataset("probes/rail_displacement")?.ndim() == 3 {
+        2
+    } else {
+        1
+    };
     let probe_table = |name: &str| r.table(&format!("probes/{name}"), rows, probes);
+    let rail_table = |name: &str| r.rail_tables(&format!("probes/{name}"), rows, probes, rails);
+    let (rail_displacement, right_displacement) = rail_table("rail_displacement")?;
+    let (rail_velocity, right_velocity) = rail_table("rail_velocity")?;
+    let (pad_force, right_pad) = rail_table("pad_force")?;
+    let right = match (right_displacement, right_velocity, right_pad) {
+        (Some(rail_displacement), Some(rail_velocity), Some(pad_force)) => Some(RailHistory {
+            rail_displacement,
+            rail_velocity,
+            pad_force,
+        }),
+        _ => None,
+    };
     let probes = ProbeHistory {
         sleeper_x: r.sleeper_x(probes)?,
         x,
-        rail_displacement: probe_table("rail_displacement")?,
-        rail_velocity: probe_table("rail_velocity")?,
+        rail_displacement,
+        rail_velocity,
         sleeper_displacement: probe_table("sleeper_displacement")?,
-        pad_force: probe_table("pad_force")?,
+        pad_force,
         ballast_force: probe_table("ballast_force")?,
+        rails,
+        right,
+        sleeper_roll: if rails == 2 {
+            probe_table("sleeper_roll")?
+        } else {
+            Table::default()
+        },
     };
     let snapshots = if with_snapshots {
         let time = r.vector("snapshots/time")?;
         let x_rail = r.vector("snapshots/x_rail")?;
         let x_sleeper = r.vector("snapshots/x_sleeper")?;
+        let (rail_displacement, right_rail_displacement) = r.rail_tables(
+            "snapshots/rail_displacement",
+            time.len(),
+            x_rail.len(),
+            rails,
+        )?;
         SnapshotSet {
-            rail_displacement: r.table("snapshots/rail_displacement", time.len(), x_rail.len())?,
+            rail_displacement,
+            right_rail_displacement,
+            sleeper_roll: if rails == 2 {
+                r.table("snapshots/sleeper_roll", time.len(), x_sleeper.len())?
+            } else {
+                Table::default()
+            },
             sleeper_displacement: r.table(
                 "snapshots/sleeper_displacement",
                 time.len(),

@@ -137,7 +137,7 @@ impl Interaction {
         profile: RailProfile,
     ) -> Result<Self> {
         let [a0, a1, ..] = parameters.coefficients();
-        let layout = ChainLayout::of_mesh(&model.mesh);
+        let layout = model.chain_layout();
         let effective = effective_stiffness(&model.mass, &model.damping, &model.stiffness, a0, a1);
         let wheel_total: usize = vehicles
             .iter()

@@ -38,6 +38,9 @@ pub struct RecordLayout {
     pub rail_x: Vec<f64>,
     /// Sleeper positions [m].
     pub sleeper_x: Vec<f64>,
+    /// Number of rails: 1, or 2 (then the rail quantities of [`ProbeRow`] and [`Snapshot`]
+    /// hold two values per probe or node, left then right, and the sleeper roll is recorded).
+    pub rails: usize,
     /// Number of loads.
     pub load_count: usize,
     /// Number of probe rows that will be written (steps / every, plus the initial row).
@@ -61,15 +64,20 @@ pub struct ProbeRow<'a> {
     pub load_force: &'a [f64],
     /// Position of each load [m].
     pub load_position: &'a [f64],
-    /// Rail displacement at each probe [m], positive downward.
+    /// Rail displacement at each probe [m], positive downward; on two rails two values per
+    /// probe, left then right (`probes x rails`, row-major).
     pub rail_displacement: &'a [f64],
-    /// Rail velocity at each probe [m/s].
+    /// Rail velocity at each probe [m/s] (`probes x rails`).
     pub rail_velocity: &'a [f64],
-    /// Displacement of the sleeper nearest each probe [m].
+    /// Displacement (on two rails: bounce) of the sleeper nearest each probe [m].
     pub sleeper_displacement: &'a [f64],
-    /// Force in the pad of that sleeper [N], positive in compression.
+    /// Roll of that sleeper [rad], positive when the left seat moves down; empty on one rail
+    /// (zeros on two rails with `sleeper.roll = false`).
+    pub sleeper_roll: &'a [f64],
+    /// Force in the pad of that sleeper [N], positive in compression (`probes x rails`).
     pub pad_force: &'a [f64],
-    /// Force in the ballast under that sleeper [N], positive in compression.
+    /// Force in the ballast under that sleeper [N], positive in compression (one rail: the
+    /// rail's half of the ballast; two rails: the whole sleeper's vertical ballast force).
     pub ballast_force: &'a [f64],
 }
 
@@ -78,10 +86,13 @@ pub struct ProbeRow<'a> {
 pub struct Snapshot<'a> {
     /// Time [s].
     pub time: f64,
-    /// Rail displacement at every rail node [m].
+    /// Rail displacement at every rail node [m] (`nodes x rails`, row-major: on two rails
+    /// left then right per node).
     pub rail_displacement: &'a [f64],
-    /// Displacement of every sleeper [m].
+    /// Displacement (bounce) of every sleeper [m].
     pub sleeper_displacement: &'a [f64],
+    /// Roll of every sleeper [rad]; empty on one rail.
+    pub sleeper_roll: &'a [f64],
 }
 
 /// Consumer of simulation results (HDF5 writer, in-memory collector in tests, ...).
@@ -126,6 +137,8 @@ pub struct MemoryRecorder {
     pub rail_velocity: Vec<Vec<f64>>,
     /// Displacement of the sleeper nearest each probe, per row [m].
     pub sleeper_displacement: Vec<Vec<f64>>,
+    /// Roll of that sleeper, per row [rad] (empty rows on one rail).
+    pub sleeper_roll: Vec<Vec<f64>>,
     /// Pad force of that sleeper, per row [N].
     pub pad_force: Vec<Vec<f64>>,
     /// Ballast force under that sleeper, per row [N].
@@ -136,6 +149,8 @@ pub struct MemoryRecorder {
     pub snapshot_rail: Vec<Vec<f64>>,
     /// Displacement of every sleeper, per snapshot [m].
     pub snapshot_sleeper: Vec<Vec<f64>>,
+    /// Roll of every sleeper, per snapshot [rad] (empty on one rail).
+    pub snapshot_roll: Vec<Vec<f64>>,
     /// The summary given to [`Recorder::finish`].
     pub summary: Option<RunSummary>,
 }
@@ -153,6 +168,7 @@ impl Recorder for MemoryRecorder {
         self.rail_velocity.push(row.rail_velocity.to_vec());
         self.sleeper_displacement
             .push(row.sleeper_displacement.to_vec());
+        self.sleeper_roll.push(row.sleeper_roll.to_vec());
         self.pad_force.push(row.pad_force.to_vec());
         self.ballast_force.push(row.ballast_force.to_vec());
         Ok(())
@@ -162,6 +178,7 @@ impl Recorder for MemoryRecorder {
         self.snapshot_rail.push(snapshot.rail_displacement.to_vec());
         self.snapshot_sleeper
             .push(snapshot.sleeper_displacement.to_vec());
+        self.snapshot_roll.push(snapshot.sleeper_roll.to_vec());
         Ok(())
     }
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
@@ -171,9 +188,29 @@ impl Recorder for MemoryRecorder {
 }
 
 impl MemoryRecorder {
-    /// History of probe `probe`'s rail displacement [m].
+    /// Number of rails of the recorded run (1 before `begin`).
+    pub fn rails(&self) -> usize {
+        self.layout.as_ref().map_or(1, |l| l.rails.max(1))
+    }
+
+    /// History of probe `probe`'s rail displacement [m] (on two rails: the left rail).
     pub fn rail_history(&self, probe: usize) -> Vec<f64> {
-        self.rail_displacement.iter().map(|r| r[probe]).collect()
+        self.rail_history_on(probe, 0)
+    }
+
+    /// History of probe `probe`'s displacement of rail `rail` [m] (0: the only or the left
+    /// rail, 1: the right rail).
+    pub fn rail_history_on(&self, probe: usize, rail: usize) -> Vec<f64> {
+        let rails = self.rails();
+        self.rail_displacement
+            .iter()
+            .map(|r| r[probe * rails + rail])
+            .collect()
+    }
+
+    /// History of the roll of the sleeper nearest probe `probe` [rad] (two rails).
+    pub fn roll_history(&self, probe: usize) -> Vec<f64> {
+        self.sleeper_roll.iter().map(|r| r[probe]).collect()
     }
 
     /// History of the displacement of the sleeper nearest probe `probe` [m].

@@ -19,6 +19,7 @@
 //! | `load.ramp` | s | 5 periods | harmonic: smooth ramp-in time |
 //! | `load.force`, `load.speed`, `load.start` | N, m/s, m | required | moving |
 //! | `load.frequency` | Hz | none | moving: a moving harmonic load `force cos(2 pi f t)` |
+//! | `load.rail` | - | `"both"` | two rails only: `"left"`, `"right"` or `"both"` (the same force on each rail) |
 //! | `output.file` | path | the scenario's path with `.h5` | result file (a relative path is taken as written, i.e. from the working directory) |
 //! | `output.probes` | m | [] | probe positions |
 //! | `output.every` | - | 1 | record every n-th step |
@@ -31,10 +32,11 @@ use serde::Deserialize;
 
 use crate::error::{require_positive, Error, Result};
 use crate::fe::absorb::AbsorbingZone;
-use crate::fe::loads::{Load, LoadKind, LoadTimeScale, PulseShape};
+use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale, PulseShape};
 use crate::fe::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::timedomain::OutputSettings;
+use crate::track::Rails;
 use crate::track::Track;
 
 /// Fewest time steps per load time scale (pulse duration, harmonic period, sleeper passing of
@@ -135,6 +137,30 @@ pub struct LoadTable {
     pub speed: Option<f64>,
     /// Moving load position at t = 0 [m].
     pub start: Option<f64>,
+    /// The rail it acts on, two-rail track only: `"left"`, `"right"` or `"both"` (default).
+    pub rail: Option<LoadRailName>,
+}
+
+/// Rail names of `[[load]] rail`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadRailName {
+    /// The left rail.
+    Left,
+    /// The right rail.
+    Right,
+    /// The same force on each rail.
+    Both,
+}
+
+impl From<LoadRailName> for LoadRail {
+    fn from(name: LoadRailName) -> Self {
+        match name {
+            LoadRailName::Left => LoadRail::Left,
+            LoadRailName::Right => LoadRail::Right,
+            LoadRailName::Both => LoadRail::Both,
+        }
+    }
 }
 
 /// `[output]` as written in the file.
@@ -206,6 +232,9 @@ pub struct RunSpec {
     pub time: TimeSettings,
     /// Loads (at least one).
     pub loads: Vec<Load>,
+    /// The rail each load acts on (`[[load]] rail`), parallel to `loads`; a missing entry is
+    /// [`LoadRail::Both`] (the only choice on one rail).
+    pub load_rails: Vec<LoadRail>,
     /// What to record.
     pub output: OutputSettings,
     /// The scenario file's text (provenance).
@@ -414,6 +443,10 @@ impl RunSpec {
                 allowed: "a time-domain run needs at least one [[load]] table".into(),
             });
         }
+        let load_rails: Vec<LoadRail> = loads
+            .iter()
+            .map(|l| l.rail.map(LoadRail::from).unwrap_or_default())
+            .collect();
         let loads: Vec<Load> = loads
             .iter()
             .enumerate()
@@ -479,6 +512,7 @@ impl RunSpec {
             mesh: mesh_settings,
             time: time_settings,
             loads,
+            load_rails,
             output: OutputSettings {
                 file,
                 probes: out.probes.clone(),
@@ -540,6 +574,16 @@ impl RunSpec {
                      has no time-domain counterpart: a run with a [time] table needs 0; model \
                      damping with the viscous keys (rail.damping_per_length, pad.damping, \
                      ballast.damping)",
+                ));
+            }
+        }
+        if track.rails == Rails::One {
+            if let Some(i) = self.load_rails.iter().position(|r| *r != LoadRail::Both) {
+                return Err(Error::invalid(
+                    &format!("load[{i}].rail"),
+                    format!("\"{}\"", self.load_rails[i].as_str()),
+                    "a one-rail track (track.rails = 1, the default) has no left or right rail: \
+                     remove the key, or set track.rails = 2",
                 ));
             }
         }

@@ -11,20 +11,34 @@ use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
 
-/// A probe: where it interpolates the rail and which sleeper it watches.
+/// A probe: where it interpolates the rail (DOFs of the only or the left rail) and which
+/// sleeper it watches.
 #[derive(Debug, Clone, Copy)]
 struct Probe {
     dofs: [usize; 4],
     weights: [f64; 4],
     rail_at_sleeper: usize,
     sleeper_dof: usize,
+    /// Roll DOF of the sleeper (two rails with rolling sleepers).
+    roll_dof: Option<usize>,
 }
 
-/// One load's consistent nodal load at the current step: DOFs and values [N, N m].
+/// One load's consistent nodal load at the current step: DOFs and values [N, N m] (four per
+/// rail it acts on; unused entries carry 0 on DOF 0).
 #[derive(Debug, Clone, Copy, Default)]
 struct NodalLoad {
-    dofs: [usize; 4],
-    values: [f64; 4],
+    dofs: [usize; 8],
+    values: [f64; 8],
+}
+
+/// What the probes of a two-rail model need besides the DOFs: the right rail's DOF offset,
+/// half the seat distance and the whole sleeper's ballast.
+#[derive(Debug, Clone, Copy)]
+struct TwoRailProbe {
+    right: usize,
+    half_seat_distance: f64,
+    ballast_stiffness: f64,
+    ballast_damping: f64,
 }
 
 /// A time-domain simulation of one run on one track: assembled model, factored integrator,
@@ -43,14 +57,17 @@ pub struct Simulation {
     sleeper_displacement: Vec<f64>,
     pad_force: Vec<f64>,
     ballast_force: Vec<f64>,
+    sleeper_roll: Vec<f64>,
     snapshot_rail: Vec<f64>,
+    snapshot_roll: Vec<f64>,
+    two_rails: Option<TwoRailProbe>,
     step: usize,
     warnings: Vec<String>,
 }
 
 impl Simulation {
     /// Builds the model of `spec` on `track`, factors the integrator with the structure-aware
-    /// block solver and sets the initial state (at rest, or the static deflection under the
+    /// block solver (on two rails: the two family chains, [`crate::newmark::families`]) and sets the initial state (at rest, or the static deflection under the
     /// loads at t = 0 when `spec.time.start_from_static`).
     pub fn new(track: &Track, spec: &RunSpec) -> Result<Simulation> {
         Self::with_solver(track, spec, SolverKind::BlockChain)
@@ -61,14 +78,23 @@ impl Simulation {
         let warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
         let model = TrackModel::new(track, mesh, spec.mesh.absorbing)?;
-        let newmark = Newmark::new(
-            &model.mass,
-            &model.damping,
-            &model.stiffness,
-            spec.time.newmark(),
-            solver,
-            Some(&model.mesh),
-        )?;
+        let newmark = match (&model.two_rails, solver) {
+            (Some(two), SolverKind::BlockChain) => Newmark::with_families(
+                &model.stiffness,
+                &two.families,
+                &model.mesh,
+                spec.time.newmark(),
+            )?,
+            _ => Newmark::new(
+                &model.mass,
+                &model.damping,
+                &model.stiffness,
+                spec.time.newmark(),
+                solver,
+                Some(&model.mesh),
+            )?,
+        };
+        let rails = model.rail_count();
         let probes = spec
             .output
             .probes
@@ -80,15 +106,26 @@ impl Simulation {
                     dofs,
                     weights,
                     rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
-                    sleeper_dof: mesh.sleeper_dof(sleeper),
+                    sleeper_dof: model.bounce_dof(sleeper),
+                    roll_dof: model.roll_dof(sleeper),
                 })
             })
             .collect::<Result<Vec<_>>>()?;
         let n_probes = probes.len();
         let n_loads = spec.loads.len();
+        let two_rails = model.two_rails.as_ref().map(|two| TwoRailProbe {
+            right: model.rail_offset(1),
+            half_seat_distance: two.half_seat_distance,
+            ballast_stiffness: two.ballast_stiffness,
+            ballast_damping: two.ballast_damping,
+        });
+        let roll_count = if rails == 2 { n_probes } else { 0 };
         let mut simulation = Simulation {
             initial_displacement: vec![0.0; model.dof_count()],
-            snapshot_rail: vec![0.0; mesh.node_count()],
+            snapshot_rail: vec![0.0; mesh.node_count() * rails],
+            snapshot_roll: vec![0.0; if rails == 2 { mesh.sleepers } else { 0 }],
+            sleeper_roll: vec![0.0; roll_count],
+            two_rails,
             model,
             spec: spec.clone(),
             newmark,
@@ -96,10 +133,10 @@ impl Simulation {
             nodal_loads: vec![NodalLoad::default(); n_loads],
             load_force: vec![0.0; n_loads],
             load_position: vec![0.0; n_loads],
-            rail_displacement: vec![0.0; n_probes],
-            rail_velocity: vec![0.0; n_probes],
+            rail_displacement: vec![0.0; n_probes * rails],
+            rail_velocity: vec![0.0; n_probes * rails],
             sleeper_displacement: vec![0.0; n_probes],
-            pad_force: vec![0.0; n_probes],
+            pad_force: vec![0.0; n_probes * rails],
             ballast_force: vec![0.0; n_probes],
             step: 0,
             warnings,
@@ -155,7 +192,8 @@ impl Simulation {
         self.step
     }
 
-    /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::fe::mesh`]).
+    /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::fe::mesh`], on two
+    /// rails as in [`crate::fe::two_rails`]).
     pub fn displacement(&self) -> &[f64] {
         self.newmark.displacement()
     }
@@ -171,7 +209,8 @@ impl Simulation {
         static_deflection(&self.model, forces, response_x)
     }
 
-    /// Current rail deflection at `x` [m] by shape-function interpolation [m].
+    /// Current rail deflection at `x` [m] by shape-function interpolation [m] (on two rails:
+    /// the left rail).
     pub fn rail_displacement_at(&self, x: f64) -> Result<f64> {
         interpolate_deflection(
             &self.model.mesh,
@@ -186,7 +225,7 @@ impl Simulation {
         self.update_loads(t)?;
         let mut f = vec![0.0; self.model.dof_count()];
         for load in &self.nodal_loads {
-            for k in 0..4 {
+            for k in 0..8 {
                 f[load.dofs[k]] += load.values[k];
             }
         }
@@ -209,10 +248,25 @@ impl Simulation {
                 })?;
             self.load_force[i] = force;
             self.load_position[i] = x;
-            self.nodal_loads[i] = NodalLoad {
-                dofs,
-                values: weights.map(|w| w * force),
+            let mut nodal = NodalLoad::default();
+            let factors = match &self.two_rails {
+                None => [1.0, 0.0],
+                Some(_) => self
+                    .spec
+                    .load_rails
+                    .get(i)
+                    .copied()
+                    .unwrap_or_default()
+                    .factors(),
             };
+            let right = self.two_rails.map_or(0, |t| t.right);
+            for k in 0..4 {
+                nodal.dofs[k] = dofs[k];
+                nodal.values[k] = factors[0] * weights[k] * force;
+                nodal.dofs[4 + k] = right + dofs[k];
+                nodal.values[4 + k] = factors[1] * weights[k] * force;
+            }
+            self.nodal_loads[i] = nodal;
         }
         Ok(())
     }
@@ -225,7 +279,7 @@ impl Simulation {
         let loads = &self.nodal_loads;
         self.newmark.step(|f| {
             for load in loads {
-                for k in 0..4 {
+                for k in 0..8 {
                     f[load.dofs[k]] += load.values[k];
                 }
             }
@@ -253,25 +307,44 @@ impl Simulation {
         let v = self.newmark.velocity();
         let support = self.model.support;
         for (i, probe) in self.probes.iter().enumerate() {
-            let mut w = 0.0;
-            let mut wv = 0.0;
-            for k in 0..4 {
-                w += probe.weights[k] * u[probe.dofs[k]];
-                wv += probe.weights[k] * v[probe.dofs[k]];
-            }
             let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
-            let (wr, vr) = (u[probe.rail_at_sleeper], v[probe.rail_at_sleeper]);
-            self.rail_displacement[i] = w;
-            self.rail_velocity[i] = wv;
+            let (ut, vt) = probe.roll_dof.map_or((0.0, 0.0), |d| (u[d], v[d]));
+            let (rails, right, a) = match self.two_rails {
+                None => (1, 0, 0.0),
+                Some(t) => (2, t.right, t.half_seat_distance),
+            };
+            for (rail, sign) in [(0, 1.0), (1, -1.0)].into_iter().take(rails) {
+                let offset = rail * right;
+                let mut w = 0.0;
+                let mut wv = 0.0;
+                for k in 0..4 {
+                    w += probe.weights[k] * u[offset + probe.dofs[k]];
+                    wv += probe.weights[k] * v[offset + probe.dofs[k]];
+                }
+                let r = offset + probe.rail_at_sleeper;
+                let (seat, seat_v) = (us + sign * a * ut, vs + sign * a * vt);
+                self.rail_displacement[i * rails + rail] = w;
+                self.rail_velocity[i * rails + rail] = wv;
+                self.pad_force[i * rails + rail] =
+                    support.pad_stiffness * (u[r] - seat) + support.pad_damping * (v[r] - seat_v);
+                if !(w.is_finite() && wv.is_finite()) {
+                    return Err(Error::Numerical(format!(
+                        "the solution blew up (non-finite probe value) at step {} (t = {} s)",
+                        self.step,
+                        self.step as f64 * self.spec.time.step
+                    )));
+                }
+            }
             self.sleeper_displacement[i] = us;
-            self.pad_force[i] = support.pad_stiffness * (wr - us) + support.pad_damping * (vr - vs);
-            self.ballast_force[i] = support.ballast_stiffness * us + support.ballast_damping * vs;
-            if !(w.is_finite() && wv.is_finite()) {
-                return Err(Error::Numerical(format!(
-                    "the solution blew up (non-finite probe value) at step {} (t = {} s)",
-                    self.step,
-                    self.time()
-                )));
+            match self.two_rails {
+                None => {
+                    self.ballast_force[i] =
+                        support.ballast_stiffness * us + support.ballast_damping * vs;
+                }
+                Some(t) => {
+                    self.ballast_force[i] = t.ballast_stiffness * us + t.ballast_damping * vs;
+                    self.sleeper_roll[i] = ut;
+                }
             }
         }
         Ok(())
@@ -291,6 +364,7 @@ impl Simulation {
                 .collect(),
             rail_x: mesh.node_positions(),
             sleeper_x: mesh.sleeper_positions(),
+            rails: self.model.rail_count(),
             load_count: self.spec.loads.len(),
             expected_rows: self.spec.step_count() / self.spec.output.every + 1,
             expected_snapshots: self.spec.output.snapshot_times.len(),
@@ -313,6 +387,7 @@ impl Simulation {
             rail_displacement: &self.rail_displacement,
             rail_velocity: &self.rail_velocity,
             sleeper_displacement: &self.sleeper_displacement,
+            sleeper_roll: &self.sleeper_roll,
             pad_force: &self.pad_force,
             ballast_force: &self.ballast_force,
         })
@@ -320,10 +395,15 @@ impl Simulation {
 
     fn record_snapshot(&mut self, recorder: &mut dyn Recorder, max: &mut f64) -> Result<()> {
         let u = self.newmark.displacement();
-        let nodes = self.snapshot_rail.len();
-        for node in 0..nodes {
-            self.snapshot_rail[node] = u[2 * node];
-            *max = max.max(u[2 * node].abs());
+        let nodes = self.model.mesh.node_count();
+        let rails = self.model.rail_count();
+        for rail in 0..rails {
+            let offset = self.model.rail_offset(rail);
+            for node in 0..nodes {
+                let w = u[offset + 2 * node];
+                self.snapshot_rail[node * rails + rail] = w;
+                *max = max.max(w.abs());
+            }
         }
         if !self.snapshot_rail.iter().all(|x| x.is_finite()) {
             return Err(Error::Numerical(format!(
@@ -332,10 +412,17 @@ impl Simulation {
                 self.time()
             )));
         }
+        let sleepers = self.model.mesh.sleepers;
+        let bounce = self.model.bounce_dof(0);
+        if let Some(roll) = self.model.roll_dof(0) {
+            self.snapshot_roll
+                .copy_from_slice(&u[roll..roll + sleepers]);
+        }
         recorder.snapshot(&Snapshot {
             time: self.time(),
             rail_displacement: &self.snapshot_rail,
-            sleeper_displacement: &u[2 * nodes..],
+            sleeper_displacement: &u[bounce..bounce + sleepers],
+            sleeper_roll: &self.snapshot_roll,
         })
     }
 

@@ -86,6 +86,7 @@ fn spec(
             start_from_static: loads.iter().any(|l| l.is_moving()),
         },
         loads,
+        load_rails: Vec::new(),
         output: OutputSettings {
             file: "validation-run.h5".into(),
             probes,

@@ -158,6 +158,7 @@ impl SyntheticRun {
             probe_sleeper_x: self.probes.iter().map(|&x| nearest_sleeper(x)).collect(),
             rail_x: self.rail_x(),
             sleeper_x: self.sleeper_x(),
+            rails: 1,
             load_count: self.loads,
             expected_rows: self.expected_rows(),
             expected_snapshots: self.snapshot_times.len(),
@@ -223,6 +224,7 @@ impl SyntheticRun {
                     rail_displacement: &w,
                     rail_velocity: &v,
                     sleeper_displacement: &ws,
+                    sleeper_roll: &[],
                     pad_force: &fp,
                     ballast_force: &fb,
                 })?;
@@ -241,6 +243,7 @@ impl SyntheticRun {
                     time: t,
                     rail_displacement: &rail,
                     sleeper_displacement: &sleepers,
+                    sleeper_roll: &[],
                 })?;
                 next_snapshot += 1;
             }

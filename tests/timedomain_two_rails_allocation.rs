@@ -1,0 +1,74 @@
+//! Each two-rail time step allocates nothing: a counting global allocator sees no allocation
+//! during 2,000 steps of a moving-load run on two rails (family solver and faer reference),
+//! probe sampling included. (A file of its own: the counter is global, and a second test
+//! running beside it would be counted.)
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use trackdyn::newmark::SolverKind;
+use trackdyn::timedomain::Simulation;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// The two-rail step (family solver: transforms, two chain products, two chain solves) and the
+/// faer reference on the full two-rail model allocate nothing either, probes included.
+#[test]
+fn two_rail_time_steps_allocate_nothing() {
+    let text = format!(
+        "[track]\nrails = 2\n{}\n{}",
+        common::track_tables(),
+        r#"
+[mesh]
+sleepers = 41
+elements_per_span = 4
+absorbing_length = 6.0
+[time]
+step = 2.0e-5
+duration = 0.04
+[[load]]
+kind = "moving"
+force = 1.0e5
+speed = 80.0
+start = -2.0
+rail = "left"
+[output]
+probes = [0.0, 0.3]
+"#
+    );
+    let scenario =
+        trackdyn::scenario::Scenario::from_str(&text, std::path::Path::new("test.toml")).unwrap();
+    let spec = scenario.run.as_ref().unwrap();
+    for solver in [SolverKind::BlockChain, SolverKind::FaerCholesky] {
+        let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
+        simulation.advance().unwrap();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..2000 {
+            simulation.advance().unwrap();
+            std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{solver:?}: allocations during the steps"
+        );
+    }
+}
