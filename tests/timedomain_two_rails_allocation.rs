@@ -15,9 +15,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Only the test's own thread counts: the test harness's main thread may allocate while
+    /// it waits (seen on a loaded machine), which says nothing about the time steps.
+    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTED.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -56,6 +64,7 @@ probes = [0.0, 0.3]
     let scenario =
         trackdyn::scenario::Scenario::from_str(&text, std::path::Path::new("test.toml")).unwrap();
     let spec = scenario.run.as_ref().unwrap();
+    COUNTED.with(|c| c.set(true));
     for solver in [SolverKind::BlockChain, SolverKind::FaerCholesky] {
         let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
         simulation.advance().unwrap();
