@@ -52,6 +52,7 @@ pub mod pad;
 pub mod scenario;
 pub mod signal;
 pub mod support;
+pub mod support_line;
 pub mod sweep;
 pub mod timedomain;
 pub mod track;

@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 pub mod keypath;
+pub mod supports;
 
 use serde::Deserialize;
 
@@ -128,6 +129,14 @@ pub struct ScenarioTables {
     pub load: Vec<LoadTable>,
     /// `[output]` of a time-domain run.
     pub output: Option<OutputTable>,
+    /// `[[zone]]` tables of a run: supports that differ along the track.
+    #[serde(default)]
+    pub zone: Vec<supports::ZoneTable>,
+    /// `[variation]` of a run: random scatter of the support stiffness per sleeper.
+    pub variation: Option<supports::VariationTable>,
+    /// `[[hanging_sleeper]]` tables of a run.
+    #[serde(default)]
+    pub hanging_sleeper: Vec<supports::HangingSleeperTable>,
 }
 
 /// Former name of [`ScenarioTables`].
@@ -184,6 +193,18 @@ impl ScenarioTables {
     pub fn run_spec(&self, track: &Track, path: &Path, text: &str) -> Result<Option<RunSpec>> {
         match &self.time {
             None => {
+                if !self.zone.is_empty()
+                    || self.variation.is_some()
+                    || !self.hanging_sleeper.is_empty()
+                {
+                    return Err(Error::MissingParameter {
+                        key: "time".into(),
+                        allowed: "[[zone]], [variation] and [[hanging_sleeper]] describe the \
+                                  finite track of a time-domain run (the Floquet solvers take \
+                                  one periodic support) and need [mesh], [time] and [[load]]"
+                            .into(),
+                    });
+                }
                 if self.mesh.is_some() || !self.load.is_empty() || self.output.is_some() {
                     return Err(Error::MissingParameter {
                         key: "time".into(),
@@ -203,7 +224,13 @@ impl ScenarioTables {
                 path,
                 text,
             )
-            .map(Some),
+            .and_then(|mut spec| {
+                spec.supports = supports::support_spec(&self.zone, self.variation.as_ref())?;
+                spec.hanging_sleepers = supports::hanging_sleepers(&self.hanging_sleeper)?;
+                let more = spec.validate(track)?;
+                spec.warnings = more;
+                Ok(Some(spec))
+            }),
         }
     }
 

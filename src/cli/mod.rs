@@ -4,9 +4,11 @@
 use clap::{Parser, Subcommand};
 
 pub mod decay;
+pub mod fe_receptance;
 pub mod fft;
 pub mod floquet;
 pub mod run;
+pub mod static_cmd;
 pub mod sweep;
 pub mod validate;
 
@@ -36,6 +38,12 @@ pub enum Command {
     DecayRate(decay::DecayArgs),
     /// Time-domain simulation of a run scenario (impulse, harmonic or moving loads).
     Run(run::RunArgs),
+    /// Static deflection and load distribution over the sleepers of a run scenario's track
+    /// under its loads at t = 0, hanging sleepers' contacts resolved.
+    Static(static_cmd::StaticArgs),
+    /// Receptance of a run scenario's meshed finite track (zones, variation) by a direct
+    /// frequency-domain solve.
+    FeReceptance(fe_receptance::FeReceptanceArgs),
     /// Receptance from a run's force and displacement histories (FFT).
     FftReceptance(fft::FftArgs),
     /// Parameter sweep of a scenario on every core (`sweep SWEEP.toml`), or as a Slurm job
@@ -98,6 +106,8 @@ pub fn main() -> i32 {
         Command::PadStudy(a) => floquet::pad_study(a),
         Command::DecayRate(a) => decay::execute(a),
         Command::Run(a) => run::execute(a),
+        Command::Static(a) => static_cmd::execute(a),
+        Command::FeReceptance(a) => fe_receptance::execute(a),
         Command::FftReceptance(a) => fft::execute(a),
         Command::Sweep(a) => sweep::execute(a),
         Command::Validate(a) => validate::execute(a),

@@ -15,6 +15,7 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
 use crate::support::SupportElements;
+use crate::support_line::SupportLine;
 use crate::track::Track;
 
 /// The assembled semi-discrete model of a finite track.
@@ -24,8 +25,14 @@ pub struct TrackModel {
     pub mesh: Mesh,
     /// The rail section.
     pub section: BeamSection,
-    /// The per-rail support (pad, half sleeper, half ballast) as springs, dashpots and a mass.
+    /// The per-rail support of the uniform tables (pad, half sleeper, half ballast) as
+    /// springs, dashpots and a mass; where the supports vary along the track, each sleeper's is
+    /// in `sleeper_supports`.
     pub support: SupportElements,
+    /// The support line: one description per sleeper, shared where equal.
+    pub support_line: SupportLine,
+    /// The per-rail support of each sleeper as assembled (left to right).
+    pub sleeper_supports: Vec<SupportElements>,
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
     /// Mass matrix [kg, kg m, kg m^2].
@@ -81,21 +88,54 @@ pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
     out
 }
 
+fn not_assemblable() -> Error {
+    Error::invalid(
+        "pad",
+        "(this pad or ballast)",
+        "the time domain assembles a spring-dashpot pad on a sprung sleeper without \
+         hysteretic loss factors",
+    )
+}
+
 impl TrackModel {
-    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`.
+    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`, every
+    /// sleeper on the support of the uniform tables.
     /// Loss factors are ignored here (the caller rejects them for time-domain runs).
     pub fn new(track: &Track, mesh: Mesh, absorbing: AbsorbingZone) -> Result<Self> {
+        let line = SupportLine::uniform(track, mesh.sleepers);
+        Self::with_support_line(track, mesh, absorbing, &line)
+    }
+
+    /// As [`TrackModel::new`] with each sleeper on its support from `line` (one entry per
+    /// sleeper of `mesh`): the sleeper's per-rail support is that of the track with its
+    /// properties ([`SupportLine::track_of_kind`]).
+    pub fn with_support_line(
+        track: &Track,
+        mesh: Mesh,
+        absorbing: AbsorbingZone,
+        line: &SupportLine,
+    ) -> Result<Self> {
         track.validate()?;
         absorbing.validate(mesh.start(), mesh.end())?;
+        if line.sleepers() != mesh.sleepers {
+            return Err(Error::Numerical(format!(
+                "support line of {} sleepers on a mesh of {}",
+                line.sleepers(),
+                mesh.sleepers
+            )));
+        }
         let section = BeamSection::of_rail(&track.rail);
-        let support = track.support().elements().ok_or_else(|| {
-            Error::invalid(
-                "pad",
-                "(this pad or ballast)",
-                "the time domain assembles a spring-dashpot pad on a sprung sleeper without \
-                 hysteretic loss factors",
-            )
-        })?;
+        let support = track.support().elements().ok_or_else(not_assemblable)?;
+        let kinds = (0..line.kinds.len())
+            .map(|kind| {
+                line.track_of_kind(track, kind)
+                    .support()
+                    .elements()
+                    .ok_or_else(not_assemblable)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let sleeper_supports: Vec<SupportElements> =
+            line.of_sleeper.iter().map(|&k| kinds[k]).collect();
         let n = mesh.dof_count();
         let mut m = CooMatrix::new(n, n);
         let mut c = CooMatrix::new(n, n);
@@ -126,7 +166,7 @@ impl TrackModel {
                 add_element(&mut c, &dofs, &zone.stiffness, absorbing.stiffness_damping);
             }
         }
-        for s in 0..mesh.sleepers {
+        for (s, support) in sleeper_supports.iter().enumerate() {
             let rail = mesh.deflection_dof(mesh.sleeper_node(s));
             let sleeper = mesh.sleeper_dof(s);
             add_spring(&mut k, rail, sleeper, support.pad_stiffness);
@@ -141,6 +181,8 @@ impl TrackModel {
             mesh,
             section,
             support,
+            support_line: line.clone(),
+            sleeper_supports,
             absorbing,
             mass: symmetrized(&CscMatrix::from(&m)),
             damping: symmetrized(&CscMatrix::from(&c)),

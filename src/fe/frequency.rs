@@ -124,3 +124,65 @@ impl<'a> FrequencyResponse<'a> {
         Ok((0..4).map(|k| u[dofs[k]] * weights[k]).sum())
     }
 }
+
+/// Receptances of a finite-element track over a frequency sweep (see
+/// [`fe_receptance_sweep`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeReceptanceSweep {
+    /// Frequencies [Hz].
+    pub frequency_hz: Vec<f64>,
+    /// Rail receptance `w(response_x) / F(force_x)` [m/N].
+    pub rail: Vec<C64>,
+    /// Receptance of the sleeper `sleeper` [m/N].
+    pub sleeper: Vec<C64>,
+}
+
+/// The receptance of `model` (a finite, absorbing-ended track, possibly non-uniform) by a
+/// direct solve at each frequency of `frequencies_hz`: rail deflection at `response_x` [m] and
+/// displacement of sleeper `sleeper` (mesh index) per unit force at `force_x` [m].
+pub fn fe_receptance_sweep(
+    model: &TrackModel,
+    frequencies_hz: &[f64],
+    force_x: f64,
+    response_x: f64,
+    sleeper: usize,
+) -> Result<FeReceptanceSweep> {
+    let mesh = &model.mesh;
+    if !mesh.contains(force_x) {
+        return Err(Error::invalid(
+            "force position",
+            force_x,
+            &format!(
+                "must lie on the meshed track [{}, {}] m",
+                mesh.start(),
+                mesh.end()
+            ),
+        ));
+    }
+    if !mesh.contains(response_x) {
+        return Err(Error::invalid(
+            "response position",
+            response_x,
+            &format!(
+                "must lie on the meshed track [{}, {}] m",
+                mesh.start(),
+                mesh.end()
+            ),
+        ));
+    }
+    let (dofs, weights) = consistent_load(mesh, &model.section, response_x)?;
+    let sleeper_dof = mesh.sleeper_dof(sleeper);
+    let mut solver = FrequencyResponse::new(model);
+    let mut rail = Vec::with_capacity(frequencies_hz.len());
+    let mut sleepers = Vec::with_capacity(frequencies_hz.len());
+    for &f in frequencies_hz {
+        let u = solver.response(f, force_x)?;
+        rail.push((0..4).map(|k| u[dofs[k]] * weights[k]).sum());
+        sleepers.push(u[sleeper_dof]);
+    }
+    Ok(FeReceptanceSweep {
+        frequency_hz: frequencies_hz.to_vec(),
+        rail,
+        sleeper: sleepers,
+    })
+}

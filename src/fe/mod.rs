@@ -12,6 +12,6 @@ pub mod mesh;
 pub use absorb::AbsorbingZone;
 pub use assemble::TrackModel;
 pub use element::BeamSection;
-pub use frequency::FrequencyResponse;
+pub use frequency::{fe_receptance_sweep, FeReceptanceSweep, FrequencyResponse};
 pub use loads::{Load, LoadKind, PulseShape};
 pub use mesh::Mesh;

@@ -23,6 +23,7 @@
 //! | `/snapshots/rail_displacement` | snapshots x rail nodes | m |
 //! | `/snapshots/x_sleeper` | sleepers | m |
 //! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
+//! | `/envelopes/...`, `/supports/...` | sleepers | per sleeper: see [`crate::output::hdf5_envelopes`] |
 //!
 //! Every dataset has a `units` attribute (variable-length UTF-8 string) and a `description`.
 //! `/probes/sleeper_displacement`, `/probes/pad_force` and `/probes/ballast_force` carry
@@ -366,6 +367,11 @@ fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
     string_attr(set, "description", description)
 }
 
+/// Sets a dataset's `units` and `description` attributes.
+pub(crate) fn describe_dataset(set: &Dataset, units: &str, description: &str) -> Result<()> {
+    describe(set, units, description)
+}
+
 /// A fixed 1-D dataset holding `values`.
 fn fixed_1d(
     group: &Group,
@@ -664,6 +670,11 @@ impl Recorder for Hdf5Recorder {
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         self.sets_and_widths("finish")?;
         self.complete(summary)
+    }
+
+    fn envelopes(&mut self, envelopes: &crate::timedomain::envelope::Envelopes) -> Result<()> {
+        self.sets_and_widths("envelopes")?;
+        crate::output::hdf5_envelopes::write_envelopes(self.file()?, envelopes)
     }
 }
 

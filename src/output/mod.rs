@@ -3,8 +3,10 @@
 
 pub mod atomic;
 pub mod decay_report;
+pub mod envelope_plot;
 pub mod floquet_report;
 pub mod hdf5;
+pub mod hdf5_envelopes;
 pub mod plot;
 pub mod run_file;
 pub mod run_plots;

@@ -75,7 +75,11 @@ pub fn check_plots_writable(
     snapshots: usize,
     force: bool,
 ) -> Result<()> {
-    for stem in plot_stems(probes, loads, moving, snapshots) {
+    let envelopes = crate::output::envelope_plot::ENVELOPE_STEM.to_string();
+    for stem in plot_stems(probes, loads, moving, snapshots)
+        .into_iter()
+        .chain([envelopes])
+    {
         for ext in ["png", "svg"] {
             atomic::check_writable(&dir.join(format!("{stem}.{ext}")), force)?;
         }
@@ -87,7 +91,11 @@ pub fn check_plots_writable(
 /// existing plot file is replaced only with `force`. Returns the files written.
 pub fn plot_result_file(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
     let data = read_run(result)?;
-    plot_run(&data, dir, force)
+    let mut written = plot_run(&data, dir, force)?;
+    written.extend(crate::output::envelope_plot::plot_envelopes(
+        result, dir, force,
+    )?);
+    Ok(written)
 }
 
 /// Writes the plots of `data` into `dir` (see the [module docs](self)). Returns the files

@@ -7,9 +7,11 @@
 
 use crate::error::Result;
 
+pub mod envelope;
 pub mod interaction;
 pub mod scenario;
 pub mod simulation;
+pub mod static_state;
 
 pub use scenario::RunSpec;
 pub use simulation::Simulation;
@@ -94,6 +96,12 @@ pub trait Recorder {
     fn snapshot(&mut self, snapshot: &Snapshot<'_>) -> Result<()>;
     /// Called once after the last step, with the run's summary.
     fn finish(&mut self, summary: &RunSummary) -> Result<()>;
+    /// Receives the per-sleeper envelopes of the whole run, once, just before
+    /// [`Recorder::finish`]. The default ignores them.
+    fn envelopes(&mut self, envelopes: &envelope::Envelopes) -> Result<()> {
+        let _ = envelopes;
+        Ok(())
+    }
 }
 
 /// What a finished run reports.
@@ -138,6 +146,8 @@ pub struct MemoryRecorder {
     pub snapshot_sleeper: Vec<Vec<f64>>,
     /// The summary given to [`Recorder::finish`].
     pub summary: Option<RunSummary>,
+    /// The per-sleeper envelopes given to [`Recorder::envelopes`].
+    pub envelopes: Option<envelope::Envelopes>,
 }
 
 impl Recorder for MemoryRecorder {
@@ -166,6 +176,10 @@ impl Recorder for MemoryRecorder {
     }
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         self.summary = Some(summary.clone());
+        Ok(())
+    }
+    fn envelopes(&mut self, envelopes: &envelope::Envelopes) -> Result<()> {
+        self.envelopes = Some(envelopes.clone());
         Ok(())
     }
 }

@@ -34,6 +34,8 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::loads::{Load, LoadKind, LoadTimeScale, PulseShape};
 use crate::fe::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
+use crate::scenario::supports::HangingSleeper;
+use crate::support_line::{SupportLine, SupportSpec};
 use crate::timedomain::OutputSettings;
 use crate::track::Track;
 
@@ -210,6 +212,10 @@ pub struct RunSpec {
     pub output: OutputSettings,
     /// The scenario file's text (provenance).
     pub scenario_text: String,
+    /// Supports that vary along the track (`[[zone]]`, `[variation]`); empty: uniform.
+    pub supports: SupportSpec,
+    /// Hanging sleepers (`[[hanging_sleeper]]`): their ballast a unilateral contact.
+    pub hanging_sleepers: Vec<HangingSleeper>,
     /// What is legal but unwise in this run, one sentence each that says what it costs (see
     /// [`RunSpec::validate`]); set by [`RunSpec::from_tables`], printed by the CLI on stderr and
     /// recorded in the result file. The library never prints them.
@@ -486,6 +492,8 @@ impl RunSpec {
                 snapshot_times,
             },
             scenario_text: text.to_string(),
+            supports: SupportSpec::default(),
+            hanging_sleepers: Vec::new(),
             warnings: Vec::new(),
         };
         spec.warnings = spec.validate(track)?;
@@ -504,6 +512,40 @@ impl RunSpec {
     /// Number of time steps.
     pub fn step_count(&self) -> usize {
         self.time.step_count()
+    }
+
+    /// The support line of this run on `mesh` (uniform without zones and variation); errors
+    /// name the `[[zone]]` or `[variation]` key.
+    pub fn support_line(&self, track: &Track, mesh: &Mesh) -> Result<SupportLine> {
+        if self.supports == SupportSpec::default() {
+            return Ok(SupportLine::uniform(track, mesh.sleepers));
+        }
+        SupportLine::build(track, &mesh.sleeper_positions(), &self.supports)
+    }
+
+    /// The mesh index (0 = leftmost) of each hanging sleeper; an error names the key of an
+    /// index off the mesh.
+    pub fn hanging_sleeper_indices(&self, mesh: &Mesh) -> Result<Vec<usize>> {
+        let middle = ((mesh.sleepers - 1) / 2) as i64;
+        self.hanging_sleepers
+            .iter()
+            .enumerate()
+            .map(|(i, h)| {
+                if h.sleeper.abs() > middle {
+                    Err(Error::invalid(
+                        &format!("hanging_sleeper[{i}].sleeper"),
+                        h.sleeper,
+                        &format!(
+                            "a sleeper index from -{middle} to {middle} (0 is the middle \
+                             sleeper at x = 0, {} sleepers)",
+                            mesh.sleepers
+                        ),
+                    ))
+                } else {
+                    Ok((h.sleeper + middle) as usize)
+                }
+            })
+            .collect()
     }
 
     /// Step index of each snapshot: the first step at or after its time.
@@ -556,6 +598,8 @@ impl RunSpec {
         time.newmark().validate()?;
         let mesh = self.mesh(track)?;
         self.mesh.absorbing.validate(mesh.start(), mesh.end())?;
+        self.support_line(track, &mesh)?;
+        self.hanging_sleeper_indices(&mesh)?;
         let (inner_start, inner_end) = self.mesh.absorbing.interior(mesh.start(), mesh.end());
         let track_range = format!(
             "the meshed track spans [{}, {}] m, its interior outside the absorbing zones \

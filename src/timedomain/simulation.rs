@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
 use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -18,6 +19,7 @@ struct Probe {
     weights: [f64; 4],
     rail_at_sleeper: usize,
     sleeper_dof: usize,
+    sleeper: usize,
 }
 
 /// One load's consistent nodal load at the current step: DOFs and values [N, N m].
@@ -60,7 +62,16 @@ impl Simulation {
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
         let warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
-        let model = TrackModel::new(track, mesh, spec.mesh.absorbing)?;
+        if !spec.hanging_sleepers.is_empty() {
+            return Err(Error::invalid(
+                "hanging_sleeper",
+                "(given)",
+                "hanging sleepers are resolved by `trackdyn static`; time-domain runs with \
+                 hanging sleepers are not in this version",
+            ));
+        }
+        let line = spec.support_line(track, &mesh)?;
+        let model = TrackModel::with_support_line(track, mesh, spec.mesh.absorbing, &line)?;
         let newmark = Newmark::new(
             &model.mass,
             &model.damping,
@@ -81,6 +92,7 @@ impl Simulation {
                     weights,
                     rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
                     sleeper_dof: mesh.sleeper_dof(sleeper),
+                    sleeper,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -251,8 +263,8 @@ impl Simulation {
     fn sample_probes(&mut self) -> Result<()> {
         let u = self.newmark.displacement();
         let v = self.newmark.velocity();
-        let support = self.model.support;
         for (i, probe) in self.probes.iter().enumerate() {
+            let support = self.model.sleeper_supports[probe.sleeper];
             let mut w = 0.0;
             let mut wv = 0.0;
             for k in 0..4 {
@@ -365,6 +377,8 @@ impl Simulation {
             next_snapshot += 1;
         }
         let report_every = (total / 500).max(1);
+        let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
+        envelopes.update(self.newmark.displacement(), self.newmark.velocity(), &[]);
         progress(0, total);
         for k in 1..=total {
             if cancel.load(Ordering::Relaxed) {
@@ -374,6 +388,7 @@ impl Simulation {
                 });
             }
             self.advance()?;
+            envelopes.update(self.newmark.displacement(), self.newmark.velocity(), &[]);
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;
             }
@@ -397,6 +412,7 @@ impl Simulation {
             wall_time: started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
         };
+        recorder.envelopes(envelopes.envelopes())?;
         recorder.finish(&summary)?;
         Ok(summary)
     }

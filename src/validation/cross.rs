@@ -93,6 +93,8 @@ fn spec(
             snapshot_times: Vec::new(),
         },
         scenario_text: String::new(),
+        supports: Default::default(),
+        hanging_sleepers: Vec::new(),
         warnings: Vec::new(),
     }
 }

@@ -1,0 +1,119 @@
+//! Per-sleeper envelopes over a run: the largest and smallest pad (rail-seat) force, ballast
+//! force and sleeper displacement that each sleeper saw at any step. Updated every step from
+//! the state, allocation-free; handed to the recorder once at the end of the run.
+//!
+//! Forces as the supports carry them (compression positive, down positive): the pad force
+//! `k_p (w_rail - u_sleeper) + c_p (v_rail - v_sleeper)`, the ballast force `k_b u + c_b v`, or,
+//! for a hanging sleeper, its contact force.
+
+use crate::fe::assemble::TrackModel;
+use crate::support_line::{DrawnVariation, SleeperProperties};
+
+/// Envelopes per sleeper (left to right), in N and m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Envelopes {
+    /// Sleeper positions [m].
+    pub sleeper_x: Vec<f64>,
+    /// Largest pad force [N].
+    pub pad_force_max: Vec<f64>,
+    /// Smallest pad force [N] (negative: the pad pulls the rail down).
+    pub pad_force_min: Vec<f64>,
+    /// Largest ballast force [N].
+    pub ballast_force_max: Vec<f64>,
+    /// Smallest ballast force [N].
+    pub ballast_force_min: Vec<f64>,
+    /// Largest sleeper displacement [m] (down positive).
+    pub sleeper_displacement_max: Vec<f64>,
+    /// Smallest sleeper displacement [m] (negative: lifted).
+    pub sleeper_displacement_min: Vec<f64>,
+    /// The support properties of each sleeper (the support line, in the uniform tables'
+    /// units), written beside the envelopes.
+    pub properties: Vec<SleeperProperties>,
+    /// The random factors drawn by a `[variation]`, if any.
+    pub drawn: Option<DrawnVariation>,
+    /// Indices of the hanging sleepers (their ballast force is the contact force).
+    pub hanging: Vec<usize>,
+}
+
+/// Where each sleeper's quantities are read from.
+#[derive(Debug, Clone)]
+pub struct EnvelopeTracker {
+    rail_dof: Vec<usize>,
+    sleeper_dof: Vec<usize>,
+    pad: Vec<(f64, f64)>,
+    ballast: Vec<(f64, f64)>,
+    /// Sleepers whose ballast is a contact (their force comes from the contact).
+    contact_of: Vec<Option<usize>>,
+    envelopes: Envelopes,
+}
+
+impl EnvelopeTracker {
+    /// A tracker of every sleeper of `model`; `hanging` lists (sleeper, contact index) of the
+    /// sleepers whose ballast is a unilateral contact.
+    pub fn new(model: &TrackModel, hanging: &[(usize, usize)]) -> Self {
+        let mesh = &model.mesh;
+        let n = mesh.sleepers;
+        let mut contact_of = vec![None; n];
+        for &(s, c) in hanging {
+            contact_of[s] = Some(c);
+        }
+        let far = |sign: f64| vec![sign * f64::INFINITY; n];
+        EnvelopeTracker {
+            rail_dof: (0..n)
+                .map(|s| mesh.deflection_dof(mesh.sleeper_node(s)))
+                .collect(),
+            sleeper_dof: (0..n).map(|s| mesh.sleeper_dof(s)).collect(),
+            pad: model
+                .sleeper_supports
+                .iter()
+                .map(|e| (e.pad_stiffness, e.pad_damping))
+                .collect(),
+            ballast: model
+                .sleeper_supports
+                .iter()
+                .map(|e| (e.ballast_stiffness, e.ballast_damping))
+                .collect(),
+            contact_of,
+            envelopes: Envelopes {
+                sleeper_x: mesh.sleeper_positions(),
+                pad_force_max: far(-1.0),
+                pad_force_min: far(1.0),
+                ballast_force_max: far(-1.0),
+                ballast_force_min: far(1.0),
+                sleeper_displacement_max: far(-1.0),
+                sleeper_displacement_min: far(1.0),
+                properties: (0..n).map(|s| *model.support_line.properties(s)).collect(),
+                drawn: model.support_line.drawn.clone(),
+                hanging: hanging.iter().map(|&(s, _)| s).collect(),
+            },
+        }
+    }
+
+    /// Takes the state `u`, `v` [m, m/s] and the contact forces [N] into the envelopes.
+    pub fn update(&mut self, u: &[f64], v: &[f64], contact_forces: &[f64]) {
+        let e = &mut self.envelopes;
+        for s in 0..self.sleeper_dof.len() {
+            let (r, d) = (self.rail_dof[s], self.sleeper_dof[s]);
+            let (kp, cp) = self.pad[s];
+            let pad = kp * (u[r] - u[d]) + cp * (v[r] - v[d]);
+            let ballast = match self.contact_of[s] {
+                Some(c) => contact_forces[c],
+                None => {
+                    let (kb, cb) = self.ballast[s];
+                    kb * u[d] + cb * v[d]
+                }
+            };
+            e.pad_force_max[s] = e.pad_force_max[s].max(pad);
+            e.pad_force_min[s] = e.pad_force_min[s].min(pad);
+            e.ballast_force_max[s] = e.ballast_force_max[s].max(ballast);
+            e.ballast_force_min[s] = e.ballast_force_min[s].min(ballast);
+            e.sleeper_displacement_max[s] = e.sleeper_displacement_max[s].max(u[d]);
+            e.sleeper_displacement_min[s] = e.sleeper_displacement_min[s].min(u[d]);
+        }
+    }
+
+    /// The envelopes so far.
+    pub fn envelopes(&self) -> &Envelopes {
+        &self.envelopes
+    }
+}

@@ -1,0 +1,148 @@
+//! The static state of a run's track under its loads at t = 0 (their initial positions and
+//! forces): rail and sleeper deflection, and the load distribution over the sleepers (each
+//! sleeper's rail-seat (pad) force and ballast force), with the hanging sleepers' ballast
+//! contacts resolved by the local-nonlinearity mechanism
+//! ([`crate::timedomain::interaction::static_with_supports`]: Newton on the contact forces with
+//! the static flexibility `N^T K^-1 N`, converged to the tolerance of
+//! [`crate::newmark::local`]).
+//!
+//! A hanging sleeper's ballast is taken out of the linear track and becomes a unilateral
+//! contact ([`hanging_supports`]): compression `u_sleeper - gap`, force `k_b (u - gap)` when
+//! positive, never tension.
+
+use crate::contact::ContactLaw;
+use crate::error::{Error, Result};
+use crate::fe::assemble::TrackModel;
+use crate::fe::loads::consistent_load;
+use crate::newmark::flexibility::ChainLayout;
+use crate::timedomain::interaction::{static_with_supports, StaticFailure, SupportSetup};
+use crate::timedomain::scenario::RunSpec;
+use crate::track::Track;
+
+/// The static state of a track, per rail (one-rail model).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticState {
+    /// Rail node positions [m].
+    pub x_rail: Vec<f64>,
+    /// Rail deflection at each node [m], down positive.
+    pub rail_displacement: Vec<f64>,
+    /// Sleeper positions [m].
+    pub x_sleeper: Vec<f64>,
+    /// Sleeper displacement [m], down positive.
+    pub sleeper_displacement: Vec<f64>,
+    /// Rail-seat (pad) force of each sleeper [N], compression positive.
+    pub pad_force: Vec<f64>,
+    /// Ballast force under each sleeper (per rail) [N], compression positive.
+    pub ballast_force: Vec<f64>,
+    /// Total vertical load on the rail at t = 0 [N].
+    pub total_load: f64,
+    /// The hanging sleepers: (mesh index, gap [m], contact force [N]).
+    pub hanging: Vec<(usize, f64, f64)>,
+}
+
+/// Adds `value` to the stored entry `(i, j)` of `a` (which must be in its pattern).
+fn add_at(a: &mut nalgebra_sparse::CscMatrix<f64>, i: usize, j: usize, value: f64) -> Result<()> {
+    let (offsets, indices) = (a.col_offsets(), a.row_indices());
+    let range = offsets[j]..offsets[j + 1];
+    let k = range.start
+        + indices[range]
+            .binary_search(&i)
+            .map_err(|_| Error::Numerical(format!("entry ({i}, {j}) not in the pattern")))?;
+    a.values_mut()[k] += value;
+    Ok(())
+}
+
+/// Takes the ballast of each sleeper in `sleepers` (mesh indices, with their gaps [m]) out of
+/// `model`'s stiffness and damping and returns the unilateral contacts that replace it: the
+/// ballast's own stiffness and damping, no tension.
+pub fn hanging_supports(
+    model: &mut TrackModel,
+    sleepers: &[(usize, f64)],
+) -> Result<Vec<SupportSetup>> {
+    sleepers
+        .iter()
+        .map(|&(s, gap)| {
+            let dof = model.mesh.sleeper_dof(s);
+            let e = model.sleeper_supports[s];
+            add_at(&mut model.stiffness, dof, dof, -e.ballast_stiffness)?;
+            add_at(&mut model.damping, dof, dof, -e.ballast_damping)?;
+            Ok(SupportSetup {
+                dof,
+                gap,
+                law: ContactLaw::Linear {
+                    stiffness: e.ballast_stiffness,
+                    damping: e.ballast_damping,
+                    tension: false,
+                },
+                label: "hanging_sleeper",
+            })
+        })
+        .collect()
+}
+
+/// The static state of `spec`'s track (with its zones, variation and hanging sleepers) under
+/// its loads at t = 0.
+pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
+    let mesh = spec.mesh(track)?;
+    let line = spec.support_line(track, &mesh)?;
+    let mut model = TrackModel::with_support_line(track, mesh, spec.mesh.absorbing, &line)?;
+    let hanging: Vec<(usize, f64)> = spec
+        .hanging_sleeper_indices(&mesh)?
+        .into_iter()
+        .zip(spec.hanging_sleepers.iter().map(|h| h.gap))
+        .collect();
+    let supports = hanging_supports(&mut model, &hanging)?;
+    let mut load = vec![0.0; model.dof_count()];
+    let mut total_load = 0.0;
+    for (i, l) in spec.loads.iter().enumerate() {
+        let (x, f) = (l.position(0.0), l.force(0.0));
+        let (dofs, w) = consistent_load(&mesh, &model.section, x)
+            .map_err(|_| Error::invalid(&format!("load[{i}]"), x, "must stand on the track"))?;
+        for k in 0..4 {
+            load[dofs[k]] += f * w[k];
+        }
+        total_load += f;
+    }
+    let (u, forces) = static_with_supports(
+        &model.stiffness,
+        &ChainLayout::of_mesh(&mesh),
+        &load,
+        &supports,
+    )
+    .map_err(|e| match e {
+        StaticFailure::Contact(f) => Error::Numerical(format!(
+            "the hanging sleepers' static contact forces did not converge: {f:?}"
+        )),
+        StaticFailure::Other(e) => e,
+    })?;
+    let rail: Vec<usize> = (0..mesh.sleepers)
+        .map(|s| mesh.deflection_dof(mesh.sleeper_node(s)))
+        .collect();
+    let sleeper_displacement: Vec<f64> =
+        (0..mesh.sleepers).map(|s| u[mesh.sleeper_dof(s)]).collect();
+    let pad_force = (0..mesh.sleepers)
+        .map(|s| model.sleeper_supports[s].pad_stiffness * (u[rail[s]] - sleeper_displacement[s]))
+        .collect();
+    let mut ballast_force: Vec<f64> = (0..mesh.sleepers)
+        .map(|s| model.sleeper_supports[s].ballast_stiffness * sleeper_displacement[s])
+        .collect();
+    for (&(s, _), &f) in hanging.iter().zip(&forces) {
+        ballast_force[s] = f;
+    }
+    Ok(StaticState {
+        x_rail: mesh.node_positions(),
+        rail_displacement: (0..mesh.node_count())
+            .map(|n| u[mesh.deflection_dof(n)])
+            .collect(),
+        x_sleeper: mesh.sleeper_positions(),
+        sleeper_displacement,
+        pad_force,
+        ballast_force,
+        total_load,
+        hanging: hanging
+            .iter()
+            .zip(&forces)
+            .map(|(&(s, gap), &f)| (s, gap, f))
+            .collect(),
+    })
+}
