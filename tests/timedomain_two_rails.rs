@@ -290,3 +290,28 @@ fn two_rail_result_files_have_the_issue_layout() {
         &memory.snapshot_roll[2][..]
     );
 }
+
+/// Two rails on a non-uniform track (issue 11's zones): each sleeper's pads, mass, roll
+/// inertia and ballast from its support; the family solver (per-sleeper supports in both
+/// one-rail chains) still equals faer on the full physical model.
+#[test]
+fn family_solver_equals_faer_on_a_two_rail_track_with_zones() {
+    let mut run = impulse("rail = \"left\"", 0.1);
+    run.push_str(
+        r#"
+[[zone]]
+from = -1.0
+to = 2.0
+ballast.stiffness = 9.0e7
+sleeper.mass = 400.0
+pad.stiffness = 1.2e8
+ramp = "cosine"
+ramp_length = 0.9
+"#,
+    );
+    let s = scenario(true, 2, "", &run);
+    let (worst, peak) = family_vs_faer(&s, 1000);
+    println!("zones: {worst:e} of {peak:e}");
+    assert!(peak > 1e-6);
+    assert!(worst <= 1e-10 * peak, "{worst:e} for peak {peak:e}");
+}

@@ -96,8 +96,18 @@ impl<'a> FrequencyResponse<'a> {
     }
 
     /// Complex displacement amplitudes [m, rad] of every DOF under a unit point force at
-    /// `force_x` [m] at `frequency` [Hz] (`frequency = 0` is the static solution).
+    /// `force_x` [m] at `frequency` [Hz] (`frequency = 0` is the static solution); on two
+    /// rails the force is on the left rail.
     pub fn response(&mut self, frequency: f64, force_x: f64) -> Result<Vec<C64>> {
+        let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, force_x)?;
+        let load: Vec<(usize, f64)> = dofs.into_iter().zip(weights).collect();
+        self.response_to(frequency, &load)
+    }
+
+    /// Complex displacement amplitudes [m, rad] of every DOF under the nodal load `load`
+    /// (`(DOF, value [N, N m])` pairs, summed where a DOF repeats) at `frequency` [Hz]: e.g.
+    /// a point force on the right rail of a two-rail model.
+    pub fn response_to(&mut self, frequency: f64, load: &[(usize, f64)]) -> Result<Vec<C64>> {
         if !(frequency.is_finite() && frequency >= 0.0) {
             return Err(Error::invalid(
                 "frequency",
@@ -105,12 +115,16 @@ impl<'a> FrequencyResponse<'a> {
                 "must be a finite number >= 0 [Hz]",
             ));
         }
-        let lu = self.factor(frequency)?;
-        let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, force_x)?;
         let n = self.model.dof_count();
+        if let Some(&(dof, _)) = load.iter().find(|(dof, _)| *dof >= n) {
+            return Err(Error::Numerical(format!(
+                "load on DOF {dof}; the model has {n}"
+            )));
+        }
+        let lu = self.factor(frequency)?;
         let mut rhs = Mat::<C64>::zeros(n, 1);
-        for k in 0..4 {
-            rhs[(dofs[k], 0)] += C64::new(weights[k], 0.0);
+        for &(dof, value) in load {
+            rhs[(dof, 0)] += C64::new(value, 0.0);
         }
         let x = lu.solve(&rhs);
         Ok((0..n).map(|i| x[(i, 0)]).collect())
@@ -123,4 +137,71 @@ impl<'a> FrequencyResponse<'a> {
         let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, response_x)?;
         Ok((0..4).map(|k| u[dofs[k]] * weights[k]).sum())
     }
+}
+
+/// Receptances of a finite-element track over a frequency sweep (see
+/// [`fe_receptance_sweep`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeReceptanceSweep {
+    /// Frequencies [Hz].
+    pub frequency_hz: Vec<f64>,
+    /// Rail receptance `w(response_x) / F(force_x)` [m/N].
+    pub rail: Vec<C64>,
+    /// Receptance of the sleeper `sleeper` [m/N].
+    pub sleeper: Vec<C64>,
+}
+
+/// The receptance of `model` (a finite, absorbing-ended track, possibly non-uniform) by a
+/// direct solve at each frequency of `frequencies_hz`: rail deflection at `response_x` [m] and
+/// displacement of sleeper `sleeper` (mesh index) per unit force at `force_x` [m].
+pub fn fe_receptance_sweep(
+    model: &TrackModel,
+    frequencies_hz: &[f64],
+    force_x: f64,
+    response_x: f64,
+    sleeper: usize,
+) -> Result<FeReceptanceSweep> {
+    let mesh = &model.mesh;
+    if !mesh.contains(force_x) {
+        return Err(Error::invalid(
+            "force position",
+            force_x,
+            &format!(
+                "must lie on the meshed track [{}, {}] m",
+                mesh.start(),
+                mesh.end()
+            ),
+        ));
+    }
+    if !mesh.contains(response_x) {
+        return Err(Error::invalid(
+            "response position",
+            response_x,
+            &format!(
+                "must lie on the meshed track [{}, {}] m",
+                mesh.start(),
+                mesh.end()
+            ),
+        ));
+    }
+    let (dofs, weights) = consistent_load(mesh, &model.section, response_x)?;
+    // The seat under the loaded rail: the sleeper's displacement (one rail), or on two rails
+    // (force on the left rail) its bounce plus `a` times its roll.
+    let sleeper_dof = model.bounce_dof(sleeper);
+    let seat_roll = model
+        .roll_dof(sleeper)
+        .zip(model.two_rails.as_ref().map(|t| t.half_seat_distance));
+    let mut solver = FrequencyResponse::new(model);
+    let mut rail = Vec::with_capacity(frequencies_hz.len());
+    let mut sleepers = Vec::with_capacity(frequencies_hz.len());
+    for &f in frequencies_hz {
+        let u = solver.response(f, force_x)?;
+        rail.push((0..4).map(|k| u[dofs[k]] * weights[k]).sum());
+        sleepers.push(u[sleeper_dof] + seat_roll.map_or(C64::new(0.0, 0.0), |(t, a)| a * u[t]));
+    }
+    Ok(FeReceptanceSweep {
+        frequency_hz: frequencies_hz.to_vec(),
+        rail,
+        sleeper: sleepers,
+    })
 }

@@ -13,6 +13,6 @@ pub mod two_rails;
 pub use absorb::AbsorbingZone;
 pub use assemble::TrackModel;
 pub use element::BeamSection;
-pub use frequency::FrequencyResponse;
+pub use frequency::{fe_receptance_sweep, FeReceptanceSweep, FrequencyResponse};
 pub use loads::{Load, LoadKind, LoadRail, PulseShape};
 pub use mesh::Mesh;

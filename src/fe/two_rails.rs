@@ -84,13 +84,8 @@ pub struct FamilyModels {
 pub struct TwoRails {
     /// Half the rail-seat distance `a = l_P / 2` [m].
     pub half_seat_distance: f64,
-    /// Mass of the whole sleeper [kg].
-    pub sleeper_mass: f64,
-    /// Ballast stiffness under the whole sleeper [N/m].
-    pub ballast_stiffness: f64,
-    /// Ballast damping under the whole sleeper [N s/m].
-    pub ballast_damping: f64,
-    /// The roll, `None` for a sleeper that only bounces (`sleeper.roll = false`).
+    /// The roll of the uniform tables, `None` for sleepers that only bounce
+    /// (`sleeper.roll = false`); each sleeper's is that of its support.
     pub roll: Option<RollElements>,
     /// The one-rail models of the two wave families.
     pub families: FamilyModels,
@@ -120,22 +115,15 @@ fn csc(coo: &CooMatrix<f64>) -> CscMatrix<f64> {
     symmetrized(&CscMatrix::from(coo))
 }
 
-/// A one-rail model on `mesh` with the support `pad` on `seat`: the sprung seat as in the
+/// A one-rail model on `mesh` with sleeper `s` on `supports[s]`: the sprung seat as in the
 /// one-rail assembly, a fixed seat as the pad to the ground with an inert placeholder sleeper
 /// DOF (unit stiffness, no mass, no damping, no coupling).
 fn family_model(
     mesh: &Mesh,
     section: &BeamSection,
     absorbing: &AbsorbingZone,
-    support: &Support,
+    supports: &[Support],
 ) -> Result<Matrices> {
-    let (pad_stiffness, pad_damping) = support.pad.spring_dashpot().ok_or_else(|| {
-        Error::invalid(
-            "pad",
-            "(this pad)",
-            "the time domain assembles a spring-dashpot pad without hysteretic loss factors",
-        )
-    })?;
     let n = mesh.dof_count();
     let (mut m, mut c, mut k) = (
         CooMatrix::new(n, n),
@@ -143,7 +131,14 @@ fn family_model(
         CooMatrix::new(n, n),
     );
     add_rail_elements(&mut k, &mut m, &mut c, mesh, section, absorbing, 0);
-    for s in 0..mesh.sleepers {
+    for (s, support) in supports.iter().enumerate() {
+        let (pad_stiffness, pad_damping) = support.pad.spring_dashpot().ok_or_else(|| {
+            Error::invalid(
+                "pad",
+                "(this pad)",
+                "the time domain assembles a spring-dashpot pad without hysteretic loss factors",
+            )
+        })?;
         let rail = mesh.deflection_dof(mesh.sleeper_node(s));
         let sleeper = mesh.sleeper_dof(s);
         match support.seat {
@@ -176,38 +171,56 @@ fn family_model(
     })
 }
 
-/// The physical two-rail matrices `(M, C, K)` on `mesh` and the two-rail description, for
-/// [`crate::fe::assemble::TrackModel::new`] (module docs). `support` is the per-rail support of
-/// the symmetric motion (its pad is the pad of both rails).
+/// The physical two-rail matrices on `mesh` and the two-rail description, for
+/// [`crate::fe::assemble::TrackModel::with_support_line`] (module docs): sleeper `s` (its pads,
+/// mass, roll inertia and ballast) as the uniform tables of `sleeper_tracks[s]` say, `track`
+/// giving the rail and the uniform values of the description.
 pub(crate) fn assemble(
     track: &Track,
+    sleeper_tracks: &[Track],
     mesh: &Mesh,
     section: &BeamSection,
     absorbing: &AbsorbingZone,
-    support: &SupportElements,
 ) -> Result<(Matrices, TwoRails)> {
+    if sleeper_tracks.len() != mesh.sleepers {
+        return Err(Error::Numerical(format!(
+            "{} sleeper supports on a mesh of {} sleepers",
+            sleeper_tracks.len(),
+            mesh.sleepers
+        )));
+    }
     let a = 0.5 * track.sleeper.rail_seat_distance;
-    let roll = if track.sleeper.roll {
+    let roll_of = |t: &Track| -> Result<Option<RollElements>> {
+        if !t.sleeper.roll {
+            return Ok(None);
+        }
         let missing = |key: &str| Error::MissingParameter {
             key: key.into(),
             allowed: "a rolling sleeper needs it (see sleeper.roll)".into(),
         };
-        Some(RollElements {
-            inertia: track
+        Ok(Some(RollElements {
+            inertia: t
                 .sleeper
                 .rotational_inertia
                 .ok_or_else(|| missing("sleeper.rotational_inertia"))?,
-            stiffness: track
+            stiffness: t
                 .ballast
                 .rotational_stiffness
                 .ok_or_else(|| missing("ballast.rotational_stiffness"))?,
-            damping: track
+            damping: t
                 .ballast
                 .rotational_damping
                 .ok_or_else(|| missing("ballast.rotational_damping"))?,
-        })
-    } else {
-        None
+        }))
+    };
+    let roll = roll_of(track)?;
+    let not_assemblable = || {
+        Error::invalid(
+            "pad",
+            "(this pad or ballast)",
+            "the time domain assembles a spring-dashpot pad on a sprung sleeper without \
+             hysteretic loss factors",
+        )
     };
     let n = dof_count(mesh, roll.is_some());
     let (mut m, mut c, mut k) = (
@@ -219,19 +232,24 @@ pub(crate) fn assemble(
         let offset = rail_offset(mesh, rail);
         add_rail_elements(&mut k, &mut m, &mut c, mesh, section, absorbing, offset);
     }
-    let (mass, ballast_k, ballast_c) = (
-        track.sleeper.mass,
-        track.ballast.stiffness,
-        track.ballast.damping,
-    );
-    for s in 0..mesh.sleepers {
+    for (s, sleeper_track) in sleeper_tracks.iter().enumerate() {
+        let support: SupportElements = sleeper_track
+            .support()
+            .elements()
+            .ok_or_else(not_assemblable)?;
+        let (mass, ballast_k, ballast_c) = (
+            sleeper_track.sleeper.mass,
+            sleeper_track.ballast.stiffness,
+            sleeper_track.ballast.damping,
+        );
         let z = bounce_dof(mesh, s);
         let zone =
             absorbing.mass_damping * absorbing.profile(mesh.sleeper_x(s), mesh.start(), mesh.end());
         m.push(z, z, mass);
         k.push(z, z, ballast_k);
         c.push(z, z, ballast_c + zone * mass);
-        if let Some(r) = roll {
+        let sleeper_roll = roll_of(sleeper_track)?;
+        if let Some(r) = sleeper_roll {
             let t = roll_dof(mesh, s);
             m.push(t, t, r.inertia);
             k.push(t, t, r.stiffness);
@@ -263,14 +281,19 @@ pub(crate) fn assemble(
             }
         }
     }
-    let antisymmetric = track
-        .antisymmetric_support()
-        .ok_or_else(|| Error::MissingParameter {
-            key: "sleeper.rotational_inertia".into(),
-            allowed: "a rolling sleeper needs its roll data (see sleeper.roll)".into(),
-        })?;
+    let symmetric: Vec<Support> = sleeper_tracks.iter().map(Track::support).collect();
+    let antisymmetric = sleeper_tracks
+        .iter()
+        .map(|t| {
+            t.antisymmetric_support()
+                .ok_or_else(|| Error::MissingParameter {
+                    key: "sleeper.rotational_inertia".into(),
+                    allowed: "a rolling sleeper needs its roll data (see sleeper.roll)".into(),
+                })
+        })
+        .collect::<Result<Vec<_>>>()?;
     let families = FamilyModels {
-        symmetric: family_model(mesh, section, absorbing, &track.support())?,
+        symmetric: family_model(mesh, section, absorbing, &symmetric)?,
         antisymmetric: family_model(mesh, section, absorbing, &antisymmetric)?,
         nodes: mesh.node_count(),
         sleepers: mesh.sleepers,
@@ -285,9 +308,6 @@ pub(crate) fn assemble(
         },
         TwoRails {
             half_seat_distance: a,
-            sleeper_mass: mass,
-            ballast_stiffness: ballast_k,
-            ballast_damping: ballast_c,
             roll,
             families,
         },

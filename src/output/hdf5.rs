@@ -23,6 +23,7 @@
 //! | `/snapshots/rail_displacement` | snapshots x rail nodes | m |
 //! | `/snapshots/x_sleeper` | sleepers | m |
 //! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
+//! | `/envelopes/...`, `/supports/...` | sleepers | per sleeper: see [`crate::output::hdf5_envelopes`] |
 //!
 //! On a two-rail track (`[track] rails = 2`) the rail quantities gain a last axis of 2 (left,
 //! right; a `rails` attribute `["left", "right"]` on each says so), the sleeper displacement is
@@ -417,6 +418,11 @@ pub(crate) fn write_scalar_attr<T: hdf5::H5Type>(
 fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
     string_attr(set, "units", units)?;
     string_attr(set, "description", description)
+}
+
+/// Sets a dataset's `units` and `description` attributes.
+pub(crate) fn describe_dataset(set: &Dataset, units: &str, description: &str) -> Result<()> {
+    describe(set, units, description)
 }
 
 /// A fixed 1-D dataset holding `values`.
@@ -886,6 +892,11 @@ impl Recorder for Hdf5Recorder {
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         self.sets_and_widths("finish")?;
         self.complete(summary)
+    }
+
+    fn envelopes(&mut self, envelopes: &crate::timedomain::envelope::Envelopes) -> Result<()> {
+        self.sets_and_widths("envelopes")?;
+        crate::output::hdf5_envelopes::write_envelopes(self.file()?, envelopes)
     }
 }
 

@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
 use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -21,6 +22,7 @@ struct Probe {
     sleeper_dof: usize,
     /// Roll DOF of the sleeper (two rails with rolling sleepers).
     roll_dof: Option<usize>,
+    sleeper: usize,
 }
 
 /// One load's consistent nodal load at the current step: DOFs and values [N, N m] (four per
@@ -31,14 +33,12 @@ struct NodalLoad {
     values: [f64; 8],
 }
 
-/// What the probes of a two-rail model need besides the DOFs: the right rail's DOF offset,
-/// half the seat distance and the whole sleeper's ballast.
+/// What the probes of a two-rail model need besides the DOFs: the right rail's DOF offset and
+/// half the seat distance.
 #[derive(Debug, Clone, Copy)]
 struct TwoRailProbe {
     right: usize,
     half_seat_distance: f64,
-    ballast_stiffness: f64,
-    ballast_damping: f64,
 }
 
 /// A time-domain simulation of one run on one track: assembled model, factored integrator,
@@ -77,7 +77,16 @@ impl Simulation {
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
         let warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
-        let model = TrackModel::new(track, mesh, spec.mesh.absorbing)?;
+        if !spec.hanging_sleepers.is_empty() {
+            return Err(Error::invalid(
+                "hanging_sleeper",
+                "(given)",
+                "hanging sleepers are resolved by `trackdyn static`; time-domain runs with \
+                 hanging sleepers are not in this version",
+            ));
+        }
+        let line = spec.support_line(track, &mesh)?;
+        let model = TrackModel::with_support_line(track, mesh, spec.mesh.absorbing, &line)?;
         let newmark = match (&model.two_rails, solver) {
             (Some(two), SolverKind::BlockChain) => Newmark::with_families(
                 &model.stiffness,
@@ -108,6 +117,7 @@ impl Simulation {
                     rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
                     sleeper_dof: model.bounce_dof(sleeper),
                     roll_dof: model.roll_dof(sleeper),
+                    sleeper,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -116,8 +126,6 @@ impl Simulation {
         let two_rails = model.two_rails.as_ref().map(|two| TwoRailProbe {
             right: model.rail_offset(1),
             half_seat_distance: two.half_seat_distance,
-            ballast_stiffness: two.ballast_stiffness,
-            ballast_damping: two.ballast_damping,
         });
         let roll_count = if rails == 2 { n_probes } else { 0 };
         let mut simulation = Simulation {
@@ -305,8 +313,8 @@ impl Simulation {
     fn sample_probes(&mut self) -> Result<()> {
         let u = self.newmark.displacement();
         let v = self.newmark.velocity();
-        let support = self.model.support;
         for (i, probe) in self.probes.iter().enumerate() {
+            let support = self.model.sleeper_supports[probe.sleeper];
             let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
             let (ut, vt) = probe.roll_dof.map_or((0.0, 0.0), |d| (u[d], v[d]));
             let (rails, right, a) = match self.two_rails {
@@ -341,8 +349,10 @@ impl Simulation {
                     self.ballast_force[i] =
                         support.ballast_stiffness * us + support.ballast_damping * vs;
                 }
-                Some(t) => {
-                    self.ballast_force[i] = t.ballast_stiffness * us + t.ballast_damping * vs;
+                Some(_) => {
+                    // The whole sleeper's ballast: twice the per-rail (half) share.
+                    self.ballast_force[i] =
+                        2.0 * (support.ballast_stiffness * us + support.ballast_damping * vs);
                     self.sleeper_roll[i] = ut;
                 }
             }
@@ -452,6 +462,8 @@ impl Simulation {
             next_snapshot += 1;
         }
         let report_every = (total / 500).max(1);
+        let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
+        envelopes.update(self.newmark.displacement(), self.newmark.velocity(), &[]);
         progress(0, total);
         for k in 1..=total {
             if cancel.load(Ordering::Relaxed) {
@@ -461,6 +473,7 @@ impl Simulation {
                 });
             }
             self.advance()?;
+            envelopes.update(self.newmark.displacement(), self.newmark.velocity(), &[]);
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;
             }
@@ -484,6 +497,7 @@ impl Simulation {
             wall_time: started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
         };
+        recorder.envelopes(envelopes.envelopes())?;
         recorder.finish(&summary)?;
         Ok(summary)
     }
