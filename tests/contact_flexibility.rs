@@ -8,7 +8,7 @@ use nalgebra_sparse::CscMatrix;
 use trackdyn::fe::loads::consistent_load;
 use trackdyn::fe::{AbsorbingZone, Mesh, TrackModel};
 use trackdyn::newmark::flexibility::{ChainInverse, ChainLayout, Coupling};
-use trackdyn::newmark::{effective_stiffness, FaerCholesky, NewmarkParameters};
+use trackdyn::newmark::{effective_stiffness, FaerCholesky, NewmarkParameters, SystemMatrix};
 use trackdyn::track::Track;
 
 struct Case {
@@ -42,7 +42,7 @@ fn cases() -> Vec<Case> {
         }
         out.push(Case {
             name: "static",
-            matrix: model.stiffness.clone(),
+            matrix: model.stiffness.csc().clone(),
             model,
         });
     }

@@ -4,16 +4,19 @@
 //! the rail's viscous damping per length, plus the absorbing zones of [`crate::fe::absorb`]);
 //! at every sleeper a pad spring-dashpot between the rail deflection above it and the sleeper,
 //! the (half) sleeper mass, and a ballast spring-dashpot from the sleeper to the ground. DOF
-//! numbering as in [`crate::fe::mesh`]. The matrices are assembled in COO form and converted to
-//! CSC with nalgebra-sparse (duplicates summed); both triangles are stored.
+//! numbering as in [`crate::fe::mesh`]. The matrices are assembled straight into the chain form
+//! of [`crate::fe::compact`] (duplicates summed, both triangles, made exactly symmetric); their
+//! sparse column form is built from it when a solver first asks for it.
 
-use nalgebra_sparse::{CooMatrix, CscMatrix};
+use nalgebra_sparse::CscMatrix;
 
 use crate::error::Error;
 use crate::error::Result;
 use crate::fe::absorb::AbsorbingZone;
+use crate::fe::compact::{AssembledMatrix, MatrixSink};
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
+use crate::newmark::ChainAssembly;
 use crate::support::SupportElements;
 use crate::track::Track;
 
@@ -29,14 +32,14 @@ pub struct TrackModel {
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
     /// Mass matrix [kg, kg m, kg m^2].
-    pub mass: CscMatrix<f64>,
+    pub mass: AssembledMatrix,
     /// Viscous damping matrix [N s/m, ...].
-    pub damping: CscMatrix<f64>,
+    pub damping: AssembledMatrix,
     /// Stiffness matrix [N/m, ...].
-    pub stiffness: CscMatrix<f64>,
+    pub stiffness: AssembledMatrix,
 }
 
-fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
+fn add_element(coo: &mut impl MatrixSink, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
     if factor == 0.0 {
         return;
     }
@@ -47,7 +50,7 @@ fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatr
     }
 }
 
-fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
+fn add_spring(coo: &mut impl MatrixSink, a: usize, b: usize, value: f64) {
     coo.push(a, a, value);
     coo.push(b, b, value);
     coo.push(a, b, -value);
@@ -96,10 +99,9 @@ impl TrackModel {
                  hysteretic loss factors",
             )
         })?;
-        let n = mesh.dof_count();
-        let mut m = CooMatrix::new(n, n);
-        let mut c = CooMatrix::new(n, n);
-        let mut k = CooMatrix::new(n, n);
+        let mut m = ChainAssembly::new(&mesh);
+        let mut c = ChainAssembly::new(&mesh);
+        let mut k = ChainAssembly::new(&mesh);
         let h = mesh.element_length();
         let (start, end) = (mesh.start(), mesh.end());
         let plain = weighted_element_matrices(&section, h, 0.0, &|_| 1.0);
@@ -142,9 +144,9 @@ impl TrackModel {
             section,
             support,
             absorbing,
-            mass: symmetrized(&CscMatrix::from(&m)),
-            damping: symmetrized(&CscMatrix::from(&c)),
-            stiffness: symmetrized(&CscMatrix::from(&k)),
+            mass: AssembledMatrix::from_chain(m.finish()?),
+            damping: AssembledMatrix::from_chain(c.finish()?),
+            stiffness: AssembledMatrix::from_chain(k.finish()?),
         })
     }
 

@@ -4,6 +4,7 @@
 
 pub mod absorb;
 pub mod assemble;
+pub mod compact;
 pub mod element;
 pub mod frequency;
 pub mod loads;

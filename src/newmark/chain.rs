@@ -91,6 +91,252 @@ impl ChainMatrix {
     }
 }
 
+impl ChainMatrix {
+    /// Number of DOFs: two per rail node plus one per sleeper.
+    pub fn dof_count(&self) -> usize {
+        2 * self.diagonal.len() + self.sleeper_node.len()
+    }
+
+    /// `a + b_factor b + c_factor c`, entry by entry (in that order), for three chain
+    /// matrices of the same track: e.g. the effective stiffness `K + a1 C + a0 M`.
+    pub fn combination(a: &Self, b_factor: f64, b: &Self, c_factor: f64, c: &Self) -> Self {
+        let blocks = |x: &[[f64; 4]], y: &[[f64; 4]], z: &[[f64; 4]]| -> Vec<[f64; 4]> {
+            x.iter()
+                .zip(y)
+                .zip(z)
+                .map(|((x, y), z)| {
+                    std::array::from_fn(|k| x[k] + b_factor * y[k] + c_factor * z[k])
+                })
+                .collect()
+        };
+        let entries = |x: &[f64], y: &[f64], z: &[f64]| -> Vec<f64> {
+            x.iter()
+                .zip(y)
+                .zip(z)
+                .map(|((x, y), z)| x + b_factor * y + c_factor * z)
+                .collect()
+        };
+        ChainMatrix {
+            diagonal: blocks(&a.diagonal, &b.diagonal, &c.diagonal),
+            upper: blocks(&a.upper, &b.upper, &c.upper),
+            sleeper_node: a.sleeper_node.clone(),
+            sleeper_diagonal: entries(
+                &a.sleeper_diagonal,
+                &b.sleeper_diagonal,
+                &c.sleeper_diagonal,
+            ),
+            sleeper_coupling: entries(
+                &a.sleeper_coupling,
+                &b.sleeper_coupling,
+                &c.sleeper_coupling,
+            ),
+        }
+    }
+
+    /// `y += A x` (DOFs numbered as in [`Mesh`]: rail node `i` at `2 i`, `2 i + 1`, sleeper
+    /// `s` at `2 N + s`). Not a hot loop (set-up and initial states).
+    pub fn mul_add(&self, x: &[f64], y: &mut [f64]) {
+        let nodes = self.diagonal.len();
+        for i in 0..nodes {
+            let (x0, x1) = (x[2 * i], x[2 * i + 1]);
+            let (mut y0, mut y1) = mul_add::<Plain>(&self.diagonal[i], x0, x1, 0.0, 0.0);
+            if i + 1 < nodes {
+                (y0, y1) = mul_add::<Plain>(&self.upper[i], x[2 * i + 2], x[2 * i + 3], y0, y1);
+            }
+            if i > 0 {
+                (y0, y1) = mul_transposed_add::<Plain>(
+                    &self.upper[i - 1],
+                    x[2 * i - 2],
+                    x[2 * i - 1],
+                    y0,
+                    y1,
+                );
+            }
+            y[2 * i] += y0;
+            y[2 * i + 1] += y1;
+        }
+        let rail = 2 * nodes;
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            let c = self.sleeper_coupling[s];
+            y[rail + s] += self.sleeper_diagonal[s] * x[rail + s] + c * x[2 * node];
+            y[2 * node] += c * x[rail + s];
+        }
+    }
+
+    /// The same matrix in compressed sparse columns, both triangles, every entry of the
+    /// node blocks and the sleeper entries stored (built directly, without triplets).
+    pub fn to_csc(&self) -> CscMatrix<f64> {
+        let nodes = self.diagonal.len();
+        let rail = 2 * nodes;
+        let n = self.dof_count();
+        let mut sleepers_of_node: Vec<Vec<usize>> = vec![Vec::new(); nodes];
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            sleepers_of_node[node].push(s);
+        }
+        let nnz = 12 * nodes + 3 * self.sleeper_node.len();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut indices = Vec::with_capacity(nnz);
+        let mut values = Vec::with_capacity(nnz);
+        offsets.push(0);
+        for (i, sleepers) in sleepers_of_node.iter().enumerate() {
+            for local in 0..2 {
+                // Column 2 i + local: rows of nodes i - 1, i, i + 1, then the sleepers.
+                if i > 0 {
+                    let b = &self.upper[i - 1]; // block (i - 1, i): column `local` of it
+                    indices.extend([2 * i - 2, 2 * i - 1]);
+                    values.extend([b[local], b[2 + local]]);
+                }
+                let d = &self.diagonal[i];
+                indices.extend([2 * i, 2 * i + 1]);
+                values.extend([d[local], d[2 + local]]);
+                if i + 1 < nodes {
+                    let b = &self.upper[i]; // block (i + 1, i) = (i, i + 1)^T
+                    indices.extend([2 * i + 2, 2 * i + 3]);
+                    values.extend([b[2 * local], b[2 * local + 1]]);
+                }
+                if local == 0 {
+                    for &s in sleepers {
+                        indices.push(rail + s);
+                        values.push(self.sleeper_coupling[s]);
+                    }
+                }
+                offsets.push(indices.len());
+            }
+        }
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            indices.extend([2 * node, rail + s]);
+            values.extend([self.sleeper_coupling[s], self.sleeper_diagonal[s]]);
+            offsets.push(indices.len());
+        }
+        CscMatrix::try_from_csc_data(n, n, offsets, indices, values)
+            .expect("the chain pattern is a valid CSC pattern")
+    }
+}
+
+/// Assembles a matrix of the track's chain structure entry by entry (as a COO matrix would,
+/// duplicates summed in the order pushed) straight into the node blocks of a
+/// [`ChainMatrix`], without storing triplets: 64 bytes per rail node while assembling. Both
+/// triangles are pushed and kept apart; [`ChainAssembly::finish`] averages each entry with
+/// its mirror (as [`crate::fe::assemble::symmetrized`] does), so the result is exactly
+/// symmetric. An entry outside the chain structure is an error at `finish`.
+#[derive(Debug, Clone)]
+pub struct ChainAssembly {
+    diagonal: Vec<[f64; 4]>,
+    /// Blocks `(i, i + 1)` as pushed.
+    upper: Vec<[f64; 4]>,
+    /// Blocks `(i + 1, i)` as pushed (row-major, rows of node `i + 1`).
+    lower: Vec<[f64; 4]>,
+    sleeper_node: Vec<usize>,
+    sleeper_diagonal: Vec<f64>,
+    /// Entries (rail deflection row, sleeper column).
+    rail_sleeper: Vec<f64>,
+    /// Entries (sleeper row, rail deflection column).
+    sleeper_rail: Vec<f64>,
+    /// The first entry pushed outside the chain structure.
+    outside: Option<(usize, usize)>,
+}
+
+impl ChainAssembly {
+    /// An empty (zero) matrix on the DOFs of `mesh`.
+    pub fn new(mesh: &Mesh) -> Self {
+        let nodes = mesh.node_count();
+        let sleepers = mesh.sleepers;
+        ChainAssembly {
+            diagonal: vec![[0.0; 4]; nodes],
+            upper: vec![[0.0; 4]; nodes.saturating_sub(1)],
+            lower: vec![[0.0; 4]; nodes.saturating_sub(1)],
+            sleeper_node: (0..sleepers).map(|s| mesh.sleeper_node(s)).collect(),
+            sleeper_diagonal: vec![0.0; sleepers],
+            rail_sleeper: vec![0.0; sleepers],
+            sleeper_rail: vec![0.0; sleepers],
+            outside: None,
+        }
+    }
+
+    /// Adds `value` to entry `(row, col)`.
+    pub fn push(&mut self, row: usize, col: usize, value: f64) {
+        let rail = 2 * self.diagonal.len();
+        let slot = match (row.checked_sub(rail), col.checked_sub(rail)) {
+            (None, None) => {
+                let (i, j) = (row / 2, col / 2);
+                let k = 2 * (row % 2) + col % 2;
+                if i == j {
+                    Some(&mut self.diagonal[i][k])
+                } else if j == i + 1 {
+                    Some(&mut self.upper[i][k])
+                } else if i == j + 1 {
+                    Some(&mut self.lower[j][k])
+                } else {
+                    None
+                }
+            }
+            (Some(s), Some(t)) if s == t && s < self.sleeper_node.len() => {
+                Some(&mut self.sleeper_diagonal[s])
+            }
+            (Some(s), None) if s < self.sleeper_node.len() && col == 2 * self.sleeper_node[s] => {
+                Some(&mut self.sleeper_rail[s])
+            }
+            (None, Some(s)) if s < self.sleeper_node.len() && row == 2 * self.sleeper_node[s] => {
+                Some(&mut self.rail_sleeper[s])
+            }
+            _ => None,
+        };
+        match slot {
+            Some(entry) => *entry += value,
+            None => {
+                if value != 0.0 && self.outside.is_none() {
+                    self.outside = Some((row, col));
+                }
+            }
+        }
+    }
+
+    /// The assembled, exactly symmetric chain matrix: each entry the mean of itself and its
+    /// mirror. Fails if an entry was pushed outside the chain structure.
+    pub fn finish(self) -> Result<ChainMatrix> {
+        if let Some((row, col)) = self.outside {
+            return Err(Error::Numerical(format!(
+                "entry ({row}, {col}) breaks the chain structure of the track"
+            )));
+        }
+        let mean = |a: f64, b: f64| 0.5 * (a + b);
+        let diagonal = self
+            .diagonal
+            .into_iter()
+            .map(|d| {
+                let off = mean(d[1], d[2]);
+                [d[0], off, off, d[3]]
+            })
+            .collect();
+        let upper = self
+            .upper
+            .iter()
+            .zip(&self.lower)
+            .map(|(u, l)| {
+                [
+                    mean(u[0], l[0]),
+                    mean(u[1], l[2]),
+                    mean(u[2], l[1]),
+                    mean(u[3], l[3]),
+                ]
+            })
+            .collect();
+        let sleeper_coupling = self
+            .rail_sleeper
+            .iter()
+            .zip(&self.sleeper_rail)
+            .map(|(a, b)| mean(*a, *b))
+            .collect();
+        Ok(ChainMatrix {
+            diagonal,
+            upper,
+            sleeper_node: self.sleeper_node,
+            sleeper_diagonal: self.sleeper_diagonal,
+            sleeper_coupling,
+        })
+    }
+}
+
 /// Fused product `y = M p + C q` for two chain matrices, one pass over the rail nodes.
 ///
 /// The blocks of a node, `[M_ii, C_ii, M_i,i+1, C_i,i+1]`, are stored once per distinct set

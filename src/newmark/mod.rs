@@ -48,7 +48,7 @@ use crate::fe::mesh::Mesh;
 use kernels::Fused;
 use kernels::{has_fma, MultiplyAdd, Plain};
 
-pub use chain::{ChainMatrix, ChainPairProduct, ChainSolver};
+pub use chain::{ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver};
 pub use reference::FaerCholesky;
 
 /// Newmark parameters and time step.
@@ -169,6 +169,43 @@ pub enum SolverKind {
     BlockChain,
 }
 
+/// A symmetric matrix of a semi-discrete model as the integrator reads it: products, a
+/// positive definite solve, and its chain form when it has one (the block solver then uses it
+/// without a sparse column copy). Implemented by [`CscMatrix`] and by the model's
+/// [`crate::fe::compact::AssembledMatrix`].
+pub trait SystemMatrix {
+    /// The compressed sparse column form (may be built on first use).
+    fn csc(&self) -> &CscMatrix<f64>;
+
+    /// The chain form of the track's structure, if held.
+    fn chain(&self) -> Option<&ChainMatrix> {
+        None
+    }
+
+    /// Number of rows (= columns).
+    fn dim(&self) -> usize {
+        self.csc().nrows()
+    }
+
+    /// `y += A x`.
+    fn mul_add(&self, x: &[f64], y: &mut [f64]) {
+        csc_mul_add(self.csc(), x, y);
+    }
+
+    /// Solves `A x = rhs` in place (factoring `A`, which must be positive definite, for this
+    /// solve only).
+    fn solve_positive_definite(&self, rhs: &mut [f64]) -> Result<()> {
+        FaerCholesky::new(self.csc())?.solve_in_place(rhs);
+        Ok(())
+    }
+}
+
+impl SystemMatrix for CscMatrix<f64> {
+    fn csc(&self) -> &CscMatrix<f64> {
+        self
+    }
+}
+
 /// `y += a x` for a CSC matrix (column scatter).
 pub fn csc_mul_add(a: &CscMatrix<f64>, x: &[f64], y: &mut [f64]) {
     let (offsets, indices, values) = a.csc_data();
@@ -275,40 +312,58 @@ pub struct Newmark {
 
 impl Newmark {
     /// Assembles and factors `K_eff` once. `mesh` is needed for [`SolverKind::BlockChain`]
-    /// (it describes the DOF numbering); the state starts at rest.
-    pub fn new(
-        mass: &CscMatrix<f64>,
-        damping: &CscMatrix<f64>,
-        stiffness: &CscMatrix<f64>,
+    /// unless the three matrices are held in chain form (it describes the DOF numbering); the
+    /// state starts at rest. Matrices in chain form are used as they are by the block solver
+    /// (no sparse column copy is made).
+    pub fn new<S: SystemMatrix + ?Sized>(
+        mass: &S,
+        damping: &S,
+        stiffness: &S,
         parameters: NewmarkParameters,
         solver: SolverKind,
         mesh: Option<&Mesh>,
     ) -> Result<Self> {
         parameters.validate()?;
         let coefficients = parameters.coefficients();
-        let effective =
-            effective_stiffness(mass, damping, stiffness, coefficients[0], coefficients[1]);
-        let n = stiffness.nrows();
+        let n = stiffness.dim();
         let (solver, right_hand_side) = match solver {
-            SolverKind::FaerCholesky => (
-                Solver::Faer(FaerCholesky::new(&effective)?),
-                RightHandSide::General {
-                    mass: mass.clone(),
-                    damping: damping.clone(),
-                },
-            ),
-            SolverKind::BlockChain => {
-                let mesh = mesh.ok_or_else(|| {
-                    Error::Numerical("the block chain solver needs the mesh".into())
-                })?;
-                let chain = ChainMatrix::from_csc(&effective, mesh)?;
-                let product = ChainPairProduct::new(
-                    &ChainMatrix::from_csc(mass, mesh)?,
-                    &ChainMatrix::from_csc(damping, mesh)?,
+            SolverKind::FaerCholesky => {
+                let (mass, damping) = (mass.csc(), damping.csc());
+                let effective = effective_stiffness(
+                    mass,
+                    damping,
+                    stiffness.csc(),
+                    coefficients[0],
+                    coefficients[1],
                 );
                 (
-                    Solver::Chain(ChainSolver::new(&chain)?),
-                    RightHandSide::Chain(product),
+                    Solver::Faer(FaerCholesky::new(&effective)?),
+                    RightHandSide::General {
+                        mass: mass.clone(),
+                        damping: damping.clone(),
+                    },
+                )
+            }
+            SolverKind::BlockChain => {
+                let extracted;
+                let [m, c, k] = match (mass.chain(), damping.chain(), stiffness.chain()) {
+                    (Some(m), Some(c), Some(k)) => [m, c, k],
+                    _ => {
+                        let mesh = mesh.ok_or_else(|| {
+                            Error::Numerical("the block chain solver needs the mesh".into())
+                        })?;
+                        extracted = [
+                            ChainMatrix::from_csc(mass.csc(), mesh)?,
+                            ChainMatrix::from_csc(damping.csc(), mesh)?,
+                            ChainMatrix::from_csc(stiffness.csc(), mesh)?,
+                        ];
+                        [&extracted[0], &extracted[1], &extracted[2]]
+                    }
+                };
+                let effective = ChainMatrix::combination(k, coefficients[1], c, coefficients[0], m);
+                (
+                    Solver::Chain(ChainSolver::new(&effective)?),
+                    RightHandSide::Chain(ChainPairProduct::new(m, c)),
                 )
             }
         };
@@ -330,11 +385,11 @@ impl Newmark {
 
     /// Sets the state: displacement [m, rad] and velocity [m/s, rad/s]; the acceleration is
     /// computed from the equation of motion, `M a = f - C v - K u` (one solve with `M`).
-    pub fn set_state(
+    pub fn set_state<S: SystemMatrix + ?Sized>(
         &mut self,
-        mass: &CscMatrix<f64>,
-        damping: &CscMatrix<f64>,
-        stiffness: &CscMatrix<f64>,
+        mass: &S,
+        damping: &S,
+        stiffness: &S,
         displacement: &[f64],
         velocity: &[f64],
         force: &[f64],
@@ -346,10 +401,10 @@ impl Newmark {
         let mut residual: Vec<f64> = force.to_vec();
         let minus_u: Vec<f64> = displacement.iter().map(|x| -x).collect();
         let minus_v: Vec<f64> = velocity.iter().map(|x| -x).collect();
-        csc_mul_add(stiffness, &minus_u, &mut residual);
-        csc_mul_add(damping, &minus_v, &mut residual);
+        stiffness.mul_add(&minus_u, &mut residual);
+        damping.mul_add(&minus_v, &mut residual);
         if residual.iter().any(|r| *r != 0.0) {
-            FaerCholesky::new(mass)?.solve_in_place(&mut residual);
+            mass.solve_positive_definite(&mut residual)?;
         }
         self.displacement.copy_from_slice(displacement);
         self.velocity.copy_from_slice(velocity);

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
-use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -107,7 +107,7 @@ impl Simulation {
         if spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
-            FaerCholesky::new(&simulation.model.stiffness)?.solve_in_place(&mut u);
+            simulation.model.stiffness.solve_positive_definite(&mut u)?;
             simulation.initial_displacement = u;
         }
         simulation.reset()?;
@@ -416,6 +416,6 @@ pub fn static_deflection(
             f[dofs[k]] += force * weights[k];
         }
     }
-    FaerCholesky::new(&model.stiffness)?.solve_in_place(&mut f);
+    model.stiffness.solve_positive_definite(&mut f)?;
     interpolate_deflection(&model.mesh, &model.section, &f, response_x)
 }
