@@ -52,7 +52,8 @@ at = 0.1
     );
 }
 
-/// Same with a moving load started from the static solution (faer Cholesky of K in both).
+/// Same with a moving load started from the static solution (the same static solve of K in
+/// both: the chain form of the model).
 #[test]
 fn block_solver_equals_faer_cholesky_for_a_moving_load() {
     let run = r#"
