@@ -4,18 +4,21 @@
 //! the rail's viscous damping per length, plus the absorbing zones of [`crate::fe::absorb`]);
 //! at every sleeper a pad spring-dashpot between the rail deflection above it and the sleeper,
 //! the (half) sleeper mass, and a ballast spring-dashpot from the sleeper to the ground. DOF
-//! numbering as in [`crate::fe::mesh`]. The matrices are assembled in COO form and converted to
-//! CSC with nalgebra-sparse (duplicates summed); both triangles are stored.
+//! numbering as in [`crate::fe::mesh`]. The matrices are assembled straight into the chain form
+//! of [`crate::fe::compact`] (duplicates summed, both triangles, made exactly symmetric); their
+//! sparse column form is built from it when a solver first asks for it.
 
-use nalgebra_sparse::{CooMatrix, CscMatrix};
+use nalgebra_sparse::CscMatrix;
 
 use crate::error::Error;
 use crate::error::Result;
 use crate::fe::absorb::AbsorbingZone;
+use crate::fe::compact::{AssembledMatrix, MatrixSink};
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
 use crate::fe::two_rails::TwoRails;
 use crate::newmark::flexibility::ChainLayout;
+use crate::newmark::ChainAssembly;
 use crate::support::SupportElements;
 use crate::support_line::SupportLine;
 use crate::track::{Rails, Track};
@@ -38,16 +41,16 @@ pub struct TrackModel {
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
     /// Mass matrix [kg, kg m, kg m^2].
-    pub mass: CscMatrix<f64>,
+    pub mass: AssembledMatrix,
     /// Viscous damping matrix [N s/m, ...].
-    pub damping: CscMatrix<f64>,
+    pub damping: AssembledMatrix,
     /// Stiffness matrix [N/m, ...].
-    pub stiffness: CscMatrix<f64>,
+    pub stiffness: AssembledMatrix,
     /// The two-rail description (DOFs of [`crate::fe::two_rails`]); `None` for one rail.
     pub two_rails: Option<TwoRails>,
 }
 
-fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
+fn add_element(coo: &mut impl MatrixSink, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
     if factor == 0.0 {
         return;
     }
@@ -58,7 +61,7 @@ fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatr
     }
 }
 
-pub(crate) fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
+pub(crate) fn add_spring(coo: &mut impl MatrixSink, a: usize, b: usize, value: f64) {
     coo.push(a, a, value);
     coo.push(b, b, value);
     coo.push(a, b, -value);
@@ -70,9 +73,9 @@ pub(crate) fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f6
 /// [`Mesh`] shifted by `offset` (0 for the one-rail model and the left rail, `2 n_nodes` for
 /// the right rail of a two-rail model).
 pub(crate) fn add_rail_elements(
-    k: &mut CooMatrix<f64>,
-    m: &mut CooMatrix<f64>,
-    c: &mut CooMatrix<f64>,
+    k: &mut impl MatrixSink,
+    m: &mut impl MatrixSink,
+    c: &mut impl MatrixSink,
     mesh: &Mesh,
     section: &BeamSection,
     absorbing: &AbsorbingZone,
@@ -188,9 +191,9 @@ impl TrackModel {
                 support_line: line.clone(),
                 sleeper_supports,
                 absorbing,
-                mass: matrices.mass,
-                damping: matrices.damping,
-                stiffness: matrices.stiffness,
+                mass: matrices.mass.into(),
+                damping: matrices.damping.into(),
+                stiffness: matrices.stiffness.into(),
                 two_rails: Some(two),
             });
         }
@@ -204,10 +207,9 @@ impl TrackModel {
             .collect::<Result<Vec<_>>>()?;
         let sleeper_supports: Vec<SupportElements> =
             line.of_sleeper.iter().map(|&k| kinds[k]).collect();
-        let n = mesh.dof_count();
-        let mut m = CooMatrix::new(n, n);
-        let mut c = CooMatrix::new(n, n);
-        let mut k = CooMatrix::new(n, n);
+        let mut m = ChainAssembly::new(&mesh);
+        let mut c = ChainAssembly::new(&mesh);
+        let mut k = ChainAssembly::new(&mesh);
         add_rail_elements(&mut k, &mut m, &mut c, &mesh, &section, &absorbing, 0);
         for (s, support) in sleeper_supports.iter().enumerate() {
             let rail = mesh.deflection_dof(mesh.sleeper_node(s));
@@ -228,9 +230,9 @@ impl TrackModel {
             support_line: line.clone(),
             sleeper_supports,
             absorbing,
-            mass: symmetrized(&CscMatrix::from(&m)),
-            damping: symmetrized(&CscMatrix::from(&c)),
-            stiffness: symmetrized(&CscMatrix::from(&k)),
+            mass: AssembledMatrix::from_chain(m.finish()?),
+            damping: AssembledMatrix::from_chain(c.finish()?),
+            stiffness: AssembledMatrix::from_chain(k.finish()?),
             two_rails: None,
         })
     }
