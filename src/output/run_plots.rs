@@ -355,7 +355,39 @@ fn probe_panels(
         series,
         y_range: None,
     };
-    vec![
+    // Two rails: the usual tables hold the left rail; the right one gets its own panel (and
+    // unit: a blow on one rail leaves the other some 30 dB lower).
+    let right_panel = p.right.as_ref().map(|right| {
+        let unit = length_unit(right.rail_displacement.max_abs());
+        let series = (0..p.x.len())
+            .map(|j| {
+                curve(
+                    format!("probe x = {} m", format_number(p.x[j])),
+                    &abscissa(p.x[j]),
+                    &right.rail_displacement,
+                    j,
+                    rows.clone(),
+                    unit,
+                )
+                .with_colour(j)
+            })
+            .collect();
+        panel(
+            rail_title.replacen("Rail displacement", "Right rail displacement", 1),
+            format!("right rail displacement [{}], + down", unit.symbol),
+            series,
+        )
+    });
+    let (rail_title, sleeper_title, pad_title) = if right_panel.is_some() {
+        (
+            rail_title.replacen("Rail displacement", "Left rail displacement", 1),
+            sleeper_title.replacen("Displacement of the sleeper", "Bounce of the sleeper", 1),
+            pad_title.replacen("Pad force", "Left pad force", 1),
+        )
+    } else {
+        (rail_title, sleeper_title, pad_title)
+    };
+    let mut panels = vec![
         panel(
             rail_title,
             format!("rail displacement [{}], + down", length.symbol),
@@ -371,7 +403,11 @@ fn probe_panels(
             format!("pad force [{}], + compression", force.symbol),
             per_sleeper(&p.pad_force, force),
         ),
-    ]
+    ];
+    if let Some(right) = right_panel {
+        panels.insert(1, right);
+    }
+    panels
 }
 
 /// The time unit for the rows `rows` of `time` (by the latest time shown) and the times in it.
