@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 pub mod decay;
 pub mod fft;
 pub mod floquet;
+pub mod moving;
 pub mod run;
 pub mod sweep;
 pub mod validate;
@@ -29,6 +30,11 @@ pub enum Command {
     Receptance(floquet::ReceptanceArgs),
     /// Floquet wave shape (rail and sleepers) at one frequency, at t = 0, T/8, T/4, 3T/8.
     Wave(floquet::WaveArgs),
+    /// Steady state of a load moving on the infinite periodic track: the rail and sleeper at a
+    /// fixed point while it passes, and the rail under it over one bay.
+    Moving(moving::MovingArgs),
+    /// Largest deflection under a constant moving load against speed, and the critical speed.
+    CriticalSpeed(moving::CriticalArgs),
     /// Dynamic stiffness above a sleeper for a list of pad stiffnesses (paper Fig. 4).
     PadStudy(floquet::PadStudyArgs),
     /// Track decay rate (EN 15461) of the infinite track, or of a hammer run's result file,
@@ -96,6 +102,8 @@ pub fn main() -> i32 {
         Command::Receptance(a) => floquet::receptance(a),
         Command::Wave(a) => floquet::wave(a),
         Command::PadStudy(a) => floquet::pad_study(a),
+        Command::Moving(a) => moving::execute(a),
+        Command::CriticalSpeed(a) => moving::critical_speed(a),
         Command::DecayRate(a) => decay::execute(a),
         Command::Run(a) => run::execute(a),
         Command::FftReceptance(a) => fft::execute(a),

@@ -20,6 +20,7 @@ pub mod bloch;
 pub mod cell;
 pub mod closed_form;
 pub mod decay;
+pub mod moving;
 pub mod receptance;
 pub mod shapes;
 pub mod study;

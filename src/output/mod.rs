@@ -5,6 +5,7 @@ pub mod atomic;
 pub mod decay_report;
 pub mod floquet_report;
 pub mod hdf5;
+pub mod moving_report;
 pub mod plot;
 pub mod run_file;
 pub mod run_plots;
