@@ -46,3 +46,5 @@ figure paper_table1_two_rails_bands.png two_rails/paper_table1_two_rails_bands.p
 figure twins_track_decay_rate_third_octave.png decay/twins_track_decay_rate_third_octave.png "$bin" decay-rate "$scenarios/twins_track.toml" --third-octave --plot decay --force
 step "$bin" run "$scenarios/decay_rate_hammer.toml" --out decay_rate_hammer.h5 --force --quiet
 figure decay_rate_hammer_decay_rate_third_octave.png decay/decay_rate_hammer_decay_rate_third_octave.png "$bin" decay-rate decay_rate_hammer.h5 --third-octave --to 3000 --plot decay --force
+figure transition_envelopes.png transition/envelopes.png "$bin" run "$scenarios/transition_soft_to_stiff.toml" --out transition.h5 --plot transition --force --quiet
+figure random_support_fe_receptance.png fe/random_support_fe_receptance.png "$bin" fe-receptance "$scenarios/random_support.toml" --at 0 --from 10 --to 2500 --step 5 --plot fe --force

@@ -306,3 +306,78 @@ ballast.stiffness = 1.8e8
     assert!((e.pad_force_max[20] / expected - 1.0).abs() < 0.01);
     assert_eq!(e.properties[20].ballast_stiffness, 1.8e8);
 }
+
+/// The result file of a run with a variation holds the drawn factors and every sleeper's
+/// stiffness (`/supports`), the same as the support line rebuilt from the scenario (same seed,
+/// same values), and the envelopes with their units (`/envelopes`).
+#[test]
+fn result_file_holds_the_drawn_supports_and_the_envelopes() {
+    let scenario = euler(
+        r#"
+[mesh]
+sleepers = 31
+elements_per_span = 2
+absorbing_length = 3.0
+[time]
+step = 1.0e-4
+duration = 0.02
+[[load]]
+kind = "impulse"
+peak = 1.0e4
+duration = 1.0e-3
+at = 0.0
+[output]
+probes = [0.0]
+[variation]
+cov = 0.3
+correlation_length = 3.0
+seed = 3
+"#,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.h5");
+    let spec = scenario.run.as_ref().unwrap();
+    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
+    let mut recorder = trackdyn::output::hdf5::Hdf5Recorder::create(&path, false).unwrap();
+    simulation
+        .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
+        .unwrap();
+    let mesh = spec.mesh(&scenario.track).unwrap();
+    let line = spec.support_line(&scenario.track, &mesh).unwrap();
+    let drawn = line.drawn.as_ref().unwrap();
+    let file = hdf5::File::open(&path).unwrap();
+    let read = |name: &str| -> Vec<f64> { file.dataset(name).unwrap().read_raw().unwrap() };
+    assert_eq!(
+        read("supports/variation/ballast_factor"),
+        drawn.ballast_factor
+    );
+    assert_eq!(read("supports/variation/pad_factor"), drawn.pad_factor);
+    let kb = read("supports/ballast_stiffness");
+    for (s, k) in kb.iter().enumerate() {
+        let expected = scenario.track.ballast.stiffness * drawn.ballast_factor[s];
+        assert!((k / expected - 1.0).abs() < 1e-15, "{s}: {k} vs {expected}");
+    }
+    let seed: u64 = file
+        .group("supports/variation")
+        .unwrap()
+        .attr("seed")
+        .unwrap()
+        .read_scalar()
+        .unwrap();
+    assert_eq!(seed, 3);
+    for (name, unit) in [
+        ("envelopes/pad_force_max", "N"),
+        ("envelopes/ballast_force_min", "N"),
+        ("envelopes/sleeper_displacement_max", "m"),
+        ("supports/pad_stiffness", "N/m"),
+    ] {
+        let set = file.dataset(name).unwrap();
+        assert_eq!(set.shape(), vec![31], "{name}");
+        let u: hdf5::types::VarLenUnicode = set.attr("units").unwrap().read_scalar().unwrap();
+        assert_eq!(u.as_str(), unit, "{name}");
+    }
+    let data = trackdyn::output::envelope_plot::read_envelopes(&path)
+        .unwrap()
+        .unwrap();
+    assert_eq!(data.x, mesh.sleeper_positions());
+}

@@ -19,17 +19,56 @@ pub struct StaticArgs {
     pub output: super::floquet::OutputOptions,
 }
 
+/// The part of the track where the rail deflects by more than 0.5 % of its largest deflection,
+/// widened by two spans each side (the whole track when nothing deflects).
+fn window(s: &StaticState) -> (f64, f64) {
+    let peak = s
+        .rail_displacement
+        .iter()
+        .fold(0.0f64, |m, w| m.max(w.abs()));
+    let (first, last) = (s.x_rail[0], s.x_rail[s.x_rail.len() - 1]);
+    if peak == 0.0 {
+        return (first, last);
+    }
+    let inside: Vec<f64> = s
+        .x_rail
+        .iter()
+        .zip(&s.rail_displacement)
+        .filter(|(_, w)| w.abs() > 5e-3 * peak)
+        .map(|(x, _)| *x)
+        .collect();
+    let span = if s.x_sleeper.len() > 1 {
+        s.x_sleeper[1] - s.x_sleeper[0]
+    } else {
+        1.0
+    };
+    (
+        (inside[0] - 2.0 * span).max(first),
+        (inside[inside.len() - 1] + 2.0 * span).min(last),
+    )
+}
+
 fn figure(s: &StaticState, title: &str) -> Figure {
-    let mm = |v: &[f64]| v.iter().map(|x| x * 1e3).collect::<Vec<_>>();
-    let kn = |v: &[f64]| v.iter().map(|x| x * 1e-3).collect::<Vec<_>>();
+    let (lo, hi) = window(s);
+    let pick = |x: &[f64], y: &[f64], scale: f64| -> (Vec<f64>, Vec<f64>) {
+        x.iter()
+            .zip(y)
+            .filter(|(x, _)| **x >= lo - 1e-9 && **x <= hi + 1e-9)
+            .map(|(x, y)| (*x, y * scale))
+            .unzip()
+    };
+    let (xr, wr) = pick(&s.x_rail, &s.rail_displacement, 1e3);
+    let (xs, ws) = pick(&s.x_sleeper, &s.sleeper_displacement, 1e3);
+    let (xp, fp) = pick(&s.x_sleeper, &s.pad_force, 1e-3);
     let mut deflection = vec![
-        Series::line("rail", s.x_rail.clone(), mm(&s.rail_displacement)),
-        Series::line_markers("sleeper", s.x_sleeper.clone(), mm(&s.sleeper_displacement)),
+        Series::line("rail", xr, wr),
+        Series::line_markers("sleeper", xs, ws),
     ];
-    let mut forces = vec![
-        Series::line_markers("pad (rail seat)", s.x_sleeper.clone(), kn(&s.pad_force)),
-        Series::line_markers("ballast", s.x_sleeper.clone(), kn(&s.ballast_force)),
-    ];
+    let mut forces = vec![Series::line_markers(
+        "rail-seat (pad) load = ballast force (static)",
+        xp,
+        fp,
+    )];
     if !s.hanging.is_empty() {
         let x: Vec<f64> = s.hanging.iter().map(|h| s.x_sleeper[h.0]).collect();
         let u: Vec<f64> = s
@@ -39,7 +78,7 @@ fn figure(s: &StaticState, title: &str) -> Figure {
             .collect();
         let f: Vec<f64> = s.hanging.iter().map(|h| h.2 * 1e-3).collect();
         deflection.push(Series::markers("hanging sleeper", x.clone(), u).with_colour(3));
-        forces.push(Series::markers("hanging sleeper's ballast", x, f).with_colour(3));
+        forces.push(Series::markers("hanging sleeper's ballast contact", x, f).with_colour(3));
     }
     Figure::new(vec![
         Panel {
@@ -91,12 +130,21 @@ fn table(s: &StaticState) -> String {
             f * 1e-3
         );
     }
-    out += "sleepers carrying the most (pad force):\n";
+    let n = s.x_sleeper.len();
+    let centre = s
+        .x_sleeper
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1 - s.x_rail[peak_node])
+                .abs()
+                .total_cmp(&(b.1 - s.x_rail[peak_node]).abs())
+        })
+        .map_or(0, |(i, _)| i);
+    let (first, last) = (centre.saturating_sub(3), (centre + 3).min(n - 1));
+    out += "sleepers around the largest deflection (share: pad force over the total load):\n";
     out += "       x [m]   rail [mm]  sleeper [mm]    pad [kN]  ballast [kN]  share [%]\n";
-    let mut order: Vec<usize> = (0..s.x_sleeper.len()).collect();
-    order.sort_by(|&a, &b| s.pad_force[b].total_cmp(&s.pad_force[a]));
-    let mut top: Vec<usize> = order.into_iter().take(7).collect();
-    top.sort();
+    let top: Vec<usize> = (first..=last).collect();
     for i in top {
         let rail = s.rail_displacement[s
             .x_rail
