@@ -1,6 +1,6 @@
 //! Cost per Newmark time step of the impulse scenario (Table 1 Timoshenko track, 10 elements
-//! per span, step 2e-5 s) at 101, 201, 401 and 801 sleepers, one thread, with the block solver
-//! (and the faer reference at 201 sleepers); and the whole 25,000-step run at 201 sleepers
+//! per span, step 2e-5 s) at 101, 201, 401, 801 and 1601 sleepers, one thread, with the block
+//! solver (and at 201 sleepers its portable scalar kernels and the faer reference); and the whole 25,000-step run at 201 sleepers
 //! with probes recorded into a recorder that keeps nothing.
 
 use std::path::Path;
@@ -41,25 +41,32 @@ impl Recorder for NullRecorder {
 fn per_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("newmark_step");
     group.throughput(Throughput::Elements(1));
-    for (sleepers, solver) in [
-        (101, SolverKind::BlockChain),
-        (201, SolverKind::BlockChain),
-        (401, SolverKind::BlockChain),
-        (801, SolverKind::BlockChain),
-        (201, SolverKind::FaerCholesky),
+    for (sleepers, solver, fma) in [
+        (101, SolverKind::BlockChain, true),
+        (201, SolverKind::BlockChain, true),
+        (401, SolverKind::BlockChain, true),
+        (801, SolverKind::BlockChain, true),
+        (1601, SolverKind::BlockChain, true),
+        (201, SolverKind::BlockChain, false),
+        (201, SolverKind::FaerCholesky, true),
     ] {
         let s = scenario(sleepers);
         let mut simulation =
             Simulation::with_solver(&s.track, s.run.as_ref().unwrap(), solver).unwrap();
+        simulation.set_fma(fma);
         let dofs = simulation.model().dof_count();
-        group.bench_function(format!("{solver:?}/{sleepers}_sleepers/{dofs}_dofs"), |b| {
-            b.iter(|| {
-                if simulation.step_index() >= 20_000 {
-                    simulation.reset().unwrap();
-                }
-                simulation.advance().unwrap();
-            })
-        });
+        let kernels = if fma { "" } else { "-scalar" };
+        group.bench_function(
+            format!("{solver:?}{kernels}/{sleepers}_sleepers/{dofs}_dofs"),
+            |b| {
+                b.iter(|| {
+                    if simulation.step_index() >= 20_000 {
+                        simulation.reset().unwrap();
+                    }
+                    simulation.advance().unwrap();
+                })
+            },
+        );
     }
     group.finish();
 }

@@ -126,3 +126,60 @@ at = 0.3
         "max difference {worst:e} for peak {peak:e}"
     );
 }
+
+/// The block solver's two kernel sets, the AVX2 + FMA one (with the four-node interior
+/// product; chosen at run time where the CPU has it) and the portable scalar one, each give
+/// the faer reference's history to 1e-10 on a track long enough for the interior product
+/// (101 sleepers, absorbing zones, impulse between sleepers).
+#[test]
+fn scalar_and_fma_kernels_both_equal_faer_cholesky_to_1e_10() {
+    let scenario = common::parse(
+        r#"
+[mesh]
+sleepers = 101
+elements_per_span = 10
+absorbing_length = 12.0
+[time]
+step = 2.0e-5
+duration = 0.02
+[[load]]
+kind = "impulse"
+peak = 1.0e4
+duration = 4.0e-4
+at = 0.3
+"#,
+    )
+    .unwrap();
+    let spec = scenario.run.as_ref().unwrap();
+    let mut fused = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
+    let mut scalar =
+        Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
+    fused.set_fma(true);
+    scalar.set_fma(false);
+    let mut faer =
+        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut worst_fused, mut worst_scalar, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..1000 {
+        fused.advance().unwrap();
+        scalar.advance().unwrap();
+        faer.advance().unwrap();
+        for ((a, b), r) in fused
+            .displacement()
+            .iter()
+            .zip(scalar.displacement())
+            .zip(faer.displacement())
+        {
+            worst_fused = worst_fused.max((a - r).abs());
+            worst_scalar = worst_scalar.max((b - r).abs());
+            peak = peak.max(r.abs());
+        }
+    }
+    println!(
+        "FMA kernels: {}; max difference to faer {worst_fused:.2e} (FMA), {worst_scalar:.2e} \
+         (scalar), peak {peak:.2e}",
+        std::arch::is_x86_feature_detected!("fma")
+    );
+    assert!(peak > 1e-6, "{peak}");
+    assert!(worst_fused <= 1e-10 * peak, "FMA: {worst_fused:e}");
+    assert!(worst_scalar <= 1e-10 * peak, "scalar: {worst_scalar:e}");
+}

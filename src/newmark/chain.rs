@@ -352,7 +352,72 @@ pub struct ChainPairProduct {
     sleeper_node: Vec<usize>,
     /// Per sleeper `[M_ss, C_ss, M_rs, C_rs]`.
     sleeper: Vec<[f64; 4]>,
+    /// The run of interior nodes whose blocks are one constant set (AVX2 kernel).
+    interior: Option<Interior>,
     fma: bool,
+}
+
+/// Rail nodes `start..end` whose coupling blocks `(i - 1, i)` and `(i, i + 1)` are those of one
+/// set (the periodic interior of the track; only the sleeper nodes' diagonals differ, by the
+/// pad damping): their product is computed four nodes at a time with constant coefficients,
+/// the diagonal differences added after.
+#[derive(Debug, Clone)]
+struct Interior {
+    start: usize,
+    end: usize,
+    /// The constant set `[M_ii, C_ii, M_i,i+1, C_i,i+1]`.
+    blocks: [[f64; 4]; 4],
+    /// Nodes of the run whose diagonal blocks differ: `(node, [M_ii - M, C_ii - C])`.
+    corrections: Vec<(usize, [[f64; 4]; 2])>,
+}
+
+impl Interior {
+    /// The longest run of nodes `1..nodes - 1` whose neighbouring coupling blocks are those of
+    /// the most frequent set; `None` when shorter than 16 nodes.
+    fn find(table: &[[[f64; 4]; 4]], index: &[u32]) -> Option<Self> {
+        let nodes = index.len();
+        let mut count = vec![0usize; table.len()];
+        for &set in index {
+            count[set as usize] += 1;
+        }
+        let base = (0..table.len()).max_by_key(|&k| count[k])?;
+        let blocks = table[base];
+        let coupling_is_base = |i: usize| {
+            table[index[i] as usize][2] == blocks[2] && table[index[i] as usize][3] == blocks[3]
+        };
+        let (mut best, mut run_start) = ((0, 0), None);
+        for i in 1..nodes.saturating_sub(1) {
+            if coupling_is_base(i - 1) && coupling_is_base(i) {
+                let start = *run_start.get_or_insert(i);
+                if i + 1 - start > best.1 - best.0 {
+                    best = (start, i + 1);
+                }
+            } else {
+                run_start = None;
+            }
+        }
+        let (start, end) = best;
+        // Whole groups of four nodes: the rest of the run is done node by node.
+        let end = start + (end - start) / 4 * 4;
+        if end - start < 16 {
+            return None;
+        }
+        let corrections = (start..end)
+            .filter_map(|i| {
+                let b = &table[index[i] as usize];
+                (b[0] != blocks[0] || b[1] != blocks[1]).then(|| {
+                    let d = |x: &[f64; 4], y: &[f64; 4]| std::array::from_fn(|k| x[k] - y[k]);
+                    (i, [d(&b[0], &blocks[0]), d(&b[1], &blocks[1])])
+                })
+            })
+            .collect();
+        Some(Interior {
+            start,
+            end,
+            blocks,
+            corrections,
+        })
+    }
 }
 
 impl ChainPairProduct {
@@ -362,7 +427,7 @@ impl ChainPairProduct {
         let zero = [0.0; 4];
         let mut table: Vec<[[f64; 4]; 4]> = Vec::new();
         let mut lookup: std::collections::HashMap<[u64; 16], u32> = Default::default();
-        let index = (0..nodes)
+        let index: Vec<u32> = (0..nodes)
             .map(|i| {
                 let blocks = [
                     mass.diagonal[i],
@@ -390,13 +455,22 @@ impl ChainPairProduct {
                 ]
             })
             .collect();
+        let interior = Interior::find(&table, &index);
         ChainPairProduct {
             table,
             index,
             sleeper_node: mass.sleeper_node.clone(),
             sleeper,
+            interior,
             fma: has_fma(),
         }
+    }
+
+    /// Chooses the kernels: `true` for the AVX2 + FMA ones (taken only where the CPU has
+    /// them, the default there), `false` for the portable scalar ones. Both are exact; they
+    /// differ in round-off only.
+    pub fn set_fma(&mut self, fma: bool) {
+        self.fma = fma && has_fma();
     }
 
     /// `y = M p + C q` (overwrites `y`).
@@ -413,16 +487,83 @@ impl ChainPairProduct {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn apply_fma(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
-        self.apply_generic::<Fused>(p, q, y);
+        let Some(interior) = &self.interior else {
+            self.apply_generic::<Fused>(p, q, y);
+            return;
+        };
+        let nodes = self.index.len();
+        let rail = 2 * nodes;
+        assert!(p.len() >= rail && q.len() >= rail && y.len() >= rail);
+        let (start, end) = (interior.start, interior.end);
+        let groups = (end - start) / 4;
+        // SAFETY: AVX2 and FMA are present (checked at construction); the run lies in
+        // 1..nodes - 1, so every load (nodes start - 1 ..= start + 4 groups) is in bounds.
+        unsafe { interior_product(&interior.blocks, p, q, y, start, groups) };
+        let vector_end = start + 4 * groups;
+        for i in (0..start).chain(vector_end..nodes) {
+            self.node_product::<Fused>(i, p, q, y);
+        }
+        for (i, [dm, dc]) in &interior.corrections {
+            let i = *i;
+            let (a0, a1) = mul_add::<Fused>(dm, p[2 * i], p[2 * i + 1], y[2 * i], y[2 * i + 1]);
+            let (b0, b1) = mul_add::<Fused>(dc, q[2 * i], q[2 * i + 1], a0, a1);
+            y[2 * i] = b0;
+            y[2 * i + 1] = b1;
+        }
+        self.sleeper_product::<Fused>(p, q, y);
+    }
+
+    /// `y_i = M_ii p_i + C_ii q_i + M_i,i+1 p_i+1 + ... ` for one rail node `i`, from its
+    /// blocks in the table.
+    #[inline(always)]
+    fn node_product<A: MultiplyAdd>(&self, i: usize, p: &[f64], q: &[f64], y: &mut [f64]) {
+        let nodes = self.index.len();
+        let b = &self.table[self.index[i] as usize];
+        let (y0, y1) = mul_add::<A>(&b[0], p[2 * i], p[2 * i + 1], 0.0, 0.0);
+        let (mut y0, mut y1) = mul_add::<A>(&b[1], q[2 * i], q[2 * i + 1], y0, y1);
+        if i + 1 < nodes {
+            (y0, y1) = mul_add::<A>(&b[2], p[2 * i + 2], p[2 * i + 3], y0, y1);
+            (y0, y1) = mul_add::<A>(&b[3], q[2 * i + 2], q[2 * i + 3], y0, y1);
+        }
+        if i > 0 {
+            let l = &self.table[self.index[i - 1] as usize];
+            (y0, y1) = mul_transposed_add::<A>(&l[2], p[2 * i - 2], p[2 * i - 1], y0, y1);
+            (y0, y1) = mul_transposed_add::<A>(&l[3], q[2 * i - 2], q[2 * i - 1], y0, y1);
+        }
+        y[2 * i] = y0;
+        y[2 * i + 1] = y1;
+    }
+
+    /// Adds the sleepers' rows and columns.
+    #[inline(always)]
+    fn sleeper_product<A: MultiplyAdd>(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
+        let rail = 2 * self.index.len();
+        let (p_rail, p_sleeper) = p.split_at(rail);
+        let (q_rail, q_sleeper) = q.split_at(rail);
+        let (y_rail, y_sleeper) = y.split_at_mut(rail);
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            let [m_ss, c_ss, m_rs, c_rs] = self.sleeper[s];
+            let r = 2 * node;
+            y_sleeper[s] = A::madd(
+                c_rs,
+                q_rail[r],
+                A::madd(
+                    m_rs,
+                    p_rail[r],
+                    A::madd(c_ss, q_sleeper[s], m_ss * p_sleeper[s]),
+                ),
+            );
+            y_rail[r] = A::madd(c_rs, q_sleeper[s], A::madd(m_rs, p_sleeper[s], y_rail[r]));
+        }
     }
 
     #[inline(always)]
     fn apply_generic<A: MultiplyAdd>(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
         let nodes = self.index.len();
         let rail = 2 * nodes;
-        let (p_rail, p_sleeper) = p.split_at(rail);
-        let (q_rail, q_sleeper) = q.split_at(rail);
-        let (y_rail, y_sleeper) = y.split_at_mut(rail);
+        let p_rail = &p[..rail];
+        let q_rail = &q[..rail];
+        let y_rail = &mut y[..rail];
         let p_nodes = p_rail.chunks_exact(2);
         let q_nodes = q_rail.chunks_exact(2);
         // Contribution of the block (i-1, i) transposed, carried from the previous node.
@@ -450,19 +591,98 @@ impl ChainPairProduct {
             yi[0] = y0;
             yi[1] = y1;
         }
-        for (s, &node) in self.sleeper_node.iter().enumerate() {
-            let [m_ss, c_ss, m_rs, c_rs] = self.sleeper[s];
-            let r = 2 * node;
-            y_sleeper[s] = A::madd(
-                c_rs,
-                q_rail[r],
-                A::madd(
-                    m_rs,
-                    p_rail[r],
-                    A::madd(c_ss, q_sleeper[s], m_ss * p_sleeper[s]),
-                ),
-            );
-            y_rail[r] = A::madd(c_rs, q_sleeper[s], A::madd(m_rs, p_sleeper[s], y_rail[r]));
+        self.sleeper_product::<A>(p, q, y);
+    }
+}
+
+/// The product of the interior run, four rail nodes `i0 .. i0 + 4` per iteration with the
+/// constant blocks `[M_ii, C_ii, M_i,i+1, C_i,i+1]`: the deflections and rotations of the nodes
+/// and of their neighbours are split into lanes (unpack; lane order `i0, i0 + 2, i0 + 1,
+/// i0 + 3`), multiplied by broadcast coefficients and interleaved back.
+///
+/// # Safety
+/// AVX2 and FMA must be present; `1 <= start` and `2 (start + 4 groups + 1) + 2 <= p.len()`,
+/// likewise for `q`, and `y` holds the nodes written.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn interior_product(
+    blocks: &[[f64; 4]; 4],
+    p: &[f64],
+    q: &[f64],
+    y: &mut [f64],
+    start: usize,
+    groups: usize,
+) {
+    use std::arch::x86_64::*;
+    let [dm, dc, um, uc] = blocks;
+    let c = |v: f64| _mm256_set1_pd(v);
+    // Row w (deflection) and row t (rotation) coefficients of the left neighbour (U^T), the
+    // node (D) and the right neighbour (U), for the deflection and rotation inputs.
+    let (mlw_w, mlw_t, mlt_w, mlt_t) = (c(um[0]), c(um[2]), c(um[1]), c(um[3]));
+    let (mdw_w, mdw_t, mdt_w, mdt_t) = (c(dm[0]), c(dm[1]), c(dm[2]), c(dm[3]));
+    let (mrw_w, mrw_t, mrt_w, mrt_t) = (c(um[0]), c(um[1]), c(um[2]), c(um[3]));
+    let (clw_w, clw_t, clt_w, clt_t) = (c(uc[0]), c(uc[2]), c(uc[1]), c(uc[3]));
+    let (cdw_w, cdw_t, cdt_w, cdt_t) = (c(dc[0]), c(dc[1]), c(dc[2]), c(dc[3]));
+    let (crw_w, crw_t, crt_w, crt_t) = (c(uc[0]), c(uc[1]), c(uc[2]), c(uc[3]));
+    let (pp, qp, yp) = (p.as_ptr(), q.as_ptr(), y.as_mut_ptr());
+    for g in 0..groups {
+        let i0 = start + 4 * g;
+        let o = 2 * i0;
+        // SAFETY: offsets o - 2 .. o + 10 lie within the rail part (caller's contract).
+        let (pa, pc, pb, pd, pe) = unsafe {
+            (
+                _mm256_loadu_pd(pp.add(o - 2)),
+                _mm256_loadu_pd(pp.add(o)),
+                _mm256_loadu_pd(pp.add(o + 2)),
+                _mm256_loadu_pd(pp.add(o + 4)),
+                _mm256_loadu_pd(pp.add(o + 6)),
+            )
+        };
+        let (qa, qc, qb, qd, qe) = unsafe {
+            (
+                _mm256_loadu_pd(qp.add(o - 2)),
+                _mm256_loadu_pd(qp.add(o)),
+                _mm256_loadu_pd(qp.add(o + 2)),
+                _mm256_loadu_pd(qp.add(o + 4)),
+                _mm256_loadu_pd(qp.add(o + 6)),
+            )
+        };
+        let (plw, plt) = (_mm256_unpacklo_pd(pa, pb), _mm256_unpackhi_pd(pa, pb));
+        let (pw, pt) = (_mm256_unpacklo_pd(pc, pd), _mm256_unpackhi_pd(pc, pd));
+        let (prw, prt) = (_mm256_unpacklo_pd(pb, pe), _mm256_unpackhi_pd(pb, pe));
+        let (qlw, qlt) = (_mm256_unpacklo_pd(qa, qb), _mm256_unpackhi_pd(qa, qb));
+        let (qw, qt) = (_mm256_unpacklo_pd(qc, qd), _mm256_unpackhi_pd(qc, qd));
+        let (qrw, qrt) = (_mm256_unpacklo_pd(qb, qe), _mm256_unpackhi_pd(qb, qe));
+        // Two partial sums per row (mass part, damping part), added at the end.
+        let mut yw = _mm256_mul_pd(mdw_w, pw);
+        yw = _mm256_fmadd_pd(mdw_t, pt, yw);
+        yw = _mm256_fmadd_pd(mlw_w, plw, yw);
+        yw = _mm256_fmadd_pd(mlw_t, plt, yw);
+        yw = _mm256_fmadd_pd(mrw_w, prw, yw);
+        yw = _mm256_fmadd_pd(mrw_t, prt, yw);
+        let mut zw = _mm256_mul_pd(cdw_w, qw);
+        zw = _mm256_fmadd_pd(cdw_t, qt, zw);
+        zw = _mm256_fmadd_pd(clw_w, qlw, zw);
+        zw = _mm256_fmadd_pd(clw_t, qlt, zw);
+        zw = _mm256_fmadd_pd(crw_w, qrw, zw);
+        zw = _mm256_fmadd_pd(crw_t, qrt, zw);
+        let mut yt = _mm256_mul_pd(mdt_w, pw);
+        yt = _mm256_fmadd_pd(mdt_t, pt, yt);
+        yt = _mm256_fmadd_pd(mlt_w, plw, yt);
+        yt = _mm256_fmadd_pd(mlt_t, plt, yt);
+        yt = _mm256_fmadd_pd(mrt_w, prw, yt);
+        yt = _mm256_fmadd_pd(mrt_t, prt, yt);
+        let mut zt = _mm256_mul_pd(cdt_w, qw);
+        zt = _mm256_fmadd_pd(cdt_t, qt, zt);
+        zt = _mm256_fmadd_pd(clt_w, qlw, zt);
+        zt = _mm256_fmadd_pd(clt_t, qlt, zt);
+        zt = _mm256_fmadd_pd(crt_w, qrw, zt);
+        zt = _mm256_fmadd_pd(crt_t, qrt, zt);
+        let (w, t) = (_mm256_add_pd(yw, zw), _mm256_add_pd(yt, zt));
+        // SAFETY: nodes i0 .. i0 + 4 of `y` (caller's contract).
+        unsafe {
+            _mm256_storeu_pd(yp.add(o), _mm256_unpacklo_pd(w, t));
+            _mm256_storeu_pd(yp.add(o + 4), _mm256_unpackhi_pd(w, t));
         }
     }
 }
@@ -591,6 +811,13 @@ impl ChainSolver {
         })
     }
 
+    /// Chooses the kernels: `true` for the FMA ones (taken only where the CPU has AVX2 and
+    /// FMA, the default there), `false` for the portable scalar ones. Both are exact; they
+    /// differ in round-off only.
+    pub fn set_fma(&mut self, fma: bool) {
+        self.fma = fma && has_fma();
+    }
+
     /// Solves `A x = rhs` in place, allocation-free.
     pub fn solve_in_place(&self, rhs: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
@@ -704,6 +931,54 @@ impl ChainSolver {
                 rail[2 * node],
                 self.sleeper_inverse[s] * sleeper[s],
             );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fe::{AbsorbingZone, Mesh, TrackModel};
+    use crate::newmark::SystemMatrix;
+
+    /// On the Table 1 track (101 sleepers, 10 elements per span, 12 m absorbing zones) the
+    /// four-node interior product covers the track between the zones, and the AVX2 + FMA
+    /// product equals the portable scalar one to 1e-13 of the largest entry (where the CPU has
+    /// AVX2 + FMA; elsewhere both are the scalar one).
+    #[test]
+    fn interior_product_covers_the_periodic_track_and_equals_the_scalar_product() {
+        let track = crate::track::Track::paper_table1();
+        let mesh = Mesh::new(101, 10, track.sleeper.spacing).unwrap();
+        let zone = AbsorbingZone {
+            length: 12.0,
+            ..AbsorbingZone::default()
+        };
+        let model = TrackModel::new(&track, mesh, zone).unwrap();
+        let (m, c) = (model.mass.chain().unwrap(), model.damping.chain().unwrap());
+        let mut product = ChainPairProduct::new(m, c);
+        let interior = product.interior.as_ref().expect("an interior run");
+        let nodes = m.diagonal.len();
+        let zone_nodes = (12.0 / mesh.element_length()) as usize;
+        assert!(interior.start <= zone_nodes + 4, "{}", interior.start);
+        assert!(interior.end + zone_nodes + 4 >= nodes, "{}", interior.end);
+        assert!(
+            !interior.corrections.is_empty(),
+            "the sleeper nodes' pad damping"
+        );
+        let n = m.dof_count();
+        let p: Vec<f64> = (0..n)
+            .map(|k| ((k * 7919) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let q: Vec<f64> = (0..n)
+            .map(|k| ((k * 104729) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let (mut fused, mut scalar) = (vec![0.0; n], vec![0.0; n]);
+        product.apply(&p, &q, &mut fused);
+        product.set_fma(false);
+        product.apply(&p, &q, &mut scalar);
+        let scale = fused.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for k in 0..n {
+            assert!((fused[k] - scalar[k]).abs() <= 1e-13 * scale, "DOF {k}");
         }
     }
 }

@@ -484,6 +484,25 @@ impl Newmark {
         update_generic::<Plain>(state, coefficients, dt, gamma);
     }
 
+    /// Chooses the kernels of the step: `true` for the AVX2 + FMA ones (taken only where the
+    /// CPU has them, which is the default there), `false` for the portable scalar ones (the
+    /// only ones elsewhere). Both are exact; they differ in round-off only. For tests and
+    /// comparisons.
+    pub fn set_fma(&mut self, fma: bool) {
+        self.fma = fma && has_fma();
+        if let Solver::Chain(solver) = &mut self.solver {
+            solver.set_fma(fma);
+        }
+        if let RightHandSide::Chain(product) = &mut self.right_hand_side {
+            product.set_fma(fma);
+        }
+    }
+
+    /// True when the step runs the AVX2 + FMA kernels.
+    pub fn uses_fma(&self) -> bool {
+        self.fma
+    }
+
     /// Displacement vector [m, rad].
     pub fn displacement(&self) -> &[f64] {
         &self.displacement

@@ -172,6 +172,12 @@ impl Simulation {
         self.newmark.displacement()
     }
 
+    /// Chooses the integrator's kernels: `true` for AVX2 + FMA (where the CPU has them, the
+    /// default there), `false` for the portable scalar ones ([`Newmark::set_fma`]).
+    pub fn set_fma(&mut self, fma: bool) {
+        self.newmark.set_fma(fma);
+    }
+
     /// Current velocity vector [m/s, rad/s].
     pub fn velocity(&self) -> &[f64] {
         self.newmark.velocity()
