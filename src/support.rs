@@ -173,6 +173,18 @@ impl Support {
     /// another pad law, a fixed seat).
     pub fn elements(&self) -> Option<SupportElements> {
         let (pad_stiffness, pad_damping) = self.pad.spring_dashpot()?;
+        self.elements_with_pad(pad_stiffness, pad_damping)
+    }
+
+    /// The springs, dashpots and mass of this support with the pad's spring `pad_stiffness`
+    /// [N/m] and dashpot `pad_damping` [N s/m] given (a viscoelastic pad's long-term spring and
+    /// parallel dashpot, its Maxwell branches apart); `None` for a seat the time domain cannot
+    /// assemble (a ballast loss factor, a fixed seat).
+    pub fn elements_with_pad(
+        &self,
+        pad_stiffness: f64,
+        pad_damping: f64,
+    ) -> Option<SupportElements> {
         match self.seat {
             Seat::Sprung {
                 mass,

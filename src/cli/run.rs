@@ -71,6 +71,9 @@ fn simulate(path: &Path) -> Result<Prepared, Failure> {
     for warning in simulation.warnings() {
         eprintln!("warning: {warning}");
     }
+    if simulation.model().pad.is_fitted() {
+        eprintln!("{}", simulation.pad_note());
+    }
     Ok(Prepared {
         output: spec.output.clone(),
         load_count: spec.loads.len(),

@@ -14,6 +14,7 @@ use crate::error::Result;
 use crate::fe::absorb::AbsorbingZone;
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
+use crate::fe::pad_branches::TimeDomainPad;
 use crate::support::SupportElements;
 use crate::track::Track;
 
@@ -24,8 +25,12 @@ pub struct TrackModel {
     pub mesh: Mesh,
     /// The rail section.
     pub section: BeamSection,
-    /// The per-rail support (pad, half sleeper, half ballast) as springs, dashpots and a mass.
+    /// The per-rail support (pad, half sleeper, half ballast) as springs, dashpots and a mass;
+    /// for a viscoelastic pad its long-term spring `k_inf` and parallel dashpot.
     pub support: SupportElements,
+    /// The pad as the time domain integrates it: its Prony series, whose Maxwell branches are
+    /// internal forces ([`crate::fe::pad_branches`]), not in the matrices.
+    pub pad: TimeDomainPad,
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
     /// Mass matrix [kg, kg m, kg m^2].
@@ -82,20 +87,55 @@ pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
 }
 
 impl TrackModel {
-    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`.
-    /// Loss factors are ignored here (the caller rejects them for time-domain runs).
+    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`, for a pad
+    /// that is its own Prony series (Kelvin-Voigt, Maxwell); a fitted law needs
+    /// [`TrackModel::for_run`]. Rail and ballast loss factors are ignored here (the caller
+    /// rejects them for time-domain runs).
     pub fn new(track: &Track, mesh: Mesh, absorbing: AbsorbingZone) -> Result<Self> {
+        Self::with_pad(
+            track,
+            mesh,
+            absorbing,
+            TimeDomainPad::of(&track.pad, None, None)?,
+        )
+    }
+
+    /// As [`TrackModel::new`] for a run: a fractional-Zener or tabulated pad is fitted over
+    /// `band_hz` [Hz] (the run's [`crate::fe::pad_branches::run_band_hz`]); `time_step` [s]
+    /// checks the relaxation times (warnings in [`TrackModel::pad`]).
+    pub fn for_run(
+        track: &Track,
+        mesh: Mesh,
+        absorbing: AbsorbingZone,
+        band_hz: (f64, f64),
+        time_step: f64,
+    ) -> Result<Self> {
+        let pad = TimeDomainPad::of(&track.pad, Some(band_hz), Some(time_step))?;
+        Self::with_pad(track, mesh, absorbing, pad)
+    }
+
+    /// Assembles the model with the pad in its time-domain form `pad`.
+    pub fn with_pad(
+        track: &Track,
+        mesh: Mesh,
+        absorbing: AbsorbingZone,
+        pad: TimeDomainPad,
+    ) -> Result<Self> {
         track.validate()?;
         absorbing.validate(mesh.start(), mesh.end())?;
         let section = BeamSection::of_rail(&track.rail);
-        let support = track.support().elements().ok_or_else(|| {
-            Error::invalid(
-                "pad",
-                "(this pad or ballast)",
-                "the time domain assembles a spring-dashpot pad on a sprung sleeper without \
-                 hysteretic loss factors",
-            )
-        })?;
+        let series = pad.series();
+        let support = track
+            .support()
+            .elements_with_pad(series.long_term_stiffness, series.damping)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "ballast",
+                    "(this seat)",
+                    "the time domain assembles the pad on a sprung sleeper without a hysteretic \
+                     ballast loss factor",
+                )
+            })?;
         let n = mesh.dof_count();
         let mut m = CooMatrix::new(n, n);
         let mut c = CooMatrix::new(n, n);
@@ -141,6 +181,7 @@ impl TrackModel {
             mesh,
             section,
             support,
+            pad,
             absorbing,
             mass: symmetrized(&CscMatrix::from(&m)),
             damping: symmetrized(&CscMatrix::from(&c)),
@@ -151,5 +192,17 @@ impl TrackModel {
     /// Number of degrees of freedom.
     pub fn dof_count(&self) -> usize {
         self.mesh.dof_count()
+    }
+
+    /// The pads as (rail deflection DOF, sleeper DOF) pairs, one per sleeper.
+    pub fn pad_dofs(&self) -> Vec<(usize, usize)> {
+        (0..self.mesh.sleepers)
+            .map(|s| {
+                (
+                    self.mesh.deflection_dof(self.mesh.sleeper_node(s)),
+                    self.mesh.sleeper_dof(s),
+                )
+            })
+            .collect()
     }
 }

@@ -7,6 +7,10 @@
 //! Used to check receptances of the finite-element track against the Floquet solver, and to
 //! separate time-step error from mesh error: Newmark's trapezoidal rule reproduces this
 //! receptance at the warped frequency `w_d = (2 / dt) tan(w dt / 2)` (physics notes).
+//!
+//! A viscoelastic pad adds its Maxwell branches, `sum k_i i w tau_i / (1 + i w tau_i)`, between
+//! the rail and sleeper DOFs of every pad (the long-term spring and the dashpot are in `K` and
+//! `C`): the same Prony series that the time domain integrates ([`crate::fe::pad_branches`]).
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
@@ -27,6 +31,9 @@ pub struct FrequencyResponse<'a> {
     stiffness: Vec<f64>,
     mass: Vec<f64>,
     damping: Vec<f64>,
+    /// Positions in `pattern` of each pad's (rail, rail), (sleeper, sleeper), (rail, sleeper)
+    /// and (sleeper, rail) entries, for the Maxwell branches.
+    pad_entries: Vec<[usize; 4]>,
     symbolic: Option<SymbolicLu<usize>>,
 }
 
@@ -50,12 +57,34 @@ impl<'a> FrequencyResponse<'a> {
             mass.push(m);
             damping.push(c);
         }
+        let position = |i: usize, j: usize| {
+            pattern
+                .binary_search_by_key(&(j, i), |&(r, c)| (c, r))
+                .expect("a pad's spring is in the pattern")
+        };
+        let pad_entries = if model.pad.series().branches.is_empty() {
+            Vec::new()
+        } else {
+            model
+                .pad_dofs()
+                .iter()
+                .map(|&(r, s)| {
+                    [
+                        position(r, r),
+                        position(s, s),
+                        position(r, s),
+                        position(s, r),
+                    ]
+                })
+                .collect()
+        };
         FrequencyResponse {
             model,
             pattern,
             stiffness,
             mass,
             damping,
+            pad_entries,
             symbolic: None,
         }
     }
@@ -63,20 +92,34 @@ impl<'a> FrequencyResponse<'a> {
     /// Factors the dynamic stiffness `K - w^2 M + i w C` at `frequency` [Hz].
     fn factor(&mut self, frequency: f64) -> Result<Lu<usize, C64>> {
         let omega = 2.0 * std::f64::consts::PI * frequency;
+        let mut values: Vec<C64> = (0..self.pattern.len())
+            .map(|k| {
+                C64::new(
+                    self.stiffness[k] - omega * omega * self.mass[k],
+                    omega * self.damping[k],
+                )
+            })
+            .collect();
+        let series = self.model.pad.series();
+        let branches: C64 = series
+            .branches
+            .iter()
+            .map(|b| {
+                let x = C64::new(0.0, omega * b.relaxation_time);
+                b.stiffness * x / (1.0 + x)
+            })
+            .sum();
+        for [rr, ss, rs, sr] in &self.pad_entries {
+            values[*rr] += branches;
+            values[*ss] += branches;
+            values[*rs] -= branches;
+            values[*sr] -= branches;
+        }
         let triplets: Vec<Triplet<usize, usize, C64>> = self
             .pattern
             .iter()
-            .enumerate()
-            .map(|(k, &(i, j))| {
-                Triplet::new(
-                    i,
-                    j,
-                    C64::new(
-                        self.stiffness[k] - omega * omega * self.mass[k],
-                        omega * self.damping[k],
-                    ),
-                )
-            })
+            .zip(&values)
+            .map(|(&(i, j), &v)| Triplet::new(i, j, v))
             .collect();
         let n = self.model.dof_count();
         let matrix = SparseColMat::<usize, C64>::try_new_from_triplets(n, n, &triplets)

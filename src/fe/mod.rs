@@ -8,6 +8,7 @@ pub mod element;
 pub mod frequency;
 pub mod loads;
 pub mod mesh;
+pub mod pad_branches;
 
 pub use absorb::AbsorbingZone;
 pub use assemble::TrackModel;
@@ -15,3 +16,4 @@ pub use element::BeamSection;
 pub use frequency::FrequencyResponse;
 pub use loads::{Load, LoadKind, PulseShape};
 pub use mesh::Mesh;
+pub use pad_branches::{PadBranches, TimeDomainPad};

@@ -29,8 +29,10 @@
 //! `sleeper_x` [m], the position of the sleeper used for each probe. The root carries
 //! `program` (`trackdyn`), `program_version`, `scenario` (the scenario file's text),
 //! `time_step` [s], `sign_convention`, `units`, `warnings` (a 1-D array of strings, possibly
-//! empty: what is legal but unwise in the run and what it costs), and, written when the run
-//! finishes, `steps`, `wall_time` [s] and `max_rail_displacement` [m].
+//! empty: what is legal but unwise in the run and what it costs), `pad` (how the pad is
+//! integrated) and, for a pad law carried by a fitted Prony series, its fit error over the
+//! run's band, `pad_fit_error_magnitude` [-] (largest relative `|k*|` error) and
+//! `pad_fit_error_phase_deg` [deg]; and, written when the run finishes, `steps`, `wall_time` [s] and `max_rail_displacement` [m].
 //!
 //! # Streaming and atomicity
 //! The recorder writes into a temporary file beside the final one (see
@@ -498,6 +500,13 @@ impl Recorder for Hdf5Recorder {
         )?;
         write_scalar_attr(file, "time_step", &layout.time_step)?;
         string_list_attr(file, "warnings", &layout.warnings)?;
+        if !layout.pad.is_empty() {
+            string_attr(file, "pad", &layout.pad)?;
+        }
+        if let Some((magnitude, phase_deg)) = layout.pad_fit_error {
+            write_scalar_attr(file, "pad_fit_error_magnitude", &magnitude)?;
+            write_scalar_attr(file, "pad_fit_error_phase_deg", &phase_deg)?;
+        }
 
         let group = |name: &str| file.create_group(name).map_err(h5err(name));
         let root: &Group = file;
@@ -760,6 +769,11 @@ pub struct RunData {
     /// The run's warnings (root attribute `warnings`; empty in files written before it
     /// existed).
     pub warnings: Vec<String>,
+    /// How the pad was integrated (root attribute `pad`; empty when the file has none).
+    pub pad: String,
+    /// A fitted pad law's fit error, `|k*|` [-] and phase [deg] (root attributes
+    /// `pad_fit_error_magnitude`, `pad_fit_error_phase_deg`); `None` when not fitted.
+    pub pad_fit_error: Option<(f64, f64)>,
     /// Number of time steps taken (root attribute `steps`).
     pub steps: usize,
     /// Wall-clock time of the stepping [s].
@@ -828,15 +842,19 @@ impl Reader<'_> {
         Ok(v.as_str().to_string())
     }
 
-    /// A 1-D string attribute; empty when the file has none of that name.
-    fn string_list_attr(&self, name: &str) -> Result<Vec<String>> {
-        if !self
+    /// True when the file has a root attribute `name`.
+    fn has_attr(&self, name: &str) -> Result<bool> {
+        Ok(self
             .file
             .attr_names()
             .map_err(|e| self.err(name, e))?
             .iter()
-            .any(|n| n == name)
-        {
+            .any(|n| n == name))
+    }
+
+    /// A 1-D string attribute; empty when the file has none of that name.
+    fn string_list_attr(&self, name: &str) -> Result<Vec<String>> {
+        if !self.has_attr(name)? {
             return Ok(Vec::new());
         }
         let a = self.file.attr(name).map_err(|e| self.err(name, e))?;
@@ -934,6 +952,19 @@ fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
         scenario: r.string_attr("scenario")?,
         time_step: r.f64_attr("time_step")?,
         warnings: r.string_list_attr("warnings")?,
+        pad: if r.has_attr("pad")? {
+            r.string_attr("pad")?
+        } else {
+            String::new()
+        },
+        pad_fit_error: if r.has_attr("pad_fit_error_magnitude")? {
+            Some((
+                r.f64_attr("pad_fit_error_magnitude")?,
+                r.f64_attr("pad_fit_error_phase_deg")?,
+            ))
+        } else {
+            None
+        },
         steps: usize::try_from(steps).map_err(|e| r.err("steps", e))?,
         wall_time: r.f64_attr("wall_time")?,
         max_rail_displacement: r.f64_attr("max_rail_displacement")?,

@@ -523,7 +523,11 @@ impl Pad {
                 loss_factor,
             } if *loss_factor == 0.0 => Some(Prony {
                 long_term_stiffness: s * stiffness,
-                damping: s * a * damping,
+                damping: if self.storage_only {
+                    0.0
+                } else {
+                    s * a * damping
+                },
                 branches: Vec::new(),
             }),
             _ => None,
@@ -533,7 +537,7 @@ impl Pad {
             ..self.clone()
         };
         if let Some(series) = exact {
-            let error = prony::fit_error(&series, &|w| pad.stiffness(w), band_hz, 20);
+            let error = prony::fit_error(&series, &|w| self.stiffness(w), band_hz, 20);
             return Ok(PronyFit {
                 series,
                 band_hz,

@@ -50,6 +50,12 @@ pub struct RecordLayout {
     pub scenario_text: String,
     /// The run's warnings ([`RunSpec::warnings`]): what is legal but unwise and what it costs.
     pub warnings: Vec<String>,
+    /// How the pad is integrated (root attribute `pad`; empty: not said).
+    pub pad: String,
+    /// Fit error of a fitted pad law's Prony series over the run's band: largest relative
+    /// `|k*|` error [-] and phase error [deg] (root attributes `pad_fit_error_magnitude`,
+    /// `pad_fit_error_phase_deg`); `None` for a pad that is its own Prony series.
+    pub pad_fit_error: Option<(f64, f64)>,
 }
 
 /// One recorded row at one instant. Slices are indexed like [`RecordLayout`].

@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
+use crate::fe::pad_branches::{run_band_hz, PadBranches};
 use crate::newmark::{FaerCholesky, Newmark, SolverKind};
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
@@ -18,6 +19,7 @@ struct Probe {
     weights: [f64; 4],
     rail_at_sleeper: usize,
     sleeper_dof: usize,
+    sleeper: usize,
 }
 
 /// One load's consistent nodal load at the current step: DOFs and values [N, N m].
@@ -33,6 +35,7 @@ pub struct Simulation {
     model: TrackModel,
     spec: RunSpec,
     newmark: Newmark,
+    pad_branches: PadBranches,
     initial_displacement: Vec<f64>,
     probes: Vec<Probe>,
     nodal_loads: Vec<NodalLoad>,
@@ -58,13 +61,20 @@ impl Simulation {
 
     /// As [`Simulation::new`] with a chosen solver of the effective stiffness.
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
-        let warnings = spec.validate(track)?;
+        let mut warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
-        let model = TrackModel::new(track, mesh, spec.mesh.absorbing)?;
+        let dt = spec.time.step;
+        let band = run_band_hz(dt, spec.time.duration);
+        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, band, dt)?;
+        warnings.extend(model.pad.warnings.iter().cloned());
+        // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
+        // once), their history the right-hand side of each step.
+        let series = model.pad.series().clone();
+        let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
         let newmark = Newmark::new(
             &model.mass,
             &model.damping,
-            &model.stiffness,
+            &pad_branches.instantaneous_stiffness(&model.stiffness),
             spec.time.newmark(),
             solver,
             Some(&model.mesh),
@@ -81,6 +91,7 @@ impl Simulation {
                     weights,
                     rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
                     sleeper_dof: mesh.sleeper_dof(sleeper),
+                    sleeper,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -92,6 +103,7 @@ impl Simulation {
             model,
             spec: spec.clone(),
             newmark,
+            pad_branches,
             probes,
             nodal_loads: vec![NodalLoad::default(); n_loads],
             load_force: vec![0.0; n_loads],
@@ -126,6 +138,7 @@ impl Simulation {
             &zero,
             &force,
         )?;
+        self.pad_branches.reset(&self.initial_displacement);
         self.step = 0;
         Ok(())
     }
@@ -140,7 +153,14 @@ impl Simulation {
         &self.spec
     }
 
-    /// The run's warnings, as [`RunSpec::validate`] gives them (recorded in the layout).
+    /// How the pad is integrated (its Prony series, and the fit error of a fitted law): printed
+    /// by `trackdyn run` and recorded in the result file (root attribute `pad`).
+    pub fn pad_note(&self) -> &str {
+        &self.model.pad.note
+    }
+
+    /// The run's warnings, as [`RunSpec::validate`] gives them and the pad's (recorded in the
+    /// layout).
     pub fn warnings(&self) -> &[String] {
         &self.warnings
     }
@@ -223,13 +243,16 @@ impl Simulation {
         let t = (self.step + 1) as f64 * self.spec.time.step;
         self.update_loads(t)?;
         let loads = &self.nodal_loads;
+        let branches = &self.pad_branches;
         self.newmark.step(|f| {
             for load in loads {
                 for k in 0..4 {
                     f[load.dofs[k]] += load.values[k];
                 }
             }
+            branches.add_history(f);
         });
+        self.pad_branches.update(self.newmark.displacement());
         self.step += 1;
         let u = self.newmark.displacement();
         let full_check = self.step % 64 == 0;
@@ -264,7 +287,9 @@ impl Simulation {
             self.rail_displacement[i] = w;
             self.rail_velocity[i] = wv;
             self.sleeper_displacement[i] = us;
-            self.pad_force[i] = support.pad_stiffness * (wr - us) + support.pad_damping * (vr - vs);
+            self.pad_force[i] = support.pad_stiffness * (wr - us)
+                + support.pad_damping * (vr - vs)
+                + self.pad_branches.force(probe.sleeper);
             self.ballast_force[i] = support.ballast_stiffness * us + support.ballast_damping * vs;
             if !(w.is_finite() && wv.is_finite()) {
                 return Err(Error::Numerical(format!(
@@ -297,6 +322,11 @@ impl Simulation {
             time_step: self.spec.time.step,
             scenario_text: self.spec.scenario_text.clone(),
             warnings: self.warnings.clone(),
+            pad: self.model.pad.note.clone(),
+            pad_fit_error: self.model.pad.is_fitted().then_some((
+                self.model.pad.fit.error.magnitude,
+                self.model.pad.fit.error.phase_deg,
+            )),
         }
     }
 

@@ -164,6 +164,8 @@ impl SyntheticRun {
             time_step: self.time_step,
             scenario_text: "# synthetic test scenario\n[time]\nstep = 1e-4\n".into(),
             warnings: WARNINGS.iter().map(|w| w.to_string()).collect(),
+            pad: String::new(),
+            pad_fit_error: None,
         }
     }
 

@@ -1,0 +1,434 @@
+//! The rail pad in the time domain: its law as a Prony series (`k_inf`, a parallel dashpot `c`
+//! and Maxwell branches `k_i`, `tau_i`), and the branch forces as internal forces of the
+//! Newmark step (`pads.md`, "Laws that work the same way in both solvers").
+//!
+//! [`TimeDomainPad`] is the pad as a run integrates it: a Maxwell or Kelvin-Voigt pad is its own
+//! Prony series (at its temperature, `tau_i -> a_T tau_i`, and preload, every stiffness scaled by
+//! `k_t(F) / k_t(F_ref)`); a fractional-Zener or tabulated pad is carried by a Prony series fitted
+//! over the run's band ([`run_band_hz`]) by non-negative least squares
+//! ([`crate::pad::prony::fit`]), whose error (largest relative `|k*|` error and phase error over
+//! the band) the run reports and records.
+//!
+//! [`PadBranches`] is the state of the branches: one force `f_i` per branch of every pad, advanced
+//! with the trapezoidal rule (consistent with Newmark's average acceleration),
+//!
+//! ```text
+//! f_i(n+1) = a_i f_i(n) + b_i k_i (d(n+1) - d(n)),
+//! a_i = (2 tau_i - dt) / (2 tau_i + dt),   b_i = 2 tau_i / (2 tau_i + dt),
+//! ```
+//!
+//! with `d = u_rail - u_sleeper` the pad's compression. The sum of the branch forces is therefore
+//! `k_b d(n+1) + h(n)` with the constant instantaneous branch stiffness `k_b = sum b_i k_i` and
+//! the history `h(n) = sum a_i f_i(n) - k_b d(n)`: `k_b` enters the effective stiffness (factored
+//! once, [`PadBranches::instantaneous_stiffness`]), `-h(n)` the right-hand side of each step
+//! ([`PadBranches::add_history`]). The trapezoidal rule maps `s` to `(2 / dt)(z - 1)/(z + 1)`, so a
+//! branch's discrete transfer function is exactly `k_i i w_d tau_i / (1 + i w_d tau_i)` at the
+//! warped frequency `w_d = (2 / dt) tan(w dt / 2)`: the FFT receptance of a run equals the
+//! semi-discrete frequency-domain receptance there ([`crate::fe::FrequencyResponse`]), exactly.
+//! (The exponential integrator `a_i = exp(-dt / tau_i)` of some FE codes is not exact there.)
+//! `dt < 2 tau_min` keeps `a_i > 0`; a faster branch makes the force change sign every step (a
+//! warning).
+//!
+//! Branch forces start at zero: the pads are relaxed at t = 0 (at rest, or under loads that have
+//! stood for ever, the static start from the long-term stiffness `k_inf`).
+
+use nalgebra_sparse::{CooMatrix, CscMatrix};
+
+use crate::error::{Error, Result};
+use crate::pad::{FitOptions, Pad, PadLaw, Prony, PronyFit};
+
+/// The band [Hz] a run with time step `time_step` [s] and duration `duration` [s] needs a fitted
+/// pad law over: from the lowest frequency the record resolves, `1 / duration` (at most a
+/// hundredth of the top), to `0.1 / dt`. With the fit's grid reaching half a decade beyond,
+/// the shortest fitted relaxation time is `0.503 dt`, so `dt < 2 tau_min` holds (5 kHz at
+/// `dt = 2e-5 s`, where Newmark's period error is 3.3 %; the 1 % band ends at `0.0553 / dt`).
+pub fn run_band_hz(time_step: f64, duration: f64) -> (f64, f64) {
+    let hi = 0.1 / time_step;
+    (f64::min(1.0 / duration, hi / 100.0), hi)
+}
+
+/// The pad as the time domain integrates it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeDomainPad {
+    /// Its Prony series (at its temperature and preload) and the error against the law.
+    pub fit: PronyFit,
+    /// The law's name (`[pad] model`).
+    pub law: &'static str,
+    /// One line saying how the pad is integrated (for the run's output and result file).
+    pub note: String,
+    /// What is legal but unwise about it (a branch faster than the step, a table extrapolated,
+    /// a temperature shift outside the known band).
+    pub warnings: Vec<String>,
+}
+
+impl TimeDomainPad {
+    /// The time-domain form of `pad`. `band_hz` [Hz]: the band a fitted law must cover (a run's
+    /// [`run_band_hz`]); `None` only for the laws that are their own Prony series (Maxwell and
+    /// Kelvin-Voigt). `time_step` [s], when given, is checked against the relaxation times.
+    ///
+    /// Errors: a hysteretic loss factor (no time-domain model, naming `pad.loss_factor`), a pad
+    /// with a static curve but no `[pad.preload] value` (naming `pad.preload.value`), a fitted law
+    /// without a band, a table that does not reach the band at all (naming `pad.frequency`).
+    pub fn of(pad: &Pad, band_hz: Option<(f64, f64)>, time_step: Option<f64>) -> Result<Self> {
+        let loss = pad.hysteretic_loss_factor();
+        if loss != 0.0 {
+            return Err(Error::invalid(
+                "pad.loss_factor",
+                loss,
+                "a hysteretic loss factor has no time-domain counterpart: a run needs 0 (a \
+                 frequency-independent loss is a maxwell or fractional-zener pad there)",
+            ));
+        }
+        if pad.storage_only && !pad.has_constant_storage_stiffness() {
+            return Err(Error::invalid(
+                "pad.model",
+                pad.law.name(),
+                "a viscoelastic pad with its loss removed (storage stiffness only, as in band \
+                 structures) has no time-domain form: a frequency-dependent stiffness without \
+                 loss is not causal",
+            ));
+        }
+        // Uniform linearisation: every pad about `[pad.preload] value` (per-sleeper static
+        // forces need the per-sleeper supports).
+        let pad = pad.at_preload(None)?;
+        let mut warnings = Vec::new();
+        let exact = matches!(pad.law, PadLaw::Maxwell(_) | PadLaw::KelvinVoigt { .. });
+        let band = match (&pad.law, band_hz) {
+            (_, Some(band)) if !exact => fitted_band(&pad, band, &mut warnings)?,
+            (_, None) if !exact => {
+                return Err(Error::invalid(
+                    "pad.model",
+                    pad.law.name(),
+                    "this law runs in the time domain as a Prony series fitted over the run's \
+                     band; the model was assembled without one (use TrackModel::for_run)",
+                ))
+            }
+            (_, Some(band)) => band,
+            (PadLaw::Maxwell(p), None) => p.relaxation_band_hz().unwrap_or((1.0, 1.0e4)),
+            _ => (1.0, 1.0e4),
+        };
+        let fit = pad.prony_form(band, FitOptions::default())?;
+        if let Some(dt) = time_step {
+            for (i, b) in fit.series.branches.iter().enumerate() {
+                if 2.0 * b.relaxation_time < dt {
+                    let a = (2.0 * b.relaxation_time - dt) / (2.0 * b.relaxation_time + dt);
+                    let key = if fit.exact {
+                        format!("pad.branch[{i}].relaxation_time")
+                    } else {
+                        format!("fitted branch {i}'s relaxation time")
+                    };
+                    warnings.push(format!(
+                        "{key} = {:.4e} s (at the pad's temperature) is shorter than half the \
+                         time step ({dt} s / 2): a_i = {a:.3}, so the branch force changes sign \
+                         from step to step (the trapezoidal rule rings on relaxations faster \
+                         than the step; the response at the warped frequency is still exact); \
+                         keep time.step < 2 tau_min = {:.4e} s",
+                        b.relaxation_time,
+                        2.0 * b.relaxation_time
+                    ));
+                }
+            }
+        }
+        if let Some(w) = pad.shift_warning(band.0, band.1) {
+            warnings.push(w);
+        }
+        let note = if fit.exact {
+            format!(
+                "pad: {}, integrated as its own Prony series (k_inf = {:.4e} N/m, c = {:.4e} N s/m, \
+                 {} Maxwell branches)",
+                pad.describe(),
+                fit.series.long_term_stiffness,
+                fit.series.damping,
+                fit.series.branches.len()
+            )
+        } else {
+            format!(
+                "pad: {}, integrated as a Prony series fitted over {:.4}-{:.4} Hz (k_inf = \
+                 {:.4e} N/m, {} Maxwell branches): fit error |k*| {:.3} %, phase {:.3} deg",
+                pad.describe(),
+                band.0,
+                band.1,
+                fit.series.long_term_stiffness,
+                fit.series.branches.len(),
+                100.0 * fit.error.magnitude,
+                fit.error.phase_deg
+            )
+        };
+        Ok(TimeDomainPad {
+            fit,
+            law: pad.law.name(),
+            note,
+            warnings,
+        })
+    }
+
+    /// The Prony series integrated.
+    pub fn series(&self) -> &Prony {
+        &self.fit.series
+    }
+
+    /// True for a fitted law (its error is then reported).
+    pub fn is_fitted(&self) -> bool {
+        !self.fit.exact
+    }
+}
+
+/// The band a fitted law is fitted over: the run's band, cut to a table's measured band (at the
+/// pad's temperature) with a warning.
+fn fitted_band(pad: &Pad, band: (f64, f64), warnings: &mut Vec<String>) -> Result<(f64, f64)> {
+    let PadLaw::Table(_) = pad.law else {
+        return Ok(band);
+    };
+    let (lo, hi) = pad.known_band_hz().expect("a table has a band");
+    let cut = (band.0.max(lo), band.1.min(hi));
+    if cut.1 <= cut.0 {
+        return Err(Error::invalid(
+            "pad.frequency",
+            format!("[{lo:.4}, {hi:.4}] Hz (at the pad's temperature)"),
+            &format!(
+                "the measured table does not reach the run's band {:.4}-{:.4} Hz at all: a \
+                 time-domain run needs the law there",
+                band.0, band.1
+            ),
+        ));
+    }
+    if cut != band {
+        warnings.push(format!(
+            "the measured pad table covers {lo:.4}-{hi:.4} Hz (at the pad's temperature), less \
+             than the run's band {:.4}-{:.4} Hz: the Prony series is fitted over {:.4}-{:.4} Hz \
+             and outside it is the series' own extrapolation (flat: relaxed below, glassy \
+             above), not a measured pad",
+            band.0, band.1, cut.0, cut.1
+        ));
+    }
+    Ok(cut)
+}
+
+/// The state of every pad's Maxwell branches during a run (module docs): allocation-free steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PadBranches {
+    /// Branches per pad.
+    branches: usize,
+    /// Rail deflection DOF of each pad.
+    rail: Vec<usize>,
+    /// Sleeper DOF of each pad.
+    sleeper: Vec<usize>,
+    /// `a_i` of each pad's branches [-] (pad-major).
+    decay: Vec<f64>,
+    /// `b_i k_i` of each pad's branches [N/m] (pad-major).
+    gain: Vec<f64>,
+    /// `k_b = sum b_i k_i` of each pad [N/m].
+    instantaneous: Vec<f64>,
+    /// Branch forces `f_i` [N] (pad-major), positive in compression.
+    force: Vec<f64>,
+    /// Compression `d = u_rail - u_sleeper` of each pad at the last committed step [m].
+    compression: Vec<f64>,
+    /// Sum of each pad's branch forces [N].
+    total: Vec<f64>,
+}
+
+impl PadBranches {
+    /// The branches of the pads `pads` (rail DOF, sleeper DOF), each with the Prony series
+    /// `series(pad)`, for time step `time_step` [s]; at rest.
+    pub fn new<'a>(
+        pads: &[(usize, usize)],
+        series: impl Fn(usize) -> &'a Prony,
+        time_step: f64,
+    ) -> Self {
+        let branches = (0..pads.len())
+            .map(|p| series(p).branches.len())
+            .max()
+            .unwrap_or(0);
+        let n = pads.len();
+        let mut decay = vec![0.0; n * branches];
+        let mut gain = vec![0.0; n * branches];
+        let mut instantaneous = vec![0.0; n];
+        for p in 0..n {
+            for (i, b) in series(p).branches.iter().enumerate() {
+                let (tau, dt) = (b.relaxation_time, time_step);
+                decay[p * branches + i] = (2.0 * tau - dt) / (2.0 * tau + dt);
+                gain[p * branches + i] = 2.0 * tau / (2.0 * tau + dt) * b.stiffness;
+                instantaneous[p] += gain[p * branches + i];
+            }
+        }
+        PadBranches {
+            branches,
+            rail: pads.iter().map(|p| p.0).collect(),
+            sleeper: pads.iter().map(|p| p.1).collect(),
+            decay,
+            gain,
+            instantaneous,
+            force: vec![0.0; n * branches],
+            compression: vec![0.0; n],
+            total: vec![0.0; n],
+        }
+    }
+
+    /// True when no pad has a branch (a Kelvin-Voigt pad): every method is then a no-op.
+    pub fn is_empty(&self) -> bool {
+        self.branches == 0
+    }
+
+    /// Branches per pad.
+    pub fn branch_count(&self) -> usize {
+        self.branches
+    }
+
+    /// Instantaneous branch stiffness `k_b = sum b_i k_i` of pad `pad` [N/m].
+    pub fn instantaneous(&self, pad: usize) -> f64 {
+        self.instantaneous[pad]
+    }
+
+    /// `stiffness` plus every pad's instantaneous branch stiffness `k_b` between its rail and
+    /// sleeper DOFs [N/m]: the stiffness the effective matrix is formed from (factored once).
+    /// The pattern is unchanged (a pad always has its long-term spring there).
+    pub fn instantaneous_stiffness(&self, stiffness: &CscMatrix<f64>) -> CscMatrix<f64> {
+        if self.is_empty() {
+            return stiffness.clone();
+        }
+        let n = stiffness.nrows();
+        let mut coo = CooMatrix::new(n, n);
+        for (i, j, &v) in stiffness.triplet_iter() {
+            coo.push(i, j, v);
+        }
+        for p in 0..self.rail.len() {
+            let (r, s, k) = (self.rail[p], self.sleeper[p], self.instantaneous[p]);
+            coo.push(r, r, k);
+            coo.push(s, s, k);
+            coo.push(r, s, -k);
+            coo.push(s, r, -k);
+        }
+        crate::fe::assemble::symmetrized(&CscMatrix::from(&coo))
+    }
+
+    /// Relaxed branches (`f_i = 0`) at the displacement `displacement` [m, rad].
+    pub fn reset(&mut self, displacement: &[f64]) {
+        self.force.fill(0.0);
+        self.total.fill(0.0);
+        for p in 0..self.rail.len() {
+            self.compression[p] = displacement[self.rail[p]] - displacement[self.sleeper[p]];
+        }
+    }
+
+    /// Adds `-h(n)` of every pad to the right-hand side `rhs` [N] of the next step (module
+    /// docs): `-h` on the rail DOF, `+h` on the sleeper DOF. Allocation-free.
+    #[inline]
+    pub fn add_history(&self, rhs: &mut [f64]) {
+        let nb = self.branches;
+        if nb == 0 {
+            return;
+        }
+        for p in 0..self.rail.len() {
+            let decay = &self.decay[p * nb..(p + 1) * nb];
+            let force = &self.force[p * nb..(p + 1) * nb];
+            let mut h = -self.instantaneous[p] * self.compression[p];
+            for (a, f) in decay.iter().zip(force) {
+                h += a * f;
+            }
+            rhs[self.rail[p]] -= h;
+            rhs[self.sleeper[p]] += h;
+        }
+    }
+
+    /// Advances every branch force to the new displacement `displacement` [m, rad] (the step
+    /// just solved). Allocation-free.
+    #[inline]
+    pub fn update(&mut self, displacement: &[f64]) {
+        let nb = self.branches;
+        if nb == 0 {
+            return;
+        }
+        for p in 0..self.rail.len() {
+            let d = displacement[self.rail[p]] - displacement[self.sleeper[p]];
+            let increment = d - self.compression[p];
+            self.compression[p] = d;
+            let decay = &self.decay[p * nb..(p + 1) * nb];
+            let gain = &self.gain[p * nb..(p + 1) * nb];
+            let force = &mut self.force[p * nb..(p + 1) * nb];
+            let mut total = 0.0;
+            for ((f, a), g) in force.iter_mut().zip(decay).zip(gain) {
+                *f = a * *f + g * increment;
+                total += *f;
+            }
+            self.total[p] = total;
+        }
+    }
+
+    /// Sum of the branch forces of pad `pad` [N], positive in compression (0 without branches).
+    pub fn force(&self, pad: usize) -> f64 {
+        self.total.get(pad).copied().unwrap_or(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pad::MaxwellBranch;
+
+    fn one_branch(k: f64, tau: f64) -> Prony {
+        Prony {
+            long_term_stiffness: 1.0,
+            damping: 0.0,
+            branches: vec![MaxwellBranch {
+                stiffness: k,
+                relaxation_time: tau,
+            }],
+        }
+    }
+
+    /// Under a step compression `d0` held constant, the trapezoidal branch force is
+    /// `b k d0 a^n`; its closed form `k d0 exp(-t / tau)` is approached as `dt / tau -> 0`
+    /// (`a^n -> exp(-t/tau)` with error `O((dt / tau)^2)` per unit time).
+    #[test]
+    fn held_compression_relaxes_as_the_trapezoidal_rule_of_the_relaxation_function() {
+        let (k, tau, dt, d0) = (2.0e8, 1.0e-3, 1.0e-5, 1.0e-4);
+        let series = one_branch(k, tau);
+        let mut b = PadBranches::new(&[(0, 1)], |_| &series, dt);
+        b.reset(&[0.0, 0.0]);
+        let u = [d0, 0.0];
+        b.update(&u);
+        let (a, g) = (
+            (2.0 * tau - dt) / (2.0 * tau + dt),
+            2.0 * tau / (2.0 * tau + dt) * k,
+        );
+        assert!((b.force(0) - g * d0).abs() < 1e-9 * g * d0);
+        for n in 1..=100 {
+            b.update(&u);
+            let expected = g * d0 * a.powi(n);
+            assert!((b.force(0) - expected).abs() < 1e-12 * g * d0, "step {n}");
+        }
+        // 100 steps = tau: exp(-1) within (dt/tau)^2 / 12 per unit time, relative.
+        let closed = k * d0 * (-1.0f64).exp();
+        assert!(
+            (b.force(0) / closed - 1.0).abs() < 1e-4,
+            "{}",
+            b.force(0) / closed
+        );
+    }
+
+    /// The history term makes `k_b d(n+1) + h(n)` equal to the updated sum of branch forces.
+    #[test]
+    fn history_plus_instantaneous_stiffness_is_the_updated_branch_force() {
+        let series = Pad::eva_set_a();
+        let PadLaw::Maxwell(p) = &series.law else {
+            unreachable!()
+        };
+        let dt = 2e-5;
+        let mut b = PadBranches::new(&[(0, 1)], |_| p, dt);
+        b.reset(&[0.0, 0.0]);
+        let history = [1.0e-4, 3.0e-5, -2.0e-5, 5.0e-5, 0.0];
+        for (n, &d) in history.iter().enumerate() {
+            let mut rhs = [0.0, 0.0];
+            b.add_history(&mut rhs);
+            let h = -rhs[0];
+            assert_eq!(rhs[1], h);
+            b.update(&[d, 0.0]);
+            let predicted = b.instantaneous(0) * d + h;
+            assert!(
+                (b.force(0) - predicted).abs() <= 1e-9 * b.instantaneous(0) * 1e-4,
+                "step {n}: {} vs {predicted}",
+                b.force(0)
+            );
+        }
+    }
+}
