@@ -284,3 +284,97 @@ fn bad_pad_inputs_are_clear_errors() {
     );
     assert_rejected(&o, &["one pad property at a time"]);
 }
+
+/// A short `trackdyn run` of `text` plus a hammer blow, result file `result.h5` in a temporary
+/// directory: (outcome, whether the file exists, the file read back when it does).
+fn time_domain_run(text: &str) -> (Outcome, Option<trackdyn::output::hdf5::RunData>) {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "{text}\n[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_length = 6.0\n\
+             [time]\nstep = 2.0e-5\nduration = 0.01\n[[load]]\nkind = \"impulse\"\n\
+             peak = 1.0e4\nduration = 4.0e-4\nat = 0.0\n[output]\nprobes = [0.0]\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("result.h5");
+    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let exists = out.exists();
+    let data = exists.then(|| trackdyn::output::hdf5::read_run(&out).unwrap());
+    (
+        Outcome {
+            code: o.status.code().unwrap_or(-1),
+            stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+            out_file_exists: exists,
+        },
+        data,
+    )
+}
+
+/// Every pad law runs in the time domain; a fitted law's fit error is printed and stored in
+/// the result file (root attributes `pad_fit_error_magnitude`, `pad_fit_error_phase_deg`).
+#[test]
+fn time_domain_runs_report_and_record_the_pad_form() {
+    let (o, data) = time_domain_run(FRACTIONAL);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.stderr.contains("fit error |k*|"), "{}", o.stderr);
+    let data = data.unwrap();
+    let (magnitude, phase) = data
+        .pad_fit_error
+        .expect("a fitted pad records its fit error");
+    assert!(magnitude > 0.0 && magnitude < 0.024, "{magnitude}");
+    assert!(phase > 0.0 && phase < 1.0, "{phase}");
+    assert!(data.pad.contains("fractional-zener"), "{}", data.pad);
+    // A Maxwell pad is its own series: no fit error, nothing printed about a fit.
+    let (o, data) = time_domain_run(EVA);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(!o.stderr.contains("fit error"), "{}", o.stderr);
+    let data = data.unwrap();
+    assert_eq!(data.pad_fit_error, None);
+    assert!(data.pad.contains("4 Maxwell branches"), "{}", data.pad);
+    // A table narrower than the run's band runs with a warning saying where it is fitted.
+    let (o, data) = time_domain_run(TABLE);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("warning: the measured pad table covers"),
+        "{}",
+        o.stderr
+    );
+    assert!(data.unwrap().pad_fit_error.is_some());
+}
+
+/// Bad pad inputs of a time-domain run: exit 2, the key named, no result file.
+#[test]
+fn bad_time_domain_pad_inputs_are_clear_errors() {
+    // A static curve without the static force: the run cannot linearise the pad.
+    let text = replace(
+        STUDDED,
+        "value = 2.0e4                # static force on the pad [N] (--preload overrides)\n",
+        "",
+    );
+    let (o, _) = time_domain_run(&text);
+    assert_rejected(&o, &["`pad.preload.value`"]);
+    // A branch faster than half the step runs, with a warning naming it.
+    let text = replace(
+        EVA,
+        "relaxation_time = 28.30e-6",
+        "relaxation_time = 5.0e-6",
+    );
+    let (o, _) = time_domain_run(&text);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("pad.branch[3].relaxation_time") && o.stderr.contains("a_i = -0.333"),
+        "{}",
+        o.stderr
+    );
+}

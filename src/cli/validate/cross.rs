@@ -46,7 +46,7 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
 /// Overlay of the FFT and Floquet receptances (magnitude, phase) of one comparison, with the
 /// time-domain values as markers (every 30th frequency, about 20 px apart) under the Floquet
 /// line so that both are visible, and the deviation in dB.
-fn comparison_figure(c: &cross::ReceptanceComparison) -> plot::Figure {
+pub(super) fn comparison_figure(c: &cross::ReceptanceComparison) -> plot::Figure {
     let f = &c.frequency_hz;
     let mag = |v: &[trackdyn::C64]| {
         v.iter()

@@ -5,7 +5,7 @@
 use super::{Context, Failure, Section};
 use trackdyn::floquet::{self, PadVariable};
 use trackdyn::output::{floquet_report as report, plot};
-use trackdyn::validation::pads;
+use trackdyn::validation::{pads, pads_time};
 
 pub fn section(context: &Context) -> Result<Section, Failure> {
     let mut section = Section {
@@ -14,12 +14,27 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
                 one-branch Maxwell pad against the closed-form standard linear solid, the Prony \
                 fit of the fractional-Zener EVA pad against the exact law, the temperature shift \
                 of a Prony pad against the pad with scaled relaxation times, and the preload \
-                scaling; tolerances and their reasons in `src/validation/pads.rs` \
-                (`Tolerances`)."
+                scaling; and in the time domain, the FFT receptance of a hammer blow on the \
+                meshed track with the Maxwell (set A) and the fitted fractional-Zener EVA pad \
+                against the Floquet receptance of the same law. Tolerances and their reasons in \
+                `src/validation/pads.rs` and `src/validation/cross.rs` (`Tolerances`)."
             .into(),
         rows: pads::pad_checks()?,
         ..Default::default()
     };
+    let (rows, comparisons) = pads_time::time_domain_checks()?;
+    section.rows.extend(rows);
+    for (i, c) in comparisons.iter().enumerate() {
+        context.figure(
+            &mut section,
+            &super::cross::comparison_figure(c),
+            &format!("pads_time_domain_impulse_{i:02}"),
+            &format!(
+                "Pad in the time domain, impulse FFT vs Floquet receptance: {}",
+                c.label
+            ),
+        )?;
+    }
     if context.plot_dir.is_some() {
         let track = pads::eva_track(20.0)?;
         let grid = floquet::frequency_grid(1.0, 2000.0, 2.0)?;
