@@ -377,8 +377,8 @@ mod tests {
     }
 
     /// Under a step compression `d0` held constant, the trapezoidal branch force is
-    /// `b k d0 a^n`; its closed form `k d0 exp(-t / tau)` is approached as `dt / tau -> 0`
-    /// (`a^n -> exp(-t/tau)` with error `O((dt / tau)^2)` per unit time).
+    /// `b k d0 a^n` exactly, and `a^n` is the closed-form relaxation `exp(-t / tau)` of
+    /// `k(t) = k exp(-t / tau)` with an error `O((dt / tau)^2)` per unit time.
     #[test]
     fn held_compression_relaxes_as_the_trapezoidal_rule_of_the_relaxation_function() {
         let (k, tau, dt, d0) = (2.0e8, 1.0e-3, 1.0e-5, 1.0e-4);
@@ -397,10 +397,12 @@ mod tests {
             let expected = g * d0 * a.powi(n);
             assert!((b.force(0) - expected).abs() < 1e-12 * g * d0, "step {n}");
         }
-        // 100 steps = tau: exp(-1) within (dt/tau)^2 / 12 per unit time, relative.
-        let closed = k * d0 * (-1.0f64).exp();
+        // 100 steps = tau after the jump: the decay a^100 is exp(-1) to (dt/tau)^2 / 12 per
+        // unit time, relative (8.3e-6 here); the jump itself, which the trapezoidal rule takes
+        // as a ramp over one step, starts the force at b k d0 (b = 0.995), not k d0.
+        let closed = g * d0 * (-1.0f64).exp();
         assert!(
-            (b.force(0) / closed - 1.0).abs() < 1e-4,
+            (b.force(0) / closed - 1.0).abs() < 2e-5,
             "{}",
             b.force(0) / closed
         );
