@@ -16,6 +16,7 @@ use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
 use crate::fe::pad_branches::TimeDomainPad;
 use crate::support::SupportElements;
+use crate::support_line::SupportLine;
 use crate::track::Track;
 
 /// The assembled semi-discrete model of a finite track.
@@ -25,11 +26,18 @@ pub struct TrackModel {
     pub mesh: Mesh,
     /// The rail section.
     pub section: BeamSection,
-    /// The per-rail support (pad, half sleeper, half ballast) as springs, dashpots and a mass;
-    /// for a viscoelastic pad its long-term spring `k_inf` and parallel dashpot.
+    /// The per-rail support of the uniform tables (pad, half sleeper, half ballast) as
+    /// springs, dashpots and a mass; where the supports vary along the track, each sleeper's is
+    /// in `sleeper_supports`.
     pub support: SupportElements,
-    /// The pad as the time domain integrates it: its Prony series, whose Maxwell branches are
-    /// internal forces ([`crate::fe::pad_branches`]), not in the matrices.
+    /// The support line: one description per sleeper, shared where equal.
+    pub support_line: SupportLine,
+    /// The per-rail support of each sleeper as assembled (left to right); for a viscoelastic
+    /// pad its long-term spring `k_inf` and parallel dashpot.
+    pub sleeper_supports: Vec<SupportElements>,
+    /// The pad of the uniform tables as the time domain integrates it: its Prony series, whose
+    /// Maxwell branches are internal forces of every pad ([`crate::fe::pad_branches`]), not in
+    /// the matrices. (Pads that vary along the track are Kelvin-Voigt: no branches.)
     pub pad: TimeDomainPad,
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
@@ -86,56 +94,109 @@ pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
     out
 }
 
+fn not_assemblable() -> Error {
+    Error::invalid(
+        "ballast",
+        "(this seat)",
+        "the time domain assembles the pad on a sprung sleeper without a hysteretic ballast \
+         loss factor",
+    )
+}
+
 impl TrackModel {
-    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`, for a pad
-    /// that is its own Prony series (Kelvin-Voigt, Maxwell); a fitted law needs
-    /// [`TrackModel::for_run`]. Rail and ballast loss factors are ignored here (the caller
-    /// rejects them for time-domain runs).
+    /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`, every
+    /// sleeper on the support of the uniform tables, for a pad that is its own Prony series
+    /// (Kelvin-Voigt, Maxwell; a fitted law needs [`TrackModel::for_run`]).
+    /// Rail and ballast loss factors are ignored here (the caller rejects them for runs).
     pub fn new(track: &Track, mesh: Mesh, absorbing: AbsorbingZone) -> Result<Self> {
-        Self::with_pad(
-            track,
-            mesh,
-            absorbing,
-            TimeDomainPad::of(&track.pad, None, None)?,
-        )
+        let line = SupportLine::uniform(track, mesh.sleepers);
+        Self::with_support_line(track, mesh, absorbing, &line)
     }
 
-    /// As [`TrackModel::new`] for a run: a fractional-Zener or tabulated pad is fitted over
-    /// `band_hz` [Hz] (the run's [`crate::fe::pad_branches::run_band_hz`]); `time_step` [s]
-    /// checks the relaxation times (warnings in [`TrackModel::pad`]).
+    /// As [`TrackModel::new`] with each sleeper on its support from `line` (one entry per
+    /// sleeper of `mesh`): the sleeper's per-rail support is that of the track with its
+    /// properties ([`SupportLine::track_of_kind`]).
+    pub fn with_support_line(
+        track: &Track,
+        mesh: Mesh,
+        absorbing: AbsorbingZone,
+        line: &SupportLine,
+    ) -> Result<Self> {
+        let pad = TimeDomainPad::of(&track.pad, None, None)?;
+        Self::assemble(track, mesh, absorbing, line, pad, None)
+    }
+
+    /// As [`TrackModel::with_support_line`] for a run: a fractional-Zener or tabulated pad is
+    /// fitted over `band_hz` [Hz] (the run's [`crate::fe::pad_branches::run_band_hz`]);
+    /// `time_step` [s] checks the relaxation times (warnings in [`TrackModel::pad`]).
     pub fn for_run(
         track: &Track,
         mesh: Mesh,
         absorbing: AbsorbingZone,
+        line: &SupportLine,
         band_hz: (f64, f64),
         time_step: f64,
     ) -> Result<Self> {
         let pad = TimeDomainPad::of(&track.pad, Some(band_hz), Some(time_step))?;
-        Self::with_pad(track, mesh, absorbing, pad)
+        Self::assemble(
+            track,
+            mesh,
+            absorbing,
+            line,
+            pad,
+            Some((band_hz, time_step)),
+        )
     }
 
-    /// Assembles the model with the pad in its time-domain form `pad`.
-    pub fn with_pad(
+    /// Assembles the model with the uniform tables' pad in its time-domain form `pad`; a pad
+    /// that varies along the track (a Kelvin-Voigt pad of a zone) is formed for its kind, over
+    /// `run` (band [Hz], time step [s]) when given.
+    fn assemble(
         track: &Track,
         mesh: Mesh,
         absorbing: AbsorbingZone,
+        line: &SupportLine,
         pad: TimeDomainPad,
+        run: Option<((f64, f64), f64)>,
     ) -> Result<Self> {
         track.validate()?;
         absorbing.validate(mesh.start(), mesh.end())?;
+        if line.sleepers() != mesh.sleepers {
+            return Err(Error::Numerical(format!(
+                "support line of {} sleepers on a mesh of {}",
+                line.sleepers(),
+                mesh.sleepers
+            )));
+        }
         let section = BeamSection::of_rail(&track.rail);
-        let series = pad.series();
-        let support = track
-            .support()
-            .elements_with_pad(series.long_term_stiffness, series.damping)
-            .ok_or_else(|| {
-                Error::invalid(
-                    "ballast",
-                    "(this seat)",
-                    "the time domain assembles the pad on a sprung sleeper without a hysteretic \
-                     ballast loss factor",
-                )
-            })?;
+        let elements = |t: &Track, form: &TimeDomainPad| {
+            let series = form.series();
+            t.support()
+                .elements_with_pad(series.long_term_stiffness, series.damping)
+                .ok_or_else(not_assemblable)
+        };
+        let support = elements(track, &pad)?;
+        let kinds = (0..line.kinds.len())
+            .map(|kind| {
+                let t = line.track_of_kind(track, kind);
+                if t.pad == track.pad {
+                    return elements(&t, &pad);
+                }
+                let form = TimeDomainPad::of(&t.pad, run.map(|r| r.0), run.map(|r| r.1))?;
+                if !form.series().branches.is_empty() {
+                    return Err(Error::invalid(
+                        "zone",
+                        "(a viscoelastic pad)",
+                        "a pad law with relaxation (maxwell, fractional-zener, table) cannot \
+                         vary along the track; zones and variations of the pad need a \
+                         kelvin-voigt pad",
+                    ));
+                }
+                elements(&t, &form)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let sleeper_supports: Vec<SupportElements> =
+            line.of_sleeper.iter().map(|&k| kinds[k]).collect();
         let n = mesh.dof_count();
         let mut m = CooMatrix::new(n, n);
         let mut c = CooMatrix::new(n, n);
@@ -166,7 +227,7 @@ impl TrackModel {
                 add_element(&mut c, &dofs, &zone.stiffness, absorbing.stiffness_damping);
             }
         }
-        for s in 0..mesh.sleepers {
+        for (s, support) in sleeper_supports.iter().enumerate() {
             let rail = mesh.deflection_dof(mesh.sleeper_node(s));
             let sleeper = mesh.sleeper_dof(s);
             add_spring(&mut k, rail, sleeper, support.pad_stiffness);
@@ -181,6 +242,8 @@ impl TrackModel {
             mesh,
             section,
             support,
+            support_line: line.clone(),
+            sleeper_supports,
             pad,
             absorbing,
             mass: symmetrized(&CscMatrix::from(&m)),

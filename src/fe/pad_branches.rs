@@ -99,8 +99,10 @@ impl TimeDomainPad {
                 return Err(Error::invalid(
                     "pad.model",
                     pad.law.name(),
-                    "this law runs in the time domain as a Prony series fitted over the run's \
-                     band; the model was assembled without one (use TrackModel::for_run)",
+                    "this law enters the finite-element model as a Prony series fitted over a \
+                     run's band, so only `trackdyn run` (and the sweeps) take it; the other \
+                     commands on the meshed track (static, fe-receptance) need a maxwell or \
+                     kelvin-voigt pad",
                 ))
             }
             (_, Some(band)) => band,
@@ -357,6 +359,12 @@ impl PadBranches {
     /// Sum of the branch forces of pad `pad` [N], positive in compression (0 without branches).
     pub fn force(&self, pad: usize) -> f64 {
         self.total.get(pad).copied().unwrap_or(0.0)
+    }
+
+    /// Sum of the branch forces of every pad [N], in the order of the pads given to
+    /// [`PadBranches::new`] (zeros without branches).
+    pub fn forces(&self) -> &[f64] {
+        &self.total
     }
 }
 

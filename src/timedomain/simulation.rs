@@ -8,6 +8,7 @@ use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
 use crate::fe::pad_branches::{run_band_hz, PadBranches};
 use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -63,9 +64,18 @@ impl Simulation {
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
         let mut warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
+        if !spec.hanging_sleepers.is_empty() {
+            return Err(Error::invalid(
+                "hanging_sleeper",
+                "(given)",
+                "hanging sleepers are resolved by `trackdyn static`; time-domain runs with \
+                 hanging sleepers are not in this version",
+            ));
+        }
+        let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;
         let band = run_band_hz(dt, spec.time.duration);
-        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, band, dt)?;
+        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
         warnings.extend(model.pad.warnings.iter().cloned());
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
         // once), their history the right-hand side of each step.
@@ -274,8 +284,8 @@ impl Simulation {
     fn sample_probes(&mut self) -> Result<()> {
         let u = self.newmark.displacement();
         let v = self.newmark.velocity();
-        let support = self.model.support;
         for (i, probe) in self.probes.iter().enumerate() {
+            let support = self.model.sleeper_supports[probe.sleeper];
             let mut w = 0.0;
             let mut wv = 0.0;
             for k in 0..4 {
@@ -395,6 +405,13 @@ impl Simulation {
             next_snapshot += 1;
         }
         let report_every = (total / 500).max(1);
+        let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
+        envelopes.update_with_pad_branches(
+            self.newmark.displacement(),
+            self.newmark.velocity(),
+            &[],
+            self.pad_branches.forces(),
+        );
         progress(0, total);
         for k in 1..=total {
             if cancel.load(Ordering::Relaxed) {
@@ -404,6 +421,12 @@ impl Simulation {
                 });
             }
             self.advance()?;
+            envelopes.update_with_pad_branches(
+                self.newmark.displacement(),
+                self.newmark.velocity(),
+                &[],
+                self.pad_branches.forces(),
+            );
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;
             }
@@ -427,6 +450,7 @@ impl Simulation {
             wall_time: started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
         };
+        recorder.envelopes(envelopes.envelopes())?;
         recorder.finish(&summary)?;
         Ok(summary)
     }
