@@ -1,9 +1,11 @@
 //! A time step with viscoelastic pads allocates nothing: a counting global allocator sees no
 //! allocation during 2,000 steps of a moving-load run on the EVA pad of set A (4 Maxwell
 //! branches per pad, `scenarios/pads/paper_table1_eva_pad.toml`) and on the fitted
-//! fractional-Zener EVA pad, block solver and faer reference, probe sampling included.
+//! fractional-Zener EVA pad, block solver and faer reference (allocations counted on the
+//! stepping thread only).
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -15,9 +17,16 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Set on the stepping thread only: the test harness's own threads may allocate meanwhile.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -63,10 +72,12 @@ fn time_steps_with_maxwell_branches_allocate_nothing() {
             assert!(!simulation.model().pad.series().branches.is_empty());
             simulation.advance().unwrap();
             let before = ALLOCATIONS.load(Ordering::SeqCst);
+            COUNTING.with(|c| c.set(true));
             for _ in 0..2000 {
                 simulation.advance().unwrap();
                 std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
             }
+            COUNTING.with(|c| c.set(false));
             let after = ALLOCATIONS.load(Ordering::SeqCst);
             assert_eq!(after - before, 0, "{file}, {solver:?}");
         }

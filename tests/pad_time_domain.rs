@@ -311,3 +311,30 @@ fn db_deg(got: C64, want: C64) -> (f64, f64) {
     let r = got / want;
     (20.0 * r.norm().log10(), r.arg().to_degrees())
 }
+
+/// The branches' instantaneous stiffness enters the chain form of the block solver and the
+/// sparse form of the faer reference alike: the two histories agree to 1e-10 of the peak
+/// (as the Kelvin-Voigt runs of `tests/timedomain_solvers.rs`).
+#[test]
+fn block_solver_and_faer_agree_with_maxwell_branches() {
+    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
+    let scenario = parse(&format!("{text}\n{short}"));
+    let spec = scenario.run.as_ref().unwrap();
+    let history = |solver| {
+        let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
+        let mut recorder = MemoryRecorder::default();
+        simulation
+            .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
+            .unwrap();
+        recorder.rail_history(0)
+    };
+    let chain = history(trackdyn::newmark::SolverKind::BlockChain);
+    let faer = history(trackdyn::newmark::SolverKind::FaerCholesky);
+    let peak = chain.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = chain
+        .iter()
+        .zip(&faer)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(worst <= 1e-10 * peak, "{worst:e} of {peak:e}");
+}

@@ -4,17 +4,20 @@
 //! the rail's viscous damping per length, plus the absorbing zones of [`crate::fe::absorb`]);
 //! at every sleeper a pad spring-dashpot between the rail deflection above it and the sleeper,
 //! the (half) sleeper mass, and a ballast spring-dashpot from the sleeper to the ground. DOF
-//! numbering as in [`crate::fe::mesh`]. The matrices are assembled in COO form and converted to
-//! CSC with nalgebra-sparse (duplicates summed); both triangles are stored.
+//! numbering as in [`crate::fe::mesh`]. The matrices are assembled straight into the chain form
+//! of [`crate::fe::compact`] (duplicates summed, both triangles, made exactly symmetric); their
+//! sparse column form is built from it when a solver first asks for it.
 
-use nalgebra_sparse::{CooMatrix, CscMatrix};
+use nalgebra_sparse::CscMatrix;
 
 use crate::error::Error;
 use crate::error::Result;
 use crate::fe::absorb::AbsorbingZone;
+use crate::fe::compact::{AssembledMatrix, MatrixSink};
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
 use crate::fe::pad_branches::TimeDomainPad;
+use crate::newmark::ChainAssembly;
 use crate::support::SupportElements;
 use crate::support_line::SupportLine;
 use crate::track::Track;
@@ -42,14 +45,14 @@ pub struct TrackModel {
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
     /// Mass matrix [kg, kg m, kg m^2].
-    pub mass: CscMatrix<f64>,
+    pub mass: AssembledMatrix,
     /// Viscous damping matrix [N s/m, ...].
-    pub damping: CscMatrix<f64>,
+    pub damping: AssembledMatrix,
     /// Stiffness matrix [N/m, ...].
-    pub stiffness: CscMatrix<f64>,
+    pub stiffness: AssembledMatrix,
 }
 
-fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
+fn add_element(coo: &mut impl MatrixSink, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
     if factor == 0.0 {
         return;
     }
@@ -60,7 +63,7 @@ fn add_element(coo: &mut CooMatrix<f64>, dofs: &[usize; 4], matrix: &ElementMatr
     }
 }
 
-fn add_spring(coo: &mut CooMatrix<f64>, a: usize, b: usize, value: f64) {
+fn add_spring(coo: &mut impl MatrixSink, a: usize, b: usize, value: f64) {
     coo.push(a, a, value);
     coo.push(b, b, value);
     coo.push(a, b, -value);
@@ -197,10 +200,9 @@ impl TrackModel {
             .collect::<Result<Vec<_>>>()?;
         let sleeper_supports: Vec<SupportElements> =
             line.of_sleeper.iter().map(|&k| kinds[k]).collect();
-        let n = mesh.dof_count();
-        let mut m = CooMatrix::new(n, n);
-        let mut c = CooMatrix::new(n, n);
-        let mut k = CooMatrix::new(n, n);
+        let mut m = ChainAssembly::new(&mesh);
+        let mut c = ChainAssembly::new(&mesh);
+        let mut k = ChainAssembly::new(&mesh);
         let h = mesh.element_length();
         let (start, end) = (mesh.start(), mesh.end());
         let plain = weighted_element_matrices(&section, h, 0.0, &|_| 1.0);
@@ -246,9 +248,9 @@ impl TrackModel {
             sleeper_supports,
             pad,
             absorbing,
-            mass: symmetrized(&CscMatrix::from(&m)),
-            damping: symmetrized(&CscMatrix::from(&c)),
-            stiffness: symmetrized(&CscMatrix::from(&k)),
+            mass: AssembledMatrix::from_chain(m.finish()?),
+            damping: AssembledMatrix::from_chain(c.finish()?),
+            stiffness: AssembledMatrix::from_chain(k.finish()?),
         })
     }
 

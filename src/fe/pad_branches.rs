@@ -35,6 +35,7 @@
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use crate::error::{Error, Result};
+use crate::fe::compact::AssembledMatrix;
 use crate::pad::{FitOptions, Pad, PadLaw, Prony, PronyFit};
 
 /// The band [Hz] a run with time step `time_step` [s] and duration `duration` [s] needs a fitted
@@ -283,14 +284,33 @@ impl PadBranches {
 
     /// `stiffness` plus every pad's instantaneous branch stiffness `k_b` between its rail and
     /// sleeper DOFs [N/m]: the stiffness the effective matrix is formed from (factored once).
-    /// The pattern is unchanged (a pad always has its long-term spring there).
-    pub fn instantaneous_stiffness(&self, stiffness: &CscMatrix<f64>) -> CscMatrix<f64> {
+    /// The pattern is unchanged (a pad always has its long-term spring there); a matrix in
+    /// chain form stays in chain form.
+    pub fn instantaneous_stiffness(&self, stiffness: &AssembledMatrix) -> AssembledMatrix {
         if self.is_empty() {
             return stiffness.clone();
         }
-        let n = stiffness.nrows();
+        if let Some(chain) = stiffness.chain_form() {
+            let rail_dofs = 2 * chain.diagonal.len();
+            let mut chain = chain.clone();
+            let fits = (0..self.rail.len()).all(|p| {
+                let s = self.sleeper[p].wrapping_sub(rail_dofs);
+                s < chain.sleeper_node.len() && 2 * chain.sleeper_node[s] == self.rail[p]
+            });
+            if fits {
+                for p in 0..self.rail.len() {
+                    let (s, k) = (self.sleeper[p] - rail_dofs, self.instantaneous[p]);
+                    chain.diagonal[self.rail[p] / 2][0] += k;
+                    chain.sleeper_diagonal[s] += k;
+                    chain.sleeper_coupling[s] -= k;
+                }
+                return AssembledMatrix::from_chain(chain);
+            }
+        }
+        let csc: &CscMatrix<f64> = stiffness;
+        let n = csc.nrows();
         let mut coo = CooMatrix::new(n, n);
-        for (i, j, &v) in stiffness.triplet_iter() {
+        for (i, j, &v) in csc.triplet_iter() {
             coo.push(i, j, v);
         }
         for p in 0..self.rail.len() {
@@ -300,7 +320,7 @@ impl PadBranches {
             coo.push(r, s, -k);
             coo.push(s, r, -k);
         }
-        crate::fe::assemble::symmetrized(&CscMatrix::from(&coo))
+        AssembledMatrix::from(crate::fe::assemble::symmetrized(&CscMatrix::from(&coo)))
     }
 
     /// Relaxed branches (`f_i = 0`) at the displacement `displacement` [m, rad].

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
 use crate::fe::pad_branches::{run_band_hz, PadBranches};
-use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
@@ -129,7 +129,7 @@ impl Simulation {
         if spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
-            FaerCholesky::new(&simulation.model.stiffness)?.solve_in_place(&mut u);
+            simulation.model.stiffness.solve_positive_definite(&mut u)?;
             simulation.initial_displacement = u;
         }
         simulation.reset()?;
@@ -470,6 +470,6 @@ pub fn static_deflection(
             f[dofs[k]] += force * weights[k];
         }
     }
-    FaerCholesky::new(&model.stiffness)?.solve_in_place(&mut f);
+    model.stiffness.solve_positive_definite(&mut f)?;
     interpolate_deflection(&model.mesh, &model.section, &f, response_x)
 }
