@@ -7,6 +7,7 @@ pub mod envelope_plot;
 pub mod floquet_report;
 pub mod hdf5;
 pub mod hdf5_envelopes;
+pub mod moving_report;
 pub mod plot;
 pub mod run_file;
 pub mod run_plots;
