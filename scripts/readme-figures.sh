@@ -46,3 +46,4 @@ figure paper_table1_two_rails_bands.png two_rails/paper_table1_two_rails_bands.p
 figure twins_track_decay_rate_third_octave.png decay/twins_track_decay_rate_third_octave.png "$bin" decay-rate "$scenarios/twins_track.toml" --third-octave --plot decay --force
 step "$bin" run "$scenarios/decay_rate_hammer.toml" --out decay_rate_hammer.h5 --force --quiet
 figure decay_rate_hammer_decay_rate_third_octave.png decay/decay_rate_hammer_decay_rate_third_octave.png "$bin" decay-rate decay_rate_hammer.h5 --third-octave --to 3000 --plot decay --force
+figure critical_speed.png critical/paper_table1_timoshenko_critical_speed.png "$bin" critical-speed "$scenarios/paper_table1_timoshenko.toml" --plot critical --overwrite

@@ -65,7 +65,7 @@ impl Default for RunSettings {
     }
 }
 
-fn spec(
+pub(crate) fn spec(
     settings: &RunSettings,
     duration: f64,
     loads: Vec<Load>,
@@ -99,7 +99,7 @@ fn spec(
     }
 }
 
-fn simulate(track: &Track, spec: &RunSpec) -> Result<MemoryRecorder> {
+pub(crate) fn simulate(track: &Track, spec: &RunSpec) -> Result<MemoryRecorder> {
     let mut sim = Simulation::new(track, spec)?;
     let mut rec = MemoryRecorder::default();
     sim.run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))?;

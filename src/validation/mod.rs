@@ -4,6 +4,7 @@
 
 pub mod cross;
 pub mod floquet_two_rails;
+pub mod moving;
 pub mod pads;
 
 use serde::{Deserialize, Serialize};

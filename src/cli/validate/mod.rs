@@ -15,6 +15,7 @@ use trackdyn::validation::CheckRow;
 
 mod cross;
 mod floquet_two_rails;
+mod moving;
 mod pads;
 mod paper;
 
@@ -83,6 +84,7 @@ const SECTIONS: &[SectionFn] = &[
     floquet_two_rails::section,
     cross::section,
     pads::section,
+    moving::section,
 ];
 
 pub fn execute(a: ValidateArgs) -> CliResult {
