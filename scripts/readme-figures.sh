@@ -48,3 +48,4 @@ step "$bin" run "$scenarios/decay_rate_hammer.toml" --out decay_rate_hammer.h5 -
 figure decay_rate_hammer_decay_rate_third_octave.png decay/decay_rate_hammer_decay_rate_third_octave.png "$bin" decay-rate decay_rate_hammer.h5 --third-octave --to 3000 --plot decay --force
 figure transition_envelopes.png transition/envelopes.png "$bin" run "$scenarios/transition_soft_to_stiff.toml" --out transition.h5 --plot transition --force --quiet
 figure random_support_fe_receptance.png fe/random_support_fe_receptance.png "$bin" fe-receptance "$scenarios/random_support.toml" --at 0 --from 10 --to 2500 --step 5 --plot fe --force
+figure critical_speed.png critical/paper_table1_timoshenko_critical_speed.png "$bin" critical-speed "$scenarios/paper_table1_timoshenko.toml" --plot critical --overwrite
