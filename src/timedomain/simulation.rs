@@ -81,10 +81,18 @@ impl Simulation {
         // once), their history the right-hand side of each step.
         let series = model.pad.series().clone();
         let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
+        // Without branches K_eff is formed from the model's own stiffness (no copy of it).
+        let with_branches;
+        let stiffness = if pad_branches.is_empty() {
+            &model.stiffness
+        } else {
+            with_branches = pad_branches.instantaneous_stiffness(&model.stiffness);
+            &with_branches
+        };
         let newmark = Newmark::new(
             &model.mass,
             &model.damping,
-            &pad_branches.instantaneous_stiffness(&model.stiffness),
+            stiffness,
             spec.time.newmark(),
             solver,
             Some(&model.mesh),
