@@ -16,6 +16,7 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::compact::{AssembledMatrix, MatrixSink};
 use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
 use crate::fe::mesh::Mesh;
+use crate::fe::pad_branches::TimeDomainPad;
 use crate::fe::two_rails::TwoRails;
 use crate::newmark::flexibility::ChainLayout;
 use crate::newmark::ChainAssembly;
@@ -36,8 +37,13 @@ pub struct TrackModel {
     pub support: SupportElements,
     /// The support line: one description per sleeper, shared where equal.
     pub support_line: SupportLine,
-    /// The per-rail support of each sleeper as assembled (left to right).
+    /// The per-rail support of each sleeper as assembled (left to right); for a viscoelastic
+    /// pad its long-term spring `k_inf` and parallel dashpot.
     pub sleeper_supports: Vec<SupportElements>,
+    /// The pad of the uniform tables as the time domain integrates it: its Prony series, whose
+    /// Maxwell branches are internal forces of every pad ([`crate::fe::pad_branches`]), not in
+    /// the matrices. (Pads that vary along the track are Kelvin-Voigt: no branches.)
+    pub pad: TimeDomainPad,
     /// The absorbing zones.
     pub absorbing: AbsorbingZone,
     /// Mass matrix [kg, kg m, kg m^2].
@@ -138,17 +144,18 @@ pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
 
 fn not_assemblable() -> Error {
     Error::invalid(
-        "pad",
-        "(this pad or ballast)",
-        "the time domain assembles a spring-dashpot pad on a sprung sleeper without \
-         hysteretic loss factors",
+        "ballast",
+        "(this seat)",
+        "the time domain assembles the pad on a sprung sleeper without a hysteretic ballast \
+         loss factor",
     )
 }
 
 impl TrackModel {
     /// Assembles the model of `track` on `mesh` with the absorbing zones `absorbing`, every
-    /// sleeper on the support of the uniform tables.
-    /// Loss factors are ignored here (the caller rejects them for time-domain runs).
+    /// sleeper on the support of the uniform tables, for a pad that is its own Prony series
+    /// (Kelvin-Voigt, Maxwell; a fitted law needs [`TrackModel::for_run`]).
+    /// Rail and ballast loss factors are ignored here (the caller rejects them for runs).
     pub fn new(track: &Track, mesh: Mesh, absorbing: AbsorbingZone) -> Result<Self> {
         let line = SupportLine::uniform(track, mesh.sleepers);
         Self::with_support_line(track, mesh, absorbing, &line)
@@ -163,6 +170,43 @@ impl TrackModel {
         absorbing: AbsorbingZone,
         line: &SupportLine,
     ) -> Result<Self> {
+        let pad = TimeDomainPad::of(&track.pad, None, None)?;
+        Self::assemble(track, mesh, absorbing, line, pad, None)
+    }
+
+    /// As [`TrackModel::with_support_line`] for a run: a fractional-Zener or tabulated pad is
+    /// fitted over `band_hz` [Hz] (the run's [`crate::fe::pad_branches::run_band_hz`]);
+    /// `time_step` [s] checks the relaxation times (warnings in [`TrackModel::pad`]).
+    pub fn for_run(
+        track: &Track,
+        mesh: Mesh,
+        absorbing: AbsorbingZone,
+        line: &SupportLine,
+        band_hz: (f64, f64),
+        time_step: f64,
+    ) -> Result<Self> {
+        let pad = TimeDomainPad::of(&track.pad, Some(band_hz), Some(time_step))?;
+        Self::assemble(
+            track,
+            mesh,
+            absorbing,
+            line,
+            pad,
+            Some((band_hz, time_step)),
+        )
+    }
+
+    /// Assembles the model with the uniform tables' pad in its time-domain form `pad`; a pad
+    /// that varies along the track (a Kelvin-Voigt pad of a zone) is formed for its kind, over
+    /// `run` (band [Hz], time step [s]) when given.
+    fn assemble(
+        track: &Track,
+        mesh: Mesh,
+        absorbing: AbsorbingZone,
+        line: &SupportLine,
+        pad: TimeDomainPad,
+        run: Option<((f64, f64), f64)>,
+    ) -> Result<Self> {
         track.validate()?;
         absorbing.validate(mesh.start(), mesh.end())?;
         if line.sleepers() != mesh.sleepers {
@@ -173,8 +217,23 @@ impl TrackModel {
             )));
         }
         let section = BeamSection::of_rail(&track.rail);
-        let support = track.support().elements().ok_or_else(not_assemblable)?;
+        let elements = |t: &Track, form: &TimeDomainPad| {
+            let series = form.series();
+            t.support()
+                .elements_with_pad(series.long_term_stiffness, series.damping)
+                .ok_or_else(not_assemblable)
+        };
+        let support = elements(track, &pad)?;
         if track.rails == Rails::Two {
+            if !pad.series().branches.is_empty() {
+                return Err(Error::invalid(
+                    "track.rails",
+                    2,
+                    "a pad law with relaxation (maxwell, fractional-zener, table) has internal \
+                     branch forces per pad that the two-rail time domain does not carry in this \
+                     version: use a kelvin-voigt pad on two rails, or track.rails = 1",
+                ));
+            }
             let tracks: Vec<Track> = (0..mesh.sleepers)
                 .map(|s| line.track_of_sleeper(track, s))
                 .collect();
@@ -194,15 +253,27 @@ impl TrackModel {
                 mass: matrices.mass.into(),
                 damping: matrices.damping.into(),
                 stiffness: matrices.stiffness.into(),
+                pad,
                 two_rails: Some(two),
             });
         }
         let kinds = (0..line.kinds.len())
             .map(|kind| {
-                line.track_of_kind(track, kind)
-                    .support()
-                    .elements()
-                    .ok_or_else(not_assemblable)
+                let t = line.track_of_kind(track, kind);
+                if t.pad == track.pad {
+                    return elements(&t, &pad);
+                }
+                let form = TimeDomainPad::of(&t.pad, run.map(|r| r.0), run.map(|r| r.1))?;
+                if !form.series().branches.is_empty() {
+                    return Err(Error::invalid(
+                        "zone",
+                        "(a viscoelastic pad)",
+                        "a pad law with relaxation (maxwell, fractional-zener, table) cannot \
+                         vary along the track; zones and variations of the pad need a \
+                         kelvin-voigt pad",
+                    ));
+                }
+                elements(&t, &form)
             })
             .collect::<Result<Vec<_>>>()?;
         let sleeper_supports: Vec<SupportElements> =
@@ -229,6 +300,7 @@ impl TrackModel {
             support,
             support_line: line.clone(),
             sleeper_supports,
+            pad,
             absorbing,
             mass: AssembledMatrix::from_chain(m.finish()?),
             damping: AssembledMatrix::from_chain(c.finish()?),
@@ -301,5 +373,17 @@ impl TrackModel {
                 }
             }
         }
+    }
+
+    /// The pads as (rail deflection DOF, sleeper DOF) pairs, one per sleeper.
+    pub fn pad_dofs(&self) -> Vec<(usize, usize)> {
+        (0..self.mesh.sleepers)
+            .map(|s| {
+                (
+                    self.mesh.deflection_dof(self.mesh.sleeper_node(s)),
+                    self.mesh.sleeper_dof(s),
+                )
+            })
+            .collect()
     }
 }

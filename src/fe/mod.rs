@@ -9,6 +9,7 @@ pub mod element;
 pub mod frequency;
 pub mod loads;
 pub mod mesh;
+pub mod pad_branches;
 pub mod two_rails;
 
 pub use absorb::AbsorbingZone;
@@ -17,3 +18,4 @@ pub use element::BeamSection;
 pub use frequency::{fe_receptance_sweep, FeReceptanceSweep, FrequencyResponse};
 pub use loads::{Load, LoadKind, LoadRail, PulseShape};
 pub use mesh::Mesh;
+pub use pad_branches::{PadBranches, TimeDomainPad};

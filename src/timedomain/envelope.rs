@@ -107,13 +107,28 @@ impl EnvelopeTracker {
 
     /// Takes the state `u`, `v` [m, m/s] and the contact forces [N] into the envelopes.
     pub fn update(&mut self, u: &[f64], v: &[f64], contact_forces: &[f64]) {
+        self.update_with_pad_branches(u, v, contact_forces, &[]);
+    }
+
+    /// As [`EnvelopeTracker::update`] with the sum of each sleeper's pad Maxwell-branch forces
+    /// [N] (a viscoelastic pad, [`crate::fe::pad_branches::PadBranches::forces`]; empty: none)
+    /// added to its spring and dashpot.
+    pub fn update_with_pad_branches(
+        &mut self,
+        u: &[f64],
+        v: &[f64],
+        contact_forces: &[f64],
+        pad_branch_forces: &[f64],
+    ) {
         let e = &mut self.envelopes;
         for s in 0..self.sleeper_dof.len() {
             let (r, d) = (self.rail_dof[s], self.sleeper_dof[s]);
             let (kp, cp) = self.pad[s];
             let (pad_max, pad_min) = match &self.two_rails {
                 None => {
-                    let pad = kp * (u[r] - u[d]) + cp * (v[r] - v[d]);
+                    let pad = kp * (u[r] - u[d])
+                        + cp * (v[r] - v[d])
+                        + pad_branch_forces.get(s).copied().unwrap_or(0.0);
                     (pad, pad)
                 }
                 Some((right, a, roll)) => {
