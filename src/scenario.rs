@@ -15,6 +15,9 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use crate::pad::scenario::PadTable;
 use crate::timedomain::scenario::{LoadTable, MeshTable, OutputTable, RunSpec, TimeTable};
+use crate::timedomain::vehicle_scenario::{
+    ContactTable, IrregularityTable, VehicleTable, VehicleTables, WheelDefectTable,
+};
 use crate::track::{Ballast, BeamTheory, Rail, Rails, Sleeper, Track, DEFAULT_RAIL_SEAT_DISTANCE};
 
 /// The `[rail]` table as written in a scenario file.
@@ -128,6 +131,17 @@ pub struct ScenarioTables {
     pub load: Vec<LoadTable>,
     /// `[output]` of a time-domain run.
     pub output: Option<OutputTable>,
+    /// `[[vehicle]]` tables of a time-domain run (see [`crate::timedomain::vehicle_scenario`]).
+    #[serde(default)]
+    pub vehicle: Vec<VehicleTable>,
+    /// `[contact]`: the wheel–rail contact law of the vehicles.
+    pub contact: Option<ContactTable>,
+    /// `[[irregularity]]` tables: the rail's surface under the wheels.
+    #[serde(default)]
+    pub irregularity: Vec<IrregularityTable>,
+    /// `[[wheel_defect]]` tables: flats of the vehicles' wheels.
+    #[serde(default)]
+    pub wheel_defect: Vec<WheelDefectTable>,
 }
 
 /// Former name of [`ScenarioTables`].
@@ -184,11 +198,16 @@ impl ScenarioTables {
     pub fn run_spec(&self, track: &Track, path: &Path, text: &str) -> Result<Option<RunSpec>> {
         match &self.time {
             None => {
-                if self.mesh.is_some() || !self.load.is_empty() || self.output.is_some() {
+                if self.mesh.is_some()
+                    || !self.load.is_empty()
+                    || self.output.is_some()
+                    || !self.vehicle_tables().is_empty()
+                {
                     return Err(Error::MissingParameter {
                         key: "time".into(),
-                        allowed: "[mesh], [[load]] and [output] describe a time-domain run and \
-                                  need a [time] table with step [s] and duration [s]"
+                        allowed: "[mesh], [[load]], [output] and the vehicle tables describe a \
+                                  time-domain run and need a [time] table with step [s] and \
+                                  duration [s]"
                             .into(),
                     });
                 }
@@ -199,11 +218,22 @@ impl ScenarioTables {
                 time,
                 &self.load,
                 self.output.as_ref(),
+                self.vehicle_tables(),
                 track,
                 path,
                 text,
             )
             .map(Some),
+        }
+    }
+
+    /// The vehicle tables (`[[vehicle]]`, `[contact]`, `[[irregularity]]`, `[[wheel_defect]]`).
+    pub fn vehicle_tables(&self) -> VehicleTables<'_> {
+        VehicleTables {
+            vehicles: &self.vehicle,
+            contact: self.contact.as_ref(),
+            irregularities: &self.irregularity,
+            wheel_defects: &self.wheel_defect,
         }
     }
 

@@ -44,7 +44,7 @@ fn vehicle_track_steps_allocate_nothing() {
             damping: c,
             tension: false,
         },
-        label: "hanging sleeper",
+        label: "hanging sleeper".into(),
     };
     let profile = RailProfile {
         parts: vec![RailIrregularity::Random(

@@ -157,7 +157,7 @@ fn hanging_sleeper_contact_energy_stays_within_the_switching_bound() {
         dof,
         gap: 0.2e-3,
         law: support_law,
-        label: "hanging sleeper",
+        label: "hanging sleeper".into(),
     };
     let vehicle = wheel(1e-9, 0.0);
     let setup = VehicleSetup {

@@ -175,7 +175,7 @@ fn wheel_over_hanging_sleepers_matches_the_monolithic_reference() {
             dof: model.mesh.sleeper_dof(s),
             gap,
             law,
-            label: "hanging sleeper",
+            label: "hanging sleeper".into(),
         });
         contacts.push(RefContact::Support {
             law,

@@ -72,7 +72,7 @@ fn hanging(track: &Track, sleepers: usize, gap: f64) -> HangingCase {
             damping: c,
             tension: false,
         },
-        label: "hanging_sleeper[0]",
+        label: "hanging_sleeper[0]".into(),
     };
     let mut load = vec![0.0; model.dof_count()];
     let (dofs, w) = consistent_load(&model.mesh, &model.section, 0.0).unwrap();

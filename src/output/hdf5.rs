@@ -23,6 +23,7 @@
 //! | `/snapshots/rail_displacement` | snapshots x rail nodes | m |
 //! | `/snapshots/x_sleeper` | sleepers | m |
 //! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
+//! | `/vehicle/...` | runs with vehicles | see [`crate::output::hdf5_vehicle`] |
 //!
 //! Every dataset has a `units` attribute (variable-length UTF-8 string) and a `description`.
 //! `/probes/sleeper_displacement`, `/probes/pad_force` and `/probes/ballast_force` carry
@@ -48,7 +49,10 @@ use hdf5::{Dataset, Extent, File, Group, SimpleExtents};
 
 use crate::error::{Error, Result};
 use crate::output::atomic;
-use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
+use crate::output::hdf5_vehicle::VehicleSets;
+use crate::timedomain::{
+    ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot, VehicleLayout, VehicleRow,
+};
 
 /// Number of probe rows buffered in memory before they are appended to the file (and the
 /// HDF5 chunk length along time).
@@ -155,6 +159,8 @@ pub struct Hdf5Recorder {
     rows_written: usize,
     snapshots_written: usize,
     finished: bool,
+    /// The `/vehicle` group ([`crate::output::hdf5_vehicle`]) in a run with vehicles.
+    vehicles: Option<VehicleSets>,
 }
 
 impl std::fmt::Debug for Hdf5Recorder {
@@ -194,6 +200,7 @@ impl Hdf5Recorder {
             rows_written: 0,
             snapshots_written: 0,
             finished: false,
+            vehicles: None,
         })
     }
 
@@ -274,6 +281,9 @@ impl Hdf5Recorder {
     /// Flushes, closes and renames the file; on error the temporary file stays for `Drop`.
     fn complete(&mut self, summary: &RunSummary) -> Result<()> {
         self.flush_rows()?;
+        if let Some(v) = self.vehicles.as_mut() {
+            v.flush()?;
+        }
         {
             let file = self.file()?;
             write_scalar_attr(file, "steps", &(summary.steps as u64))?;
@@ -287,6 +297,7 @@ impl Hdf5Recorder {
         }
         // Close every object before the file itself so that the file is really closed.
         self.sets = None;
+        self.vehicles = None;
         if let Some(file) = self.file.take() {
             file.close().map_err(h5err("close"))?;
         }
@@ -311,6 +322,7 @@ impl Drop for Hdf5Recorder {
             return;
         }
         self.sets = None;
+        self.vehicles = None;
         if let Some(file) = self.file.take() {
             let _ = file.close();
         }
@@ -664,6 +676,26 @@ impl Recorder for Hdf5Recorder {
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         self.sets_and_widths("finish")?;
         self.complete(summary)
+    }
+
+    fn begin_vehicles(&mut self, layout: &VehicleLayout) -> Result<()> {
+        self.sets_and_widths("begin_vehicles")?;
+        if self.vehicles.is_some() {
+            return Err(Error::Output(
+                "HDF5 recorder: `begin_vehicles` called twice".into(),
+            ));
+        }
+        self.vehicles = Some(VehicleSets::create(self.file()?, layout)?);
+        Ok(())
+    }
+
+    fn vehicle_row(&mut self, row: &VehicleRow<'_>) -> Result<()> {
+        self.vehicles
+            .as_mut()
+            .ok_or_else(|| {
+                Error::Output("HDF5 recorder: `vehicle_row` called before `begin_vehicles`".into())
+            })?
+            .push(row)
     }
 }
 

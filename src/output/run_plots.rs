@@ -15,7 +15,9 @@
 //! - `snapshots` (or `snapshots_01`, `snapshots_02`, ... when there are more than
 //!   [`SNAPSHOTS_PER_FIGURE`]): one panel per snapshot time, the rail displacement as a line
 //!   along x and the sleeper displacements as markers (as Fig. 2 of the source paper), all
-//!   panels with the same y range.
+//!   panels with the same y range;
+//! - `vehicle` (runs with vehicles): contact force, wheel and rail displacement and the
+//!   irregularity under each wheel against its position ([`crate::output::vehicle_plots`]).
 //!
 //! Units are chosen from the data (mm, µm or nm; kN or N; s or ms), so that tick labels are
 //! plain numbers; the file holds SI values. Positive values are downward displacement and
@@ -87,7 +89,11 @@ pub fn check_plots_writable(
 /// existing plot file is replaced only with `force`. Returns the files written.
 pub fn plot_result_file(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
     let data = read_run(result)?;
-    plot_run(&data, dir, force)
+    let mut written = plot_run(&data, dir, force)?;
+    written.extend(crate::output::vehicle_plots::plot_vehicles(
+        result, dir, force,
+    )?);
+    Ok(written)
 }
 
 /// Writes the plots of `data` into `dir` (see the [module docs](self)). Returns the files

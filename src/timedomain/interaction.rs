@@ -46,7 +46,7 @@ pub struct VehicleSetup {
 
 /// A unilateral support of one DOF of the track (a hanging sleeper on its ballast): its
 /// compression is `u_dof - gap`, its force pushes the DOF up.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SupportSetup {
     /// The track DOF (a sleeper's vertical displacement).
     pub dof: usize,
@@ -56,7 +56,7 @@ pub struct SupportSetup {
     /// damping, `tension = false`).
     pub law: ContactLaw,
     /// A label for errors and output (e.g. `"hanging_sleeper[0] (sleeper 100)"`).
-    pub label: &'static str,
+    pub label: String,
 }
 
 struct VehicleRun {
@@ -112,6 +112,7 @@ pub struct Interaction {
     time: f64,
     iterations: usize,
     max_iterations: usize,
+    static_loads: Vec<f64>,
 }
 
 fn rail_coupling(
@@ -246,19 +247,24 @@ impl Interaction {
                     s.label, s.dof
                 )));
             }
-            s.law.validate(s.label)?;
+            s.law.validate(&s.label)?;
             crate::error::require_non_negative(&format!("{}.gap", s.label), s.gap, "[m]")?;
             let coupling = Coupling::single(s.dof, 1.0);
             let mut response = flexibility.new_response();
             flexibility.response(&coupling, &mut response);
             support_runs.push(SupportContact {
-                setup: *s,
+                setup: s.clone(),
                 coupling,
                 response,
             });
         }
         let contacts = wheels.len() + support_runs.len();
+        let mut static_loads = Vec::with_capacity(wheels.len());
+        for run in &runs {
+            static_loads.extend(run.model.static_wheel_loads()?);
+        }
         Ok(Interaction {
+            static_loads,
             model_mesh: model.mesh,
             section: model.section,
             layout,
@@ -285,6 +291,22 @@ impl Interaction {
     /// Number of wheel contacts.
     pub fn wheel_count(&self) -> usize {
         self.wheels.len()
+    }
+
+    /// Number of vehicles.
+    pub fn vehicle_count(&self) -> usize {
+        self.vehicles.len()
+    }
+
+    /// Labels of the unilateral supports.
+    pub fn support_labels(&self) -> impl Iterator<Item = &str> + '_ {
+        self.supports.iter().map(|s| s.setup.label.as_str())
+    }
+
+    /// The static load of each wheel [N] (by statics of its vehicle under gravity and its
+    /// static loads: the contact force of the static equilibrium).
+    pub fn static_wheel_loads(&self) -> &[f64] {
+        &self.static_loads
     }
 
     /// Updates the wheels' positions, load vectors and irregularities at time `t` [s].
@@ -322,7 +344,7 @@ impl Interaction {
             self.supports[contact - self.wheels.len()]
                 .setup
                 .label
-                .to_string()
+                .clone()
         }
     }
 
@@ -381,7 +403,8 @@ impl Interaction {
             FaerCholesky::new(&model.stiffness)?.solve_in_place(&mut linear);
             u.copy_from_slice(&linear);
             if !self.supports.is_empty() {
-                let setups: Vec<SupportSetup> = self.supports.iter().map(|s| s.setup).collect();
+                let setups: Vec<SupportSetup> =
+                    self.supports.iter().map(|s| s.setup.clone()).collect();
                 let (solution, forces) =
                     static_with_supports(&model.stiffness, &self.layout, &force, &setups).map_err(
                         |e| match e {

@@ -10,9 +10,12 @@ use crate::error::Result;
 pub mod interaction;
 pub mod scenario;
 pub mod simulation;
+pub mod vehicle_record;
+pub mod vehicle_scenario;
 
 pub use scenario::RunSpec;
 pub use simulation::Simulation;
+pub use vehicle_record::{VehicleLayout, VehicleRow};
 
 /// What the user asked to record (`[output]` table of a run scenario).
 #[derive(Debug, Clone, PartialEq)]
@@ -92,6 +95,16 @@ pub trait Recorder {
     fn probe_row(&mut self, row: &ProbeRow<'_>) -> Result<()>;
     /// Called at each snapshot time.
     fn snapshot(&mut self, snapshot: &Snapshot<'_>) -> Result<()>;
+    /// Called once after [`Recorder::begin`] in a run with vehicles (or unilateral supports).
+    /// The default ignores it.
+    fn begin_vehicles(&mut self, _layout: &VehicleLayout) -> Result<()> {
+        Ok(())
+    }
+    /// Called with every probe row (just after it) in a run with vehicles. The default ignores
+    /// it.
+    fn vehicle_row(&mut self, _row: &VehicleRow<'_>) -> Result<()> {
+        Ok(())
+    }
     /// Called once after the last step, with the run's summary.
     fn finish(&mut self, summary: &RunSummary) -> Result<()>;
 }
@@ -138,6 +151,22 @@ pub struct MemoryRecorder {
     pub snapshot_sleeper: Vec<Vec<f64>>,
     /// The summary given to [`Recorder::finish`].
     pub summary: Option<RunSummary>,
+    /// The vehicles' layout, in a run with vehicles.
+    pub vehicle_layout: Option<VehicleLayout>,
+    /// Position of each wheel, per row [m].
+    pub wheel_position: Vec<Vec<f64>>,
+    /// Contact force of each wheel, per row [N].
+    pub contact_force: Vec<Vec<f64>>,
+    /// Displacement of each wheel, per row [m].
+    pub wheel_displacement: Vec<Vec<f64>>,
+    /// Rail displacement under each wheel, per row [m].
+    pub wheel_rail_displacement: Vec<Vec<f64>>,
+    /// Irregularity under each wheel, per row [m].
+    pub wheel_irregularity: Vec<Vec<f64>>,
+    /// Every vehicle's DOFs, per row [m, rad].
+    pub vehicle_displacement: Vec<Vec<f64>>,
+    /// Force of each unilateral support, per row [N].
+    pub support_force: Vec<Vec<f64>>,
 }
 
 impl Recorder for MemoryRecorder {
@@ -168,6 +197,23 @@ impl Recorder for MemoryRecorder {
         self.summary = Some(summary.clone());
         Ok(())
     }
+    fn begin_vehicles(&mut self, layout: &VehicleLayout) -> Result<()> {
+        self.vehicle_layout = Some(layout.clone());
+        Ok(())
+    }
+    fn vehicle_row(&mut self, row: &VehicleRow<'_>) -> Result<()> {
+        self.wheel_position.push(row.position.to_vec());
+        self.contact_force.push(row.contact_force.to_vec());
+        self.wheel_displacement
+            .push(row.wheel_displacement.to_vec());
+        self.wheel_rail_displacement
+            .push(row.rail_displacement.to_vec());
+        self.wheel_irregularity.push(row.irregularity.to_vec());
+        self.vehicle_displacement
+            .push(row.vehicle_displacement.to_vec());
+        self.support_force.push(row.support_force.to_vec());
+        Ok(())
+    }
 }
 
 impl MemoryRecorder {
@@ -184,6 +230,16 @@ impl MemoryRecorder {
     /// History of the summed force of all loads [N].
     pub fn total_force_history(&self) -> Vec<f64> {
         self.load_force.iter().map(|r| r.iter().sum()).collect()
+    }
+
+    /// History of wheel `wheel`'s contact force [N].
+    pub fn contact_force_history(&self, wheel: usize) -> Vec<f64> {
+        self.contact_force.iter().map(|r| r[wheel]).collect()
+    }
+
+    /// History of wheel `wheel`'s position [m].
+    pub fn wheel_position_history(&self, wheel: usize) -> Vec<f64> {
+        self.wheel_position.iter().map(|r| r[wheel]).collect()
     }
 
     /// History of the position of load `load` [m].

@@ -34,6 +34,7 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::loads::{Load, LoadKind, LoadTimeScale, PulseShape};
 use crate::fe::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
+use crate::timedomain::vehicle_scenario::{self, InteractionSpec, VehicleTables};
 use crate::timedomain::OutputSettings;
 use crate::track::Track;
 
@@ -208,6 +209,9 @@ pub struct RunSpec {
     pub loads: Vec<Load>,
     /// What to record.
     pub output: OutputSettings,
+    /// Vehicles on the rail and other local nonlinearities (none: a linear run), see
+    /// [`crate::timedomain::vehicle_scenario`].
+    pub interaction: InteractionSpec,
     /// The scenario file's text (provenance).
     pub scenario_text: String,
     /// What is legal but unwise in this run, one sentence each that says what it costs (see
@@ -376,6 +380,7 @@ impl RunSpec {
         time: &TimeTable,
         loads: &[LoadTable],
         output: Option<&OutputTable>,
+        vehicles: VehicleTables<'_>,
         track: &Track,
         scenario_path: &Path,
         text: &str,
@@ -408,10 +413,11 @@ impl RunSpec {
                     .unwrap_or(defaults.stiffness_damping),
             },
         };
-        if loads.is_empty() {
+        if loads.is_empty() && vehicles.vehicles.is_empty() {
             return Err(Error::MissingParameter {
                 key: "load".into(),
-                allowed: "a time-domain run needs at least one [[load]] table".into(),
+                allowed: "a time-domain run needs at least one [[load]] or [[vehicle]] table"
+                    .into(),
             });
         }
         let loads: Vec<Load> = loads
@@ -419,9 +425,17 @@ impl RunSpec {
             .enumerate()
             .map(|(i, l)| l.to_load(i))
             .collect::<Result<_>>()?;
+        let interaction = vehicles.to_spec(
+            &Mesh::new(
+                mesh_settings.sleepers,
+                mesh_settings.elements_per_span,
+                track.sleeper_spacing(),
+            )?,
+            scenario_path,
+        )?;
         let start_from_static = time
             .start_from_static
-            .unwrap_or_else(|| loads.iter().any(Load::is_moving));
+            .unwrap_or_else(|| !interaction.is_empty() || loads.iter().any(Load::is_moving));
         let time_settings = TimeSettings {
             step: time.step,
             duration: time.duration,
@@ -485,6 +499,7 @@ impl RunSpec {
                 every,
                 snapshot_times,
             },
+            interaction,
             scenario_text: text.to_string(),
             warnings: Vec::new(),
         };
@@ -623,6 +638,23 @@ impl RunSpec {
                         ));
                     }
                 }
+            }
+        }
+        warnings.extend(vehicle_scenario::validate(
+            &self.interaction,
+            &mesh,
+            (inner_start, inner_end),
+            duration,
+            &time.newmark(),
+            track.sleeper_spacing(),
+        )?);
+        for s in &self.interaction.supports {
+            if s.sleeper >= mesh.sleepers {
+                return Err(Error::invalid(
+                    &s.label,
+                    s.sleeper,
+                    &format!("no such sleeper: the mesh has {}", mesh.sleepers),
+                ));
             }
         }
         for &x in &self.output.probes {

@@ -7,7 +7,9 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
 use crate::newmark::{FaerCholesky, Newmark, SolverKind};
+use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
 
@@ -46,6 +48,10 @@ pub struct Simulation {
     snapshot_rail: Vec<f64>,
     step: usize,
     warnings: Vec<String>,
+    /// The local nonlinearities (vehicles' wheels, sleepers' unilateral supports), solved in
+    /// each step; `None` in a linear run.
+    interaction: Option<Interaction>,
+    vehicle_buffers: VehicleBuffers,
 }
 
 impl Simulation {
@@ -103,8 +109,32 @@ impl Simulation {
             ballast_force: vec![0.0; n_probes],
             step: 0,
             warnings,
+            interaction: None,
+            vehicle_buffers: VehicleBuffers::default(),
         };
-        if spec.time.start_from_static {
+        if !spec.interaction.is_empty() {
+            let mesh = &simulation.model.mesh;
+            let supports: Vec<SupportSetup> = spec
+                .interaction
+                .supports
+                .iter()
+                .map(|s| SupportSetup {
+                    dof: mesh.sleeper_dof(s.sleeper),
+                    gap: s.gap,
+                    law: s.law,
+                    label: s.label.clone(),
+                })
+                .collect();
+            simulation.interaction = Some(Interaction::new(
+                &simulation.model,
+                spec.time.newmark(),
+                &spec.interaction.vehicles,
+                &supports,
+                spec.interaction.profile.clone(),
+            )?);
+            simulation.vehicle_buffers =
+                VehicleBuffers::new(simulation.interaction.as_ref().expect("just set"));
+        } else if spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
             FaerCholesky::new(&simulation.model.stiffness)?.solve_in_place(&mut u);
@@ -114,10 +144,19 @@ impl Simulation {
         Ok(simulation)
     }
 
-    /// Returns to the initial state (t = 0).
+    /// Returns to the initial state (t = 0). With vehicles or unilateral supports, the
+    /// initial state is that of [`Interaction::start`]: the static equilibrium of vehicles and
+    /// track under gravity, the static loads and the loads at t = 0 when
+    /// `time.start_from_static`, else everything at rest at zero displacement.
     pub fn reset(&mut self) -> Result<()> {
-        let force = self.load_vector(0.0)?;
+        let mut force = self.load_vector(0.0)?;
         let zero = vec![0.0; self.model.dof_count()];
+        if let Some(interaction) = self.interaction.as_mut() {
+            let (u, f) =
+                interaction.start(&self.model, &force, self.spec.time.start_from_static)?;
+            self.initial_displacement = u;
+            force = f;
+        }
         self.newmark.set_state(
             &self.model.mass,
             &self.model.damping,
@@ -133,6 +172,12 @@ impl Simulation {
     /// The assembled model.
     pub fn model(&self) -> &TrackModel {
         &self.model
+    }
+
+    /// The contacts of the run (vehicles' wheels, unilateral supports), `None` in a linear
+    /// run: their forces, compressions, the wheels' positions and the vehicles' states.
+    pub fn interaction(&self) -> Option<&Interaction> {
+        self.interaction.as_ref()
     }
 
     /// The run specification.
@@ -223,13 +268,17 @@ impl Simulation {
         let t = (self.step + 1) as f64 * self.spec.time.step;
         self.update_loads(t)?;
         let loads = &self.nodal_loads;
-        self.newmark.step(|f| {
+        let add_loads = |f: &mut [f64]| {
             for load in loads {
                 for k in 0..4 {
                     f[load.dofs[k]] += load.values[k];
                 }
             }
-        });
+        };
+        match self.interaction.as_mut() {
+            Some(interaction) => interaction.step(&mut self.newmark, t, add_loads)?,
+            None => self.newmark.step(add_loads),
+        }
         self.step += 1;
         let u = self.newmark.displacement();
         let full_check = self.step % 64 == 0;
@@ -315,6 +364,24 @@ impl Simulation {
             sleeper_displacement: &self.sleeper_displacement,
             pad_force: &self.pad_force,
             ballast_force: &self.ballast_force,
+        })?;
+        if let Some(interaction) = &self.interaction {
+            recorder.vehicle_row(&self.vehicle_buffers.fill(interaction, t))?;
+        }
+        Ok(())
+    }
+
+    /// The layout of the vehicles' record, in a run with vehicles or unilateral supports.
+    pub fn vehicle_layout(&self) -> Option<crate::timedomain::VehicleLayout> {
+        let mesh = &self.model.mesh;
+        self.interaction.as_ref().map(|i| {
+            vehicle_record::layout(
+                i,
+                &self.spec.interaction.profile,
+                mesh.start(),
+                mesh.end(),
+                mesh.sleeper_positions(),
+            )
         })
     }
 
@@ -355,6 +422,9 @@ impl Simulation {
         let snapshot_steps = self.spec.snapshot_steps();
         let layout = self.layout();
         recorder.begin(&layout)?;
+        if let Some(vehicles) = self.vehicle_layout() {
+            recorder.begin_vehicles(&vehicles)?;
+        }
         let started = std::time::Instant::now();
         let mut max = 0.0f64;
         let mut next_snapshot = 0usize;

@@ -92,6 +92,7 @@ fn spec(
             every,
             snapshot_times: Vec::new(),
         },
+        interaction: Default::default(),
         scenario_text: String::new(),
         warnings: Vec::new(),
     }
