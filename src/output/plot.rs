@@ -576,9 +576,18 @@ where
                     .filter(|(a, b)| a.is_finite() && b.is_finite())
                     .map(|(a, b)| (*a, *b))
                     .collect();
+            // A dense line (more points than half the pixels across) is drawn 1 px wide: a
+            // wider polyline is drawn with miter joins, which spike far out of the chart at
+            // the sharp turns of a dense, rapidly varying history.
+            let pixels_across = chart.plotting_area().get_pixel_range().0.len();
+            let width = if points.len() > pixels_across / 2 {
+                1
+            } else {
+                2
+            };
             match s.style {
                 Style::Line => chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                    .draw_series(LineSeries::new(points, colour.stroke_width(width)))
                     .map_err(|e| err(&e))?,
                 Style::Markers => chart
                     .draw_series(

@@ -5,22 +5,48 @@
 //! - the displacement of every wheel and of the rail under it (positive down);
 //! - the irregularity under every wheel, `r(x) - e(s)` (rail profile minus a flat's drop).
 //!
-//! Long histories are reduced like the probe histories (minimum and maximum per bucket, every
-//! peak kept). Units from the data.
+//! - a zoom on the three sleeper bays around the largest contact force: force and
+//!   irregularity, every recorded row.
+//!
+//! Long histories are drawn as their envelope: the minimum and the maximum of each of
+//! [`HISTORY_BUCKETS`] buckets as two lines (every peak kept; a zigzag between them would draw
+//! miter spikes at its sharp turns). Units from the data.
 
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
 use crate::output::hdf5_vehicle::{read_vehicles, VehicleData};
 use crate::output::plot::{force_unit, length_unit, max_abs, write_figure, Figure, Panel, Series};
-use crate::output::run_plots::{min_max_decimate, HISTORY_BUCKETS};
+use crate::output::run_plots::HISTORY_BUCKETS;
 
 /// File stem of the vehicle figure.
 pub const VEHICLE_STEM: &str = "vehicle";
 
-fn decimated(x: &[f64], y: &[f64], scale: f64) -> (Vec<f64>, Vec<f64>) {
-    let scaled: Vec<f64> = y.iter().map(|v| v * scale).collect();
-    min_max_decimate(x, &scaled, HISTORY_BUCKETS)
+/// The curve of `y` (times `scale`) against `x`: the line itself when it has at most
+/// `2 HISTORY_BUCKETS` points, else its envelope (bucket maxima, then minima, unlabelled).
+fn curves(label: String, x: &[f64], y: &[f64], scale: f64, colour: usize) -> Vec<Series> {
+    let n = x.len().min(y.len());
+    if n <= 2 * HISTORY_BUCKETS {
+        let values = y[..n].iter().map(|v| v * scale).collect();
+        return vec![Series::line(label, x[..n].to_vec(), values).with_colour(colour)];
+    }
+    let buckets = HISTORY_BUCKETS;
+    let (mut xs, mut hi, mut lo) = (
+        Vec::with_capacity(buckets),
+        Vec::with_capacity(buckets),
+        Vec::with_capacity(buckets),
+    );
+    for b in 0..buckets {
+        let (start, end) = (b * n / buckets, (b + 1) * n / buckets);
+        let slice = &y[start..end];
+        xs.push(0.5 * (x[start] + x[end - 1]));
+        hi.push(slice.iter().copied().fold(f64::NEG_INFINITY, f64::max) * scale);
+        lo.push(slice.iter().copied().fold(f64::INFINITY, f64::min) * scale);
+    }
+    vec![
+        Series::line(format!("{label} (envelope)"), xs.clone(), hi).with_colour(colour),
+        Series::line(String::new(), xs, lo).with_colour(colour),
+    ]
 }
 
 /// The vehicle figure of `data`.
@@ -35,13 +61,14 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
         });
     let force = force_unit(max_abs(data.contact_force.iter().copied()));
     let mut force_series = Vec::new();
-    for w in 0..n {
-        let (x, y) = decimated(
-            &positions[w],
+    for (w, x) in positions.iter().enumerate() {
+        force_series.extend(curves(
+            data.wheels[w].clone(),
+            x,
             &data.column(&data.contact_force, w),
             force.per_si,
-        );
-        force_series.push(Series::line(data.wheels[w].clone(), x, y).with_colour(w));
+            w,
+        ));
     }
     let p0 = data.static_wheel_load.iter().copied().fold(0.0, f64::max) * force.per_si;
     let sleepers: Vec<f64> = data
@@ -53,7 +80,7 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
     if hi > lo {
         force_series.push(
             Series::line(
-                format!("static load {p0:.1} {}", force.symbol),
+                format!("static load {:.1} kN", p0 / force.per_si / 1e3),
                 vec![lo, hi],
                 vec![p0, p0],
             )
@@ -71,33 +98,32 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
             .copied(),
     ));
     let mut displacement_series = Vec::new();
-    for w in 0..n {
-        let (x, y) = decimated(
-            &positions[w],
+    for (w, x) in positions.iter().enumerate() {
+        displacement_series.extend(curves(
+            format!("{} (wheel)", data.wheels[w]),
+            x,
             &data.column(&data.wheel_displacement, w),
             displacement.per_si,
-        );
-        displacement_series.push(Series::line(format!("{} (wheel)", data.wheels[w]), x, y));
-        let (x, y) = decimated(
-            &positions[w],
-            &data.column(&data.rail_displacement, w),
-            displacement.per_si,
-        );
-        displacement_series.push(Series::line(
+            2 * w,
+        ));
+        displacement_series.extend(curves(
             format!("{} (rail under it)", data.wheels[w]),
             x,
-            y,
+            &data.column(&data.rail_displacement, w),
+            displacement.per_si,
+            2 * w + 1,
         ));
     }
     let irregularity = length_unit(max_abs(data.irregularity.iter().copied()));
     let mut irregularity_series = Vec::new();
-    for w in 0..n {
-        let (x, y) = decimated(
-            &positions[w],
+    for (w, x) in positions.iter().enumerate() {
+        irregularity_series.extend(curves(
+            data.wheels[w].clone(),
+            x,
             &data.column(&data.irregularity, w),
             irregularity.per_si,
-        );
-        irregularity_series.push(Series::line(data.wheels[w].clone(), x, y).with_colour(w));
+            w,
+        ));
     }
     let lost = data.in_contact.iter().filter(|&&c| c == 0).count();
     let contact_note = if lost == 0 {
@@ -110,13 +136,13 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
         .iter()
         .copied()
         .fold(f64::NEG_INFINITY, f64::max);
-    let mut figure = Figure::new(vec![
+    let zoom = zoom_panels(data, &positions, force, irregularity);
+    let mut panels = vec![
         Panel {
             title: format!(
                 "Wheel-rail contact force against the wheel's position, sleepers marked (peak \
-                 {:.1} {}; {contact_note})",
-                peak * force.per_si,
-                force.symbol
+                 {:.1} kN; {contact_note})",
+                peak / 1e3
             ),
             x_label: "wheel position x [m]".into(),
             y_label: format!("contact force [{}], compression", force.symbol),
@@ -139,9 +165,85 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
             series: irregularity_series,
             y_range: None,
         },
-    ]);
+    ];
+    panels.extend(zoom);
+    let mut figure = Figure::new(panels);
     figure.panel_height = 380;
     figure
+}
+
+/// Force and irregularity of the wheel with the largest force, every row, over the three
+/// sleeper bays around it (none when the record is no longer than that).
+fn zoom_panels(
+    data: &VehicleData,
+    positions: &[Vec<f64>],
+    force: crate::output::plot::Unit,
+    irregularity: crate::output::plot::Unit,
+) -> Vec<Panel> {
+    let n = data.wheels.len();
+    let Some((row, wheel)) = (0..data.rows)
+        .flat_map(|i| (0..n).map(move |w| (i, w)))
+        .max_by(|a, b| {
+            data.contact_force[a.0 * n + a.1].total_cmp(&data.contact_force[b.0 * n + b.1])
+        })
+    else {
+        return Vec::new();
+    };
+    let bay = match data.sleeper_x.as_slice() {
+        [a, b, ..] => (b - a).abs(),
+        _ => return Vec::new(),
+    };
+    let centre = positions[wheel][row];
+    let (lo, hi) = (centre - 1.5 * bay, centre + 1.5 * bay);
+    let x = &positions[wheel];
+    let rows: Vec<usize> = (0..data.rows)
+        .filter(|&i| (lo..=hi).contains(&x[i]))
+        .collect();
+    if rows.len() < 3 || rows.len() == data.rows {
+        return Vec::new();
+    }
+    let pick = |values: &[f64], scale: f64| -> (Vec<f64>, Vec<f64>) {
+        (
+            rows.iter().map(|&i| x[i]).collect(),
+            rows.iter()
+                .map(|&i| values[i * n + wheel] * scale)
+                .collect(),
+        )
+    };
+    let (fx, fy) = pick(&data.contact_force, force.per_si);
+    let (rx, ry) = pick(&data.irregularity, irregularity.per_si);
+    let sleepers: Vec<f64> = data
+        .sleeper_x
+        .iter()
+        .copied()
+        .filter(|s| (lo..=hi).contains(s))
+        .collect();
+    let p0 = data.static_wheel_load.get(wheel).copied().unwrap_or(0.0) * force.per_si;
+    let mut series = vec![Series::line(data.wheels[wheel].clone(), fx, fy).with_colour(wheel)];
+    if !sleepers.is_empty() {
+        series.push(
+            Series::markers("sleepers", sleepers.clone(), vec![p0; sleepers.len()]).with_colour(n),
+        );
+    }
+    vec![
+        Panel {
+            title: format!(
+                "Zoom: contact force of {} over the three sleeper bays around its peak",
+                data.wheels[wheel]
+            ),
+            x_label: "wheel position x [m]".into(),
+            y_label: format!("contact force [{}], compression", force.symbol),
+            series,
+            y_range: None,
+        },
+        Panel {
+            title: format!("Zoom: irregularity under {}", data.wheels[wheel]),
+            x_label: "wheel position x [m]".into(),
+            y_label: format!("irregularity [{}]", irregularity.symbol),
+            series: vec![Series::line(data.wheels[wheel].clone(), rx, ry).with_colour(wheel)],
+            y_range: None,
+        },
+    ]
 }
 
 /// Writes the vehicle figure of the result file `result` into `dir` when it has a `/vehicle`

@@ -11,7 +11,7 @@
 //! | `time.step` | s | required | time step: refused below [`MIN_STEPS_PER_LOAD_SCALE`] steps per load time scale, warned below [`ADVISED_STEPS_PER_LOAD_SCALE`] |
 //! | `time.duration` | s | required | simulated time |
 //! | `time.beta`, `time.gamma` | - | 0.25, 0.5 | Newmark parameters, `2 beta >= gamma >= 1/2` |
-//! | `time.start_from_static` | - | true with a moving load, else false | start from the static deflection under the loads at t = 0 |
+//! | `time.start_from_static` | - | true with a moving load or vehicles, else false | start from the static deflection under the loads at t = 0 (with vehicles: the static equilibrium of vehicles and track) |
 //! | `load.kind` | - | required | `"impulse"`, `"harmonic"` or `"moving"` |
 //! | `load.shape` | - | `"half-sine"` | impulse: `"half-sine"` or `"gaussian"` |
 //! | `load.peak`, `load.duration`, `load.at` | N, s, m | required | impulse |
@@ -24,6 +24,7 @@
 //! | `output.every` | - | 1 | record every n-th step |
 //! | `output.snapshots` | s | [] | snapshot times, ascending |
 //! | `output.snapshot_interval` | s | none | snapshots at 0, interval, 2 interval, ... (instead of `snapshots`) |
+//! | `vehicle`, `contact`, `irregularity`, `wheel_defect` | | none | vehicles on the rail: [`crate::timedomain::vehicle_scenario`] |
 
 use std::path::{Path, PathBuf};
 
@@ -374,7 +375,9 @@ impl LoadTable {
 
 impl RunSpec {
     /// Builds and checks a run from the parsed tables of a scenario whose track is `track`;
-    /// `scenario_path` gives the default output file, `text` the provenance.
+    /// `scenario_path` gives the default output file (and the folder of relative profile
+    /// files), `text` the provenance. (One argument per table family of the file.)
+    #[allow(clippy::too_many_arguments)]
     pub fn from_tables(
         mesh: Option<&MeshTable>,
         time: &TimeTable,

@@ -666,7 +666,12 @@ impl IrregularityTable {
         };
         if let Some((a, b)) = irregularity.extent() {
             let tol = 1e-9;
-            if a < mesh.start() - tol || b > mesh.end() + tol {
+            // An unbounded end (a sinusoid without `from` or `to`) runs over the whole track.
+            let off = (a.is_finite() && a < mesh.start() - tol)
+                || (b.is_finite() && b > mesh.end() + tol)
+                || b < mesh.start()
+                || a > mesh.end();
+            if off {
                 return Err(Error::invalid(
                     &key,
                     format!("[{a}, {b}] m"),

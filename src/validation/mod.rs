@@ -5,6 +5,7 @@
 pub mod cross;
 pub mod floquet_two_rails;
 pub mod pads;
+pub mod vehicle;
 
 use serde::{Deserialize, Serialize};
 

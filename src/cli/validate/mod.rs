@@ -17,6 +17,7 @@ mod cross;
 mod floquet_two_rails;
 mod pads;
 mod paper;
+mod vehicle;
 
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
@@ -83,6 +84,7 @@ const SECTIONS: &[SectionFn] = &[
     floquet_two_rails::section,
     cross::section,
     pads::section,
+    vehicle::section,
 ];
 
 pub fn execute(a: ValidateArgs) -> CliResult {
