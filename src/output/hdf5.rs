@@ -24,6 +24,7 @@
 //! | `/snapshots/x_sleeper` | sleepers | m |
 //! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
 //! | `/vehicle/...` | runs with vehicles | see [`crate::output::hdf5_vehicle`] |
+//! | `/envelopes/...`, `/supports/...` | sleepers | per sleeper: see [`crate::output::hdf5_envelopes`] |
 //!
 //! Every dataset has a `units` attribute (variable-length UTF-8 string) and a `description`.
 //! `/probes/sleeper_displacement`, `/probes/pad_force` and `/probes/ballast_force` carry
@@ -378,6 +379,11 @@ fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
     string_attr(set, "description", description)
 }
 
+/// Sets a dataset's `units` and `description` attributes.
+pub(crate) fn describe_dataset(set: &Dataset, units: &str, description: &str) -> Result<()> {
+    describe(set, units, description)
+}
+
 /// A fixed 1-D dataset holding `values`.
 fn fixed_1d(
     group: &Group,
@@ -696,6 +702,11 @@ impl Recorder for Hdf5Recorder {
                 Error::Output("HDF5 recorder: `vehicle_row` called before `begin_vehicles`".into())
             })?
             .push(row)
+    }
+
+    fn envelopes(&mut self, envelopes: &crate::timedomain::envelope::Envelopes) -> Result<()> {
+        self.sets_and_widths("envelopes")?;
+        crate::output::hdf5_envelopes::write_envelopes(self.file()?, envelopes)
     }
 }
 

@@ -77,7 +77,11 @@ pub fn check_plots_writable(
     snapshots: usize,
     force: bool,
 ) -> Result<()> {
-    for stem in plot_stems(probes, loads, moving, snapshots) {
+    let envelopes = crate::output::envelope_plot::ENVELOPE_STEM.to_string();
+    for stem in plot_stems(probes, loads, moving, snapshots)
+        .into_iter()
+        .chain([envelopes])
+    {
         for ext in ["png", "svg"] {
             atomic::check_writable(&dir.join(format!("{stem}.{ext}")), force)?;
         }
@@ -90,6 +94,9 @@ pub fn check_plots_writable(
 pub fn plot_result_file(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
     let data = read_run(result)?;
     let mut written = plot_run(&data, dir, force)?;
+    written.extend(crate::output::envelope_plot::plot_envelopes(
+        result, dir, force,
+    )?);
     written.extend(crate::output::vehicle_plots::plot_vehicles(
         result, dir, force,
     )?);

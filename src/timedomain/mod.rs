@@ -7,9 +7,11 @@
 
 use crate::error::Result;
 
+pub mod envelope;
 pub mod interaction;
 pub mod scenario;
 pub mod simulation;
+pub mod static_state;
 pub mod vehicle_record;
 pub mod vehicle_scenario;
 
@@ -107,6 +109,12 @@ pub trait Recorder {
     }
     /// Called once after the last step, with the run's summary.
     fn finish(&mut self, summary: &RunSummary) -> Result<()>;
+    /// Receives the per-sleeper envelopes of the whole run, once, just before
+    /// [`Recorder::finish`]. The default ignores them.
+    fn envelopes(&mut self, envelopes: &envelope::Envelopes) -> Result<()> {
+        let _ = envelopes;
+        Ok(())
+    }
 }
 
 /// What a finished run reports.
@@ -167,6 +175,8 @@ pub struct MemoryRecorder {
     pub vehicle_displacement: Vec<Vec<f64>>,
     /// Force of each unilateral support, per row [N].
     pub support_force: Vec<Vec<f64>>,
+    /// The per-sleeper envelopes given to [`Recorder::envelopes`].
+    pub envelopes: Option<envelope::Envelopes>,
 }
 
 impl Recorder for MemoryRecorder {
@@ -212,6 +222,10 @@ impl Recorder for MemoryRecorder {
         self.vehicle_displacement
             .push(row.vehicle_displacement.to_vec());
         self.support_force.push(row.support_force.to_vec());
+        Ok(())
+    }
+    fn envelopes(&mut self, envelopes: &envelope::Envelopes) -> Result<()> {
+        self.envelopes = Some(envelopes.clone());
         Ok(())
     }
 }

@@ -94,6 +94,8 @@ fn spec(
         },
         interaction: Default::default(),
         scenario_text: String::new(),
+        supports: Default::default(),
+        hanging_sleepers: Vec::new(),
         warnings: Vec::new(),
     }
 }
