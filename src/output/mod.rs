@@ -8,6 +8,7 @@ pub mod floquet_report;
 pub mod hdf5;
 pub mod hdf5_envelopes;
 pub mod hdf5_vehicle;
+pub mod moving_report;
 pub mod plot;
 pub mod run_file;
 pub mod run_plots;
