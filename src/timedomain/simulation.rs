@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
+use crate::fe::pad_branches::{run_band_hz, PadBranches};
 use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
@@ -37,6 +38,7 @@ pub struct Simulation {
     model: TrackModel,
     spec: RunSpec,
     newmark: Newmark,
+    pad_branches: PadBranches,
     initial_displacement: Vec<f64>,
     probes: Vec<Probe>,
     nodal_loads: Vec<NodalLoad>,
@@ -66,7 +68,7 @@ impl Simulation {
 
     /// As [`Simulation::new`] with a chosen solver of the effective stiffness.
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
-        let warnings = spec.validate(track)?;
+        let mut warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
         if !spec.hanging_sleepers.is_empty() {
             return Err(Error::invalid(
@@ -77,11 +79,26 @@ impl Simulation {
             ));
         }
         let line = spec.support_line(track, &mesh)?;
-        let model = TrackModel::with_support_line(track, mesh, spec.mesh.absorbing, &line)?;
+        let dt = spec.time.step;
+        let band = run_band_hz(dt, spec.time.duration);
+        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        warnings.extend(model.pad.warnings.iter().cloned());
+        // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
+        // once), their history the right-hand side of each step.
+        let series = model.pad.series().clone();
+        let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
+        // Without branches K_eff is formed from the model's own stiffness (no copy of it).
+        let with_branches;
+        let stiffness = if pad_branches.is_empty() {
+            &model.stiffness
+        } else {
+            with_branches = pad_branches.instantaneous_stiffness(&model.stiffness);
+            &with_branches
+        };
         let newmark = Newmark::new(
             &model.mass,
             &model.damping,
-            &model.stiffness,
+            stiffness,
             spec.time.newmark(),
             solver,
             Some(&model.mesh),
@@ -110,6 +127,7 @@ impl Simulation {
             model,
             spec: spec.clone(),
             newmark,
+            pad_branches,
             probes,
             nodal_loads: vec![NodalLoad::default(); n_loads],
             load_force: vec![0.0; n_loads],
@@ -125,6 +143,17 @@ impl Simulation {
             vehicle_buffers: VehicleBuffers::default(),
         };
         if !spec.interaction.is_empty() {
+            if !simulation.pad_branches.is_empty() {
+                // The contacts' condensed flexibility is formed from the model's own stiffness;
+                // with Maxwell branches K_eff also holds their instantaneous stiffness.
+                return Err(Error::invalid(
+                    "pad.model",
+                    "(a pad with Maxwell branches)",
+                    "vehicles and hanging sleepers run on a kelvin-voigt pad in this version: \
+                     the contacts' flexibility does not yet include the branches' \
+                     instantaneous stiffness",
+                ));
+            }
             let mesh = &simulation.model.mesh;
             let supports: Vec<SupportSetup> = spec
                 .interaction
@@ -177,6 +206,7 @@ impl Simulation {
             &zero,
             &force,
         )?;
+        self.pad_branches.reset(&self.initial_displacement);
         self.step = 0;
         Ok(())
     }
@@ -197,7 +227,14 @@ impl Simulation {
         &self.spec
     }
 
-    /// The run's warnings, as [`RunSpec::validate`] gives them (recorded in the layout).
+    /// How the pad is integrated (its Prony series, and the fit error of a fitted law): printed
+    /// by `trackdyn run` and recorded in the result file (root attribute `pad`).
+    pub fn pad_note(&self) -> &str {
+        &self.model.pad.note
+    }
+
+    /// The run's warnings, as [`RunSpec::validate`] gives them and the pad's (recorded in the
+    /// layout).
     pub fn warnings(&self) -> &[String] {
         &self.warnings
     }
@@ -215,6 +252,12 @@ impl Simulation {
     /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::fe::mesh`]).
     pub fn displacement(&self) -> &[f64] {
         self.newmark.displacement()
+    }
+
+    /// Chooses the integrator's kernels: `true` for AVX2 + FMA (where the CPU has them, the
+    /// default there), `false` for the portable scalar ones ([`Newmark::set_fma`]).
+    pub fn set_fma(&mut self, fma: bool) {
+        self.newmark.set_fma(fma);
     }
 
     /// Current velocity vector [m/s, rad/s].
@@ -280,17 +323,20 @@ impl Simulation {
         let t = (self.step + 1) as f64 * self.spec.time.step;
         self.update_loads(t)?;
         let loads = &self.nodal_loads;
+        let branches = &self.pad_branches;
         let add_loads = |f: &mut [f64]| {
             for load in loads {
                 for k in 0..4 {
                     f[load.dofs[k]] += load.values[k];
                 }
             }
+            branches.add_history(f);
         };
         match self.interaction.as_mut() {
             Some(interaction) => interaction.step(&mut self.newmark, t, add_loads)?,
             None => self.newmark.step(add_loads),
         }
+        self.pad_branches.update(self.newmark.displacement());
         self.step += 1;
         let u = self.newmark.displacement();
         let full_check = self.step % 64 == 0;
@@ -325,7 +371,9 @@ impl Simulation {
             self.rail_displacement[i] = w;
             self.rail_velocity[i] = wv;
             self.sleeper_displacement[i] = us;
-            self.pad_force[i] = support.pad_stiffness * (wr - us) + support.pad_damping * (vr - vs);
+            self.pad_force[i] = support.pad_stiffness * (wr - us)
+                + support.pad_damping * (vr - vs)
+                + self.pad_branches.force(probe.sleeper);
             self.ballast_force[i] = support.ballast_stiffness * us + support.ballast_damping * vs;
             if !(w.is_finite() && wv.is_finite()) {
                 return Err(Error::Numerical(format!(
@@ -358,6 +406,11 @@ impl Simulation {
             time_step: self.spec.time.step,
             scenario_text: self.spec.scenario_text.clone(),
             warnings: self.warnings.clone(),
+            pad: self.model.pad.note.clone(),
+            pad_fit_error: self.model.pad.is_fitted().then_some((
+                self.model.pad.fit.error.magnitude,
+                self.model.pad.fit.error.phase_deg,
+            )),
         }
     }
 
@@ -448,7 +501,12 @@ impl Simulation {
         }
         let report_every = (total / 500).max(1);
         let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
-        envelopes.update(self.newmark.displacement(), self.newmark.velocity(), &[]);
+        envelopes.update_with_pad_branches(
+            self.newmark.displacement(),
+            self.newmark.velocity(),
+            &[],
+            self.pad_branches.forces(),
+        );
         progress(0, total);
         for k in 1..=total {
             if cancel.load(Ordering::Relaxed) {
@@ -458,7 +516,12 @@ impl Simulation {
                 });
             }
             self.advance()?;
-            envelopes.update(self.newmark.displacement(), self.newmark.velocity(), &[]);
+            envelopes.update_with_pad_branches(
+                self.newmark.displacement(),
+                self.newmark.velocity(),
+                &[],
+                self.pad_branches.forces(),
+            );
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;
             }

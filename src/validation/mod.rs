@@ -4,7 +4,9 @@
 
 pub mod cross;
 pub mod floquet_two_rails;
+pub mod moving;
 pub mod pads;
+pub mod pads_time;
 pub mod vehicle;
 
 use serde::{Deserialize, Serialize};

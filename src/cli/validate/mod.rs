@@ -15,6 +15,7 @@ use trackdyn::validation::CheckRow;
 
 mod cross;
 mod floquet_two_rails;
+mod moving;
 mod pads;
 mod paper;
 mod vehicle;
@@ -84,6 +85,7 @@ const SECTIONS: &[SectionFn] = &[
     floquet_two_rails::section,
     cross::section,
     pads::section,
+    moving::section,
     vehicle::section,
 ];
 
