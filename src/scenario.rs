@@ -16,6 +16,9 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 pub use crate::pad::scenario::PadTable;
 use crate::timedomain::scenario::{LoadTable, MeshTable, OutputTable, RunSpec, TimeTable};
+use crate::timedomain::vehicle_scenario::{
+    ContactTable, IrregularityTable, VehicleTable, VehicleTables, WheelDefectTable,
+};
 use crate::track::{Ballast, BeamTheory, Rail, Rails, Sleeper, Track, DEFAULT_RAIL_SEAT_DISTANCE};
 
 /// The `[rail]` table as written in a scenario file.
@@ -129,6 +132,17 @@ pub struct ScenarioTables {
     pub load: Vec<LoadTable>,
     /// `[output]` of a time-domain run.
     pub output: Option<OutputTable>,
+    /// `[[vehicle]]` tables of a time-domain run (see [`crate::timedomain::vehicle_scenario`]).
+    #[serde(default)]
+    pub vehicle: Vec<VehicleTable>,
+    /// `[contact]`: the wheel–rail contact law of the vehicles.
+    pub contact: Option<ContactTable>,
+    /// `[[irregularity]]` tables: the rail's surface under the wheels.
+    #[serde(default)]
+    pub irregularity: Vec<IrregularityTable>,
+    /// `[[wheel_defect]]` tables: flats of the vehicles' wheels.
+    #[serde(default)]
+    pub wheel_defect: Vec<WheelDefectTable>,
     /// `[[zone]]` tables of a run: supports that differ along the track.
     #[serde(default)]
     pub zone: Vec<supports::ZoneTable>,
@@ -205,11 +219,16 @@ impl ScenarioTables {
                             .into(),
                     });
                 }
-                if self.mesh.is_some() || !self.load.is_empty() || self.output.is_some() {
+                if self.mesh.is_some()
+                    || !self.load.is_empty()
+                    || self.output.is_some()
+                    || !self.vehicle_tables().is_empty()
+                {
                     return Err(Error::MissingParameter {
                         key: "time".into(),
-                        allowed: "[mesh], [[load]] and [output] describe a time-domain run and \
-                                  need a [time] table with step [s] and duration [s]"
+                        allowed: "[mesh], [[load]], [output] and the vehicle tables describe a \
+                                  time-domain run and need a [time] table with step [s] and \
+                                  duration [s]"
                             .into(),
                     });
                 }
@@ -220,6 +239,7 @@ impl ScenarioTables {
                 time,
                 &self.load,
                 self.output.as_ref(),
+                self.vehicle_tables(),
                 track,
                 path,
                 text,
@@ -231,6 +251,16 @@ impl ScenarioTables {
                 spec.warnings = more;
                 Ok(Some(spec))
             }),
+        }
+    }
+
+    /// The vehicle tables (`[[vehicle]]`, `[contact]`, `[[irregularity]]`, `[[wheel_defect]]`).
+    pub fn vehicle_tables(&self) -> VehicleTables<'_> {
+        VehicleTables {
+            vehicles: &self.vehicle,
+            contact: self.contact.as_ref(),
+            irregularities: &self.irregularity,
+            wheel_defects: &self.wheel_defect,
         }
     }
 

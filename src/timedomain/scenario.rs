@@ -11,7 +11,7 @@
 //! | `time.step` | s | required | time step: refused below [`MIN_STEPS_PER_LOAD_SCALE`] steps per load time scale, warned below [`ADVISED_STEPS_PER_LOAD_SCALE`] |
 //! | `time.duration` | s | required | simulated time |
 //! | `time.beta`, `time.gamma` | - | 0.25, 0.5 | Newmark parameters, `2 beta >= gamma >= 1/2` |
-//! | `time.start_from_static` | - | true with a moving load, else false | start from the static deflection under the loads at t = 0 |
+//! | `time.start_from_static` | - | true with a moving load or vehicles, else false | start from the static deflection under the loads at t = 0 (with vehicles: the static equilibrium of vehicles and track) |
 //! | `load.kind` | - | required | `"impulse"`, `"harmonic"` or `"moving"` |
 //! | `load.shape` | - | `"half-sine"` | impulse: `"half-sine"` or `"gaussian"` |
 //! | `load.peak`, `load.duration`, `load.at` | N, s, m | required | impulse |
@@ -25,6 +25,7 @@
 //! | `output.every` | - | 1 | record every n-th step |
 //! | `output.snapshots` | s | [] | snapshot times, ascending |
 //! | `output.snapshot_interval` | s | none | snapshots at 0, interval, 2 interval, ... (instead of `snapshots`) |
+//! | `vehicle`, `contact`, `irregularity`, `wheel_defect` | | none | vehicles on the rail: [`crate::timedomain::vehicle_scenario`] |
 
 use std::path::{Path, PathBuf};
 
@@ -37,6 +38,7 @@ use crate::fe::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::scenario::supports::HangingSleeper;
 use crate::support_line::{SupportLine, SupportSpec};
+use crate::timedomain::vehicle_scenario::{self, InteractionSpec, VehicleTables};
 use crate::timedomain::OutputSettings;
 use crate::track::Rails;
 use crate::track::Track;
@@ -239,6 +241,9 @@ pub struct RunSpec {
     pub load_rails: Vec<LoadRail>,
     /// What to record.
     pub output: OutputSettings,
+    /// Vehicles on the rail and other local nonlinearities (none: a linear run), see
+    /// [`crate::timedomain::vehicle_scenario`].
+    pub interaction: InteractionSpec,
     /// The scenario file's text (provenance).
     pub scenario_text: String,
     /// Supports that vary along the track (`[[zone]]`, `[variation]`); empty: uniform.
@@ -405,12 +410,15 @@ impl LoadTable {
 
 impl RunSpec {
     /// Builds and checks a run from the parsed tables of a scenario whose track is `track`;
-    /// `scenario_path` gives the default output file, `text` the provenance.
+    /// `scenario_path` gives the default output file (and the folder of relative profile
+    /// files), `text` the provenance. (One argument per table family of the file.)
+    #[allow(clippy::too_many_arguments)]
     pub fn from_tables(
         mesh: Option<&MeshTable>,
         time: &TimeTable,
         loads: &[LoadTable],
         output: Option<&OutputTable>,
+        vehicles: VehicleTables<'_>,
         track: &Track,
         scenario_path: &Path,
         text: &str,
@@ -443,10 +451,11 @@ impl RunSpec {
                     .unwrap_or(defaults.stiffness_damping),
             },
         };
-        if loads.is_empty() {
+        if loads.is_empty() && vehicles.vehicles.is_empty() {
             return Err(Error::MissingParameter {
                 key: "load".into(),
-                allowed: "a time-domain run needs at least one [[load]] table".into(),
+                allowed: "a time-domain run needs at least one [[load]] or [[vehicle]] table"
+                    .into(),
             });
         }
         let load_rails: Vec<LoadRail> = loads
@@ -458,9 +467,17 @@ impl RunSpec {
             .enumerate()
             .map(|(i, l)| l.to_load(i))
             .collect::<Result<_>>()?;
+        let interaction = vehicles.to_spec(
+            &Mesh::new(
+                mesh_settings.sleepers,
+                mesh_settings.elements_per_span,
+                track.sleeper_spacing(),
+            )?,
+            scenario_path,
+        )?;
         let start_from_static = time
             .start_from_static
-            .unwrap_or_else(|| loads.iter().any(Load::is_moving));
+            .unwrap_or_else(|| !interaction.is_empty() || loads.iter().any(Load::is_moving));
         let time_settings = TimeSettings {
             step: time.step,
             duration: time.duration,
@@ -525,6 +542,7 @@ impl RunSpec {
                 every,
                 snapshot_times,
             },
+            interaction,
             scenario_text: text.to_string(),
             supports: SupportSpec::default(),
             hanging_sleepers: Vec::new(),
@@ -711,6 +729,23 @@ impl RunSpec {
                         ));
                     }
                 }
+            }
+        }
+        warnings.extend(vehicle_scenario::validate(
+            &self.interaction,
+            &mesh,
+            (inner_start, inner_end),
+            duration,
+            &time.newmark(),
+            track.sleeper_spacing(),
+        )?);
+        for s in &self.interaction.supports {
+            if s.sleeper >= mesh.sleepers {
+                return Err(Error::invalid(
+                    &s.label,
+                    s.sleeper,
+                    &format!("no such sleeper: the mesh has {}", mesh.sleepers),
+                ));
             }
         }
         for &x in &self.output.probes {

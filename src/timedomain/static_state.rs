@@ -74,7 +74,7 @@ pub fn hanging_supports(
                     damping: e.ballast_damping,
                     tension: false,
                 },
-                label: "hanging_sleeper",
+                label: "hanging_sleeper".into(),
             })
         })
         .collect()

@@ -93,6 +93,7 @@ pub(crate) fn spec(
             every,
             snapshot_times: Vec::new(),
         },
+        interaction: Default::default(),
         scenario_text: String::new(),
         supports: Default::default(),
         hanging_sleepers: Vec::new(),

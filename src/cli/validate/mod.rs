@@ -18,6 +18,7 @@ mod floquet_two_rails;
 mod moving;
 mod pads;
 mod paper;
+mod vehicle;
 
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
@@ -85,6 +86,7 @@ const SECTIONS: &[SectionFn] = &[
     cross::section,
     pads::section,
     moving::section,
+    vehicle::section,
 ];
 
 pub fn execute(a: ValidateArgs) -> CliResult {
