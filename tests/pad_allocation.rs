@@ -4,38 +4,17 @@
 //! fractional-Zener EVA pad, block solver and faer reference (allocations counted on the
 //! stepping thread only).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::Simulation;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Set on the stepping thread only: the test harness's own threads may allocate meanwhile.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 const RUN: &str = r#"
 [mesh]
@@ -71,15 +50,13 @@ fn time_steps_with_maxwell_branches_allocate_nothing() {
             let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
             assert!(!simulation.model().pad.series().branches.is_empty());
             simulation.advance().unwrap();
-            let before = ALLOCATIONS.load(Ordering::SeqCst);
-            COUNTING.with(|c| c.set(true));
-            for _ in 0..2000 {
-                simulation.advance().unwrap();
-                std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
-            }
-            COUNTING.with(|c| c.set(false));
-            let after = ALLOCATIONS.load(Ordering::SeqCst);
-            assert_eq!(after - before, 0, "{file}, {solver:?}");
+            let allocations = counting_alloc::allocations_during(|| {
+                for _ in 0..2000 {
+                    simulation.advance().unwrap();
+                    std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
+                }
+            });
+            assert_eq!(allocations, 0, "{file}, {solver:?}");
         }
     }
 }

@@ -3,36 +3,14 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use trackdyn::newmark::SolverKind;
 use trackdyn::timedomain::Simulation;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Only the test's own thread counts: the test harness's main thread may allocate while
-    /// it waits (seen on a loaded machine), which says nothing about the time steps.
-    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTED.with(|c| c.get()) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 #[test]
 fn time_steps_allocate_nothing() {
@@ -57,21 +35,15 @@ probes = [0.0, 0.3]
     )
     .unwrap();
     let spec = scenario.run.as_ref().unwrap();
-    COUNTED.with(|c| c.set(true));
     for solver in [SolverKind::BlockChain, SolverKind::FaerCholesky] {
         let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
         simulation.advance().unwrap();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
-        for _ in 0..2000 {
-            simulation.advance().unwrap();
-            std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
-        }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
-        assert_eq!(
-            after - before,
-            0,
-            "{solver:?}: {} allocations",
-            after - before
-        );
+        let allocations = counting_alloc::allocations_during(|| {
+            for _ in 0..2000 {
+                simulation.advance().unwrap();
+                std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
+            }
+        });
+        assert_eq!(allocations, 0, "{solver:?}: {} allocations", allocations);
     }
 }
