@@ -46,6 +46,8 @@ pub mod error;
 pub mod fe;
 pub mod floquet;
 pub mod irregularity;
+pub mod linalg;
+pub mod mesh;
 pub mod newmark;
 pub mod output;
 pub mod pad;

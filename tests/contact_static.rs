@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector};
 use trackdyn::contact::ContactLaw;
 use trackdyn::fe::loads::consistent_load;
 use trackdyn::irregularity::RailProfile;
-use trackdyn::newmark::flexibility::ChainLayout;
+use trackdyn::linalg::ChainLayout;
 use trackdyn::timedomain::interaction::{static_with_supports, SupportSetup, VehicleSetup};
 use trackdyn::timedomain::simulation::static_deflection;
 use trackdyn::track::Track;

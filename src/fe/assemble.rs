@@ -4,22 +4,20 @@
 //! the rail's viscous damping per length, plus the absorbing zones of [`crate::fe::absorb`]);
 //! at every sleeper a pad spring-dashpot between the rail deflection above it and the sleeper,
 //! the (half) sleeper mass, and a ballast spring-dashpot from the sleeper to the ground. DOF
-//! numbering as in [`crate::fe::mesh`]. The matrices are assembled straight into the chain form
+//! numbering as in [`crate::mesh`]. The matrices are assembled straight into the chain form
 //! of [`crate::fe::compact`] (duplicates summed, both triangles, made exactly symmetric); their
 //! sparse column form is built from it when a solver first asks for it.
-
-use nalgebra_sparse::CscMatrix;
 
 use crate::error::Error;
 use crate::error::Result;
 use crate::fe::absorb::AbsorbingZone;
-use crate::fe::compact::{AssembledMatrix, MatrixSink};
-use crate::fe::element::{weighted_element_matrices, BeamSection, ElementMatrix};
-use crate::fe::mesh::Mesh;
+use crate::fe::compact::AssembledMatrix;
+use crate::fe::element::BeamSection;
 use crate::fe::pad_branches::TimeDomainPad;
+use crate::fe::stamp::{add_rail_elements, add_spring, not_assemblable};
 use crate::fe::two_rails::TwoRails;
-use crate::newmark::flexibility::ChainLayout;
-use crate::newmark::ChainAssembly;
+use crate::linalg::{ChainAssembly, ChainLayout};
+use crate::mesh::Mesh;
 use crate::support::SupportElements;
 use crate::support_line::SupportLine;
 use crate::track::{Rails, Track};
@@ -54,101 +52,6 @@ pub struct TrackModel {
     pub stiffness: AssembledMatrix,
     /// The two-rail description (DOFs of [`crate::fe::two_rails`]); `None` for one rail.
     pub two_rails: Option<TwoRails>,
-}
-
-fn add_element(coo: &mut impl MatrixSink, dofs: &[usize; 4], matrix: &ElementMatrix, factor: f64) {
-    if factor == 0.0 {
-        return;
-    }
-    for i in 0..4 {
-        for j in 0..4 {
-            coo.push(dofs[i], dofs[j], factor * matrix[i][j]);
-        }
-    }
-}
-
-pub(crate) fn add_spring(coo: &mut impl MatrixSink, a: usize, b: usize, value: f64) {
-    coo.push(a, a, value);
-    coo.push(b, b, value);
-    coo.push(a, b, -value);
-    coo.push(b, a, -value);
-}
-
-/// Adds the rail elements of `mesh` (stiffness, consistent mass, the rail's viscous damping and
-/// the absorbing zones' damping) to `k`, `m`, `c`, with the rail's DOFs numbered as in
-/// [`Mesh`] shifted by `offset` (0 for the one-rail model and the left rail, `2 n_nodes` for
-/// the right rail of a two-rail model).
-pub(crate) fn add_rail_elements(
-    k: &mut impl MatrixSink,
-    m: &mut impl MatrixSink,
-    c: &mut impl MatrixSink,
-    mesh: &Mesh,
-    section: &BeamSection,
-    absorbing: &AbsorbingZone,
-    offset: usize,
-) {
-    let h = mesh.element_length();
-    let (start, end) = (mesh.start(), mesh.end());
-    let plain = weighted_element_matrices(section, h, 0.0, &|_| 1.0);
-    let profile = |x: f64| absorbing.profile(x, start, end);
-    for e in 0..mesh.element_count() {
-        let dofs = [
-            offset + mesh.deflection_dof(e),
-            offset + mesh.rotation_dof(e),
-            offset + mesh.deflection_dof(e + 1),
-            offset + mesh.rotation_dof(e + 1),
-        ];
-        add_element(k, &dofs, &plain.stiffness, 1.0);
-        add_element(m, &dofs, &plain.mass, 1.0);
-        add_element(
-            c,
-            &dofs,
-            &plain.translational_shape,
-            section.damping_per_length,
-        );
-        let x0 = mesh.node_x(e);
-        if profile(x0) > 0.0 || profile(x0 + h) > 0.0 {
-            let zone = weighted_element_matrices(section, h, x0, &profile);
-            add_element(c, &dofs, &zone.mass, absorbing.mass_damping);
-            add_element(c, &dofs, &zone.stiffness, absorbing.stiffness_damping);
-        }
-    }
-}
-
-/// `(A + A^T) / 2` of a matrix with a symmetric pattern, so that the result is bitwise
-/// symmetric. The COO to CSC conversion sums duplicate entries in an order that may differ
-/// between `(i, j)` and `(j, i)`, which leaves differences of a few ulps; the solvers (block
-/// `L D L^T` reads the upper blocks, Cholesky the lower triangle) need one exact matrix.
-pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
-    let transpose = a.transpose();
-    let (offsets, indices, values) = a.csc_data();
-    let (t_offsets, t_indices, t_values) = transpose.csc_data();
-    let mut out = a.clone();
-    {
-        let out_values = out.values_mut();
-        for col in 0..a.ncols() {
-            let range = offsets[col]..offsets[col + 1];
-            let t_range = t_offsets[col]..t_offsets[col + 1];
-            for k in range {
-                let row = indices[k];
-                let mirror = match t_indices[t_range.clone()].binary_search(&row) {
-                    Ok(p) => t_values[t_range.start + p],
-                    Err(_) => 0.0,
-                };
-                out_values[k] = 0.5 * (values[k] + mirror);
-            }
-        }
-    }
-    out
-}
-
-fn not_assemblable() -> Error {
-    Error::invalid(
-        "ballast",
-        "(this seat)",
-        "the time domain assembles the pad on a sprung sleeper without a hysteretic ballast \
-         loss factor",
-    )
 }
 
 impl TrackModel {

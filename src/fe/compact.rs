@@ -12,29 +12,10 @@
 
 use std::sync::OnceLock;
 
-use nalgebra_sparse::{CooMatrix, CscMatrix};
+use nalgebra_sparse::CscMatrix;
 
 use crate::error::Result;
-use crate::newmark::{ChainAssembly, ChainMatrix, ChainSolver, FaerCholesky, SystemMatrix};
-
-/// Where an assembly loop puts its entries: `push(row, col, value)` adds `value` to the entry,
-/// duplicates summed (a COO matrix, or the chain form of [`ChainAssembly`]).
-pub trait MatrixSink {
-    /// Adds `value` to entry `(row, col)`.
-    fn push(&mut self, row: usize, col: usize, value: f64);
-}
-
-impl MatrixSink for CooMatrix<f64> {
-    fn push(&mut self, row: usize, col: usize, value: f64) {
-        CooMatrix::push(self, row, col, value);
-    }
-}
-
-impl MatrixSink for ChainAssembly {
-    fn push(&mut self, row: usize, col: usize, value: f64) {
-        ChainAssembly::push(self, row, col, value);
-    }
-}
+use crate::linalg::{ChainMatrix, ChainSolver, FaerCholesky, SystemMatrix};
 
 /// An assembled symmetric matrix of the model [SI units of its DOFs]: the chain form when the
 /// model has it, and the compressed sparse column form, built from it on first use (through
@@ -116,7 +97,7 @@ impl SystemMatrix for AssembledMatrix {
     fn mul_add(&self, x: &[f64], y: &mut [f64]) {
         match &self.chain {
             Some(chain) => chain.mul_add(x, y),
-            None => crate::newmark::csc_mul_add(self.csc(), x, y),
+            None => crate::linalg::csc_mul_add(self.csc(), x, y),
         }
     }
 
@@ -132,9 +113,11 @@ impl SystemMatrix for AssembledMatrix {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fe::assemble::symmetrized;
-    use crate::fe::mesh::Mesh;
-    use crate::newmark::csc_mul_add;
+    use crate::fe::{AbsorbingZone, TrackModel};
+    use crate::linalg::symmetrized;
+    use crate::linalg::{csc_mul_add, ChainAssembly, ChainPairProduct, MatrixSink};
+    use crate::mesh::Mesh;
+    use nalgebra_sparse::CooMatrix;
 
     /// A deterministic pseudo-random value in [-1, 1) (64-bit LCG, Knuth's MMIX constants).
     fn next(state: &mut u64) -> f64 {
@@ -252,5 +235,43 @@ mod tests {
         chain.push(0, 4, 1.0);
         let e = chain.finish().unwrap_err().to_string();
         assert!(e.contains("(0, 4)") && e.contains("chain structure"), "{e}");
+    }
+
+    /// On the Table 1 track (101 sleepers, 10 elements per span, 12 m absorbing zones) the
+    /// four-node interior product covers the track between the zones, and the AVX2 + FMA
+    /// product equals the portable scalar one to 1e-13 of the largest entry (where the CPU has
+    /// AVX2 + FMA; elsewhere both are the scalar one).
+    #[test]
+    fn interior_product_covers_the_periodic_track_and_equals_the_scalar_product() {
+        let track = crate::track::Track::paper_table1();
+        let mesh = Mesh::new(101, 10, track.sleeper.spacing).unwrap();
+        let zone = AbsorbingZone {
+            length: 12.0,
+            ..AbsorbingZone::default()
+        };
+        let model = TrackModel::new(&track, mesh, zone).unwrap();
+        let (m, c) = (model.mass.chain().unwrap(), model.damping.chain().unwrap());
+        let mut product = ChainPairProduct::new(m, c);
+        let (interior, corrections) = product.interior_run().expect("an interior run");
+        let nodes = m.diagonal.len();
+        let zone_nodes = (12.0 / mesh.element_length()) as usize;
+        assert!(interior.start <= zone_nodes + 4, "{}", interior.start);
+        assert!(interior.end + zone_nodes + 4 >= nodes, "{}", interior.end);
+        assert!(corrections > 0, "the sleeper nodes' pad damping");
+        let n = m.dof_count();
+        let p: Vec<f64> = (0..n)
+            .map(|k| ((k * 7919) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let q: Vec<f64> = (0..n)
+            .map(|k| ((k * 104729) % 1000) as f64 / 500.0 - 1.0)
+            .collect();
+        let (mut fused, mut scalar) = (vec![0.0; n], vec![0.0; n]);
+        product.apply(&p, &q, &mut fused);
+        product.set_fma(false);
+        product.apply(&p, &q, &mut scalar);
+        let scale = fused.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for k in 0..n {
+            assert!((fused[k] - scalar[k]).abs() <= 1e-13 * scale, "DOF {k}");
+        }
     }
 }

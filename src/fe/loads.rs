@@ -8,7 +8,7 @@
 
 use crate::error::{Error, Result};
 use crate::fe::element::{shape_values, BeamSection};
-use crate::fe::mesh::Mesh;
+use crate::mesh::Mesh;
 
 /// Shape of an impulse's time history.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

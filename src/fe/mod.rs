@@ -8,14 +8,17 @@ pub mod compact;
 pub mod element;
 pub mod frequency;
 pub mod loads;
-pub mod mesh;
 pub mod pad_branches;
+pub mod stamp;
 pub mod two_rails;
 
+/// The mesh is the model description shared with the linear algebra below: [`crate::mesh`].
+pub use crate::mesh;
+
+pub use crate::mesh::Mesh;
 pub use absorb::AbsorbingZone;
 pub use assemble::TrackModel;
 pub use element::BeamSection;
 pub use frequency::{fe_receptance_sweep, FeReceptanceSweep, FrequencyResponse};
 pub use loads::{Load, LoadKind, LoadRail, PulseShape};
-pub use mesh::Mesh;
 pub use pad_branches::{PadBranches, TimeDomainPad};

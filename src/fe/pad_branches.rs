@@ -320,7 +320,7 @@ impl PadBranches {
             coo.push(r, s, -k);
             coo.push(s, r, -k);
         }
-        AssembledMatrix::from(crate::fe::assemble::symmetrized(&CscMatrix::from(&coo)))
+        AssembledMatrix::from(crate::linalg::symmetrized(&CscMatrix::from(&coo)))
     }
 
     /// Relaxed branches (`f_i = 0`) at the displacement `displacement` [m, rad].

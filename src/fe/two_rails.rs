@@ -32,9 +32,10 @@ use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use crate::error::{Error, Result};
 use crate::fe::absorb::AbsorbingZone;
-use crate::fe::assemble::{add_rail_elements, add_spring, symmetrized};
 use crate::fe::element::BeamSection;
-use crate::fe::mesh::Mesh;
+use crate::fe::stamp::{add_rail_elements, add_spring};
+use crate::linalg::symmetrized;
+use crate::mesh::Mesh;
 use crate::support::{Seat, Support, SupportElements};
 use crate::track::Track;
 

@@ -17,11 +17,11 @@
 //! see the full two-rail DOF vector. Exact: the tests compare the history with faer's Cholesky
 //! of the full physical effective stiffness to 1e-10. Both steps are allocation-free.
 
-use super::chain::{ChainMatrix, ChainPairProduct, ChainSolver};
 use super::effective_stiffness;
 use crate::error::{Error, Result};
-use crate::fe::mesh::Mesh;
 use crate::fe::two_rails::FamilyModels;
+use crate::linalg::{ChainMatrix, ChainPairProduct, ChainSolver};
+use crate::mesh::Mesh;
 
 /// `1 / sqrt 2`.
 const H: f64 = std::f64::consts::FRAC_1_SQRT_2;

@@ -39,24 +39,23 @@
 //! solver, [`chain`] the block-chain matrix, product and twisted factorisation, [`kernels`] the
 //! multiply-add kernels compiled with and without FMA.
 
-pub mod chain;
 pub mod families;
 pub mod flexibility;
-pub mod kernels;
 pub mod local;
-pub mod reference;
 
 use nalgebra_sparse::CscMatrix;
 
 use crate::error::{Error, Result};
-use crate::fe::mesh::Mesh;
 #[cfg(target_arch = "x86_64")]
-use kernels::Fused;
-use kernels::{has_fma, MultiplyAdd, Plain};
+use crate::linalg::kernels::Fused;
+use crate::linalg::kernels::{has_fma, MultiplyAdd, Plain};
+use crate::mesh::Mesh;
 
-pub use chain::{ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver};
+pub use crate::linalg::{
+    csc_mul_add, ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver, FaerCholesky,
+    SystemMatrix,
+};
 pub use families::FamilySolver;
-pub use reference::FaerCholesky;
 
 /// Newmark parameters and time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -176,57 +175,6 @@ pub enum SolverKind {
     BlockChain,
 }
 
-/// A symmetric matrix of a semi-discrete model as the integrator reads it: products, a
-/// positive definite solve, and its chain form when it has one (the block solver then uses it
-/// without a sparse column copy). Implemented by [`CscMatrix`] and by the model's
-/// [`crate::fe::compact::AssembledMatrix`].
-pub trait SystemMatrix {
-    /// The compressed sparse column form (may be built on first use).
-    fn csc(&self) -> &CscMatrix<f64>;
-
-    /// The chain form of the track's structure, if held.
-    fn chain(&self) -> Option<&ChainMatrix> {
-        None
-    }
-
-    /// Number of rows (= columns).
-    fn dim(&self) -> usize {
-        self.csc().nrows()
-    }
-
-    /// `y += A x`.
-    fn mul_add(&self, x: &[f64], y: &mut [f64]) {
-        csc_mul_add(self.csc(), x, y);
-    }
-
-    /// Solves `A x = rhs` in place (factoring `A`, which must be positive definite, for this
-    /// solve only).
-    fn solve_positive_definite(&self, rhs: &mut [f64]) -> Result<()> {
-        FaerCholesky::new(self.csc())?.solve_in_place(rhs);
-        Ok(())
-    }
-}
-
-impl SystemMatrix for CscMatrix<f64> {
-    fn csc(&self) -> &CscMatrix<f64> {
-        self
-    }
-}
-
-/// `y += a x` for a CSC matrix (column scatter).
-pub fn csc_mul_add(a: &CscMatrix<f64>, x: &[f64], y: &mut [f64]) {
-    let (offsets, indices, values) = a.csc_data();
-    for col in 0..a.ncols() {
-        let xj = x[col];
-        if xj == 0.0 {
-            continue;
-        }
-        for k in offsets[col]..offsets[col + 1] {
-            y[indices[k]] += values[k] * xj;
-        }
-    }
-}
-
 /// `a M + b C + K` with the pattern union (both triangles).
 pub fn effective_stiffness(
     mass: &CscMatrix<f64>,
@@ -246,7 +194,7 @@ pub fn effective_stiffness(
             coo.push(i, j, factor * v);
         }
     }
-    crate::fe::assemble::symmetrized(&CscMatrix::from(&coo))
+    crate::linalg::symmetrized(&CscMatrix::from(&coo))
 }
 
 /// The state vectors updated after each solve.

@@ -61,21 +61,20 @@
 //! half-written file ever stands under the final name.
 
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
 use hdf5::types::VarLenUnicode;
 use hdf5::{Dataset, Extent, File, Group, SimpleExtents};
 
 use crate::error::{Error, Result};
 use crate::output::atomic;
+pub use crate::output::hdf5_attrs::CHUNK_ROWS;
+use crate::output::hdf5_attrs::{
+    describe_dataset as describe, h5err, string_attr, string_list_attr, write_scalar_attr,
+};
 use crate::output::hdf5_vehicle::VehicleSets;
 use crate::timedomain::{
     ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot, VehicleLayout, VehicleRow,
 };
-
-/// Number of probe rows buffered in memory before they are appended to the file (and the
-/// HDF5 chunk length along time).
-pub const CHUNK_ROWS: usize = 1024;
 
 /// Value of the root attribute `program`.
 pub const PROGRAM: &str = "trackdyn";
@@ -84,10 +83,6 @@ pub const PROGRAM: &str = "trackdyn";
 pub const SIGN_CONVENTION: &str =
     "force, displacement and velocity positive downward (into the track); \
 pad and ballast forces positive in compression";
-
-fn h5err(context: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::Output(format!("HDF5: {context}: {e}"))
-}
 
 /// The probe quantities, in the order of the buffers: (dataset name, units, description).
 const PROBE_SETS: [(&str, &str, &str); 5] = [
@@ -384,59 +379,6 @@ impl Drop for Hdf5Recorder {
         }
         let _ = std::fs::remove_file(&self.temporary);
     }
-}
-
-pub(crate) fn string_attr(location: &hdf5::Location, name: &str, value: &str) -> Result<()> {
-    let v = VarLenUnicode::from_str(value)
-        .map_err(|e| Error::Output(format!("HDF5: attribute `{name}`: {e}")))?;
-    location
-        .new_attr::<VarLenUnicode>()
-        .shape(())
-        .create(name)
-        .and_then(|a| a.write_scalar(&v))
-        .map_err(h5err(name))
-}
-
-/// A 1-D attribute of variable-length strings (h5py reads it as an array of `str`; possibly
-/// empty).
-fn string_list_attr(location: &hdf5::Location, name: &str, values: &[String]) -> Result<()> {
-    let data = values
-        .iter()
-        .map(|v| VarLenUnicode::from_str(v))
-        .collect::<std::result::Result<Vec<_>, _>>()
-        .map_err(|e| Error::Output(format!("HDF5: attribute `{name}`: {e}")))?;
-    let attr = location
-        .new_attr::<VarLenUnicode>()
-        .shape(data.len())
-        .create(name)
-        .map_err(h5err(name))?;
-    if !data.is_empty() {
-        attr.write(&data).map_err(h5err(name))?;
-    }
-    Ok(())
-}
-
-pub(crate) fn write_scalar_attr<T: hdf5::H5Type>(
-    location: &hdf5::Location,
-    name: &str,
-    value: &T,
-) -> Result<()> {
-    location
-        .new_attr::<T>()
-        .shape(())
-        .create(name)
-        .and_then(|a| a.write_scalar(value))
-        .map_err(h5err(name))
-}
-
-fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
-    string_attr(set, "units", units)?;
-    string_attr(set, "description", description)
-}
-
-/// Sets a dataset's `units` and `description` attributes.
-pub(crate) fn describe_dataset(set: &Dataset, units: &str, description: &str) -> Result<()> {
-    describe(set, units, description)
 }
 
 /// A fixed 1-D dataset holding `values`.

@@ -19,7 +19,7 @@
 use hdf5::File;
 
 use crate::error::Result;
-use crate::output::hdf5::{describe_dataset, write_scalar_attr};
+use crate::output::hdf5_attrs::{describe_dataset, write_scalar_attr};
 use crate::timedomain::envelope::Envelopes;
 
 fn vector(group: &hdf5::Group, name: &str, values: &[f64], units: &str, what: &str) -> Result<()> {

@@ -28,18 +28,13 @@
 //! drop of a wheel flat.
 
 use std::path::Path;
-use std::str::FromStr;
 
 use hdf5::types::VarLenUnicode;
 use hdf5::{Dataset, Extent, File, Group, H5Type, SimpleExtents};
 
-use super::hdf5::{string_attr, CHUNK_ROWS};
 use crate::error::{Error, Result};
+use crate::output::hdf5_attrs::{h5err, string_attr, string_list_attr as list_attr, CHUNK_ROWS};
 use crate::timedomain::{VehicleLayout, VehicleRow};
-
-fn h5err(context: &str) -> impl Fn(hdf5::Error) -> Error + '_ {
-    move |e| Error::Output(format!("HDF5: {context}: {e}"))
-}
 
 /// The per-wheel datasets, in the order of the buffers: (name, units, description).
 const WHEEL_SETS: [(&str, &str, &str); 6] = [
@@ -75,23 +70,6 @@ const WHEEL_SETS: [(&str, &str, &str); 6] = [
          of a wheel flat",
     ),
 ];
-
-fn list_attr(location: &hdf5::Location, name: &str, values: &[String]) -> Result<()> {
-    let data = values
-        .iter()
-        .map(|v| VarLenUnicode::from_str(v))
-        .collect::<std::result::Result<Vec<_>, _>>()
-        .map_err(|e| Error::Output(format!("HDF5: attribute `{name}`: {e}")))?;
-    let attr = location
-        .new_attr::<VarLenUnicode>()
-        .shape(data.len())
-        .create(name)
-        .map_err(h5err(name))?;
-    if !data.is_empty() {
-        attr.write(&data).map_err(h5err(name))?;
-    }
-    Ok(())
-}
 
 fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
     string_attr(set, "units", units)?;

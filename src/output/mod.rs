@@ -6,6 +6,7 @@ pub mod decay_report;
 pub mod envelope_plot;
 pub mod floquet_report;
 pub mod hdf5;
+pub mod hdf5_attrs;
 pub mod hdf5_envelopes;
 pub mod hdf5_vehicle;
 pub mod moving_report;

@@ -23,6 +23,9 @@ fn register_font() {
     });
 }
 
+/// Number of time buckets a history is reduced to (two points each: minimum and maximum).
+pub const HISTORY_BUCKETS: usize = 1500;
+
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {

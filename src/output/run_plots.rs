@@ -37,8 +37,7 @@ use crate::output::plot::{
 /// Most snapshot panels drawn in one figure; more snapshots give several numbered figures.
 pub const SNAPSHOTS_PER_FIGURE: usize = 4;
 
-/// Number of time buckets a history is reduced to (two points each: minimum and maximum).
-pub const HISTORY_BUCKETS: usize = 1500;
+pub use crate::output::plot::HISTORY_BUCKETS;
 
 /// Fraction of its peak below which a response counts as quiet: the probe histories end
 /// where every response stays below it, the bowl spans where one is above it.

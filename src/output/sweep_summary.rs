@@ -24,7 +24,8 @@ use toml::Value;
 
 use crate::error::{Error, Result};
 use crate::output::atomic;
-use crate::output::hdf5::{string_attr, write_scalar_attr, PROGRAM};
+use crate::output::hdf5::PROGRAM;
+use crate::output::hdf5_attrs::{string_attr, write_scalar_attr};
 use crate::sweep::summary::Summary;
 
 /// A number in the shortest form that reads back to the same double (plain for moderate

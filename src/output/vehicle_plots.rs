@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 
 use crate::error::Result;
 use crate::output::hdf5_vehicle::{read_vehicles, VehicleData};
+use crate::output::plot::HISTORY_BUCKETS;
 use crate::output::plot::{force_unit, length_unit, max_abs, write_figure, Figure, Panel, Series};
-use crate::output::run_plots::HISTORY_BUCKETS;
 
 /// File stem of the vehicle figure.
 pub const VEHICLE_STEM: &str = "vehicle";

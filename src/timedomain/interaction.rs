@@ -97,7 +97,7 @@ struct SupportContact {
 
 /// The contacts of a run and their solver (module docs).
 pub struct Interaction {
-    model_mesh: crate::fe::mesh::Mesh,
+    model_mesh: crate::mesh::Mesh,
     section: crate::fe::element::BeamSection,
     layout: ChainLayout,
     flexibility: ChainInverse,
@@ -116,7 +116,7 @@ pub struct Interaction {
 }
 
 fn rail_coupling(
-    model_mesh: &crate::fe::mesh::Mesh,
+    model_mesh: &crate::mesh::Mesh,
     section: &crate::fe::element::BeamSection,
     x: f64,
 ) -> Option<Coupling> {

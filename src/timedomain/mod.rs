@@ -12,6 +12,7 @@ pub mod interaction;
 pub mod scenario;
 pub mod simulation;
 pub mod static_state;
+pub mod time_step;
 pub mod vehicle_record;
 pub mod vehicle_scenario;
 

@@ -34,7 +34,7 @@ use serde::Deserialize;
 use crate::error::{require_positive, Error, Result};
 use crate::fe::absorb::AbsorbingZone;
 use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale, PulseShape};
-use crate::fe::mesh::Mesh;
+use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::scenario::supports::HangingSleeper;
 use crate::support_line::{SupportLine, SupportSpec};
@@ -43,20 +43,7 @@ use crate::timedomain::OutputSettings;
 use crate::track::Rails;
 use crate::track::Track;
 
-/// Fewest time steps per load time scale (pulse duration, harmonic period, sleeper passing of
-/// a moving load; see [`Load::time_scales`]) that can represent the load at all. Below it the
-/// step samples a half-sine pulse at three points or fewer and its highest frequency
-/// (`1.5 / duration`) reaches the step's Nyquist frequency `1 / (2 dt)` (at 3 steps exactly),
-/// and a harmonic has fewer than four samples per period, which the trapezoidal rule
-/// lengthens by 18 % and more: what would be integrated is no longer the load. Refused.
-pub const MIN_STEPS_PER_LOAD_SCALE: f64 = 4.0;
-
-/// Fewest time steps per load time scale that run without a warning. From
-/// [`MIN_STEPS_PER_LOAD_SCALE`] up to here the run goes, with a warning that quantifies the cost
-/// (the period error at the load's highest frequency and the band where it stays below
-/// [`ACCURATE_PERIOD_ERROR`]). At 20 steps the trapezoidal rule lengthens a harmonic's period
-/// by 0.8 % and a half-sine pulse's first spectral zero (`1.5 / duration`) by 1.8 %.
-pub const ADVISED_STEPS_PER_LOAD_SCALE: f64 = 20.0;
+pub use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 
 /// Period error [-] that bounds the accurate band quoted in the warnings: 1 %.
 pub const ACCURATE_PERIOD_ERROR: f64 = 0.01;

@@ -283,7 +283,7 @@ impl Simulation {
         self.step
     }
 
-    /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::fe::mesh`], on two
+    /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::mesh`], on two
     /// rails as in [`crate::fe::two_rails`]).
     pub fn displacement(&self) -> &[f64] {
         self.newmark.displacement()

@@ -14,7 +14,7 @@ use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::consistent_load;
-use crate::newmark::flexibility::ChainLayout;
+use crate::linalg::ChainLayout;
 use crate::timedomain::interaction::{static_with_supports, StaticFailure, SupportSetup};
 use crate::timedomain::scenario::RunSpec;
 use crate::track::Track;

@@ -50,14 +50,14 @@ use serde::Deserialize;
 
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
-use crate::fe::mesh::Mesh;
 use crate::irregularity::{
     DipShape, DippedJoint, FlatShape, MeasuredProfile, RailIrregularity, RailProfile, Sinusoid,
     Spectrum, WheelFlat,
 };
+use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::timedomain::interaction::VehicleSetup;
-use crate::timedomain::scenario::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
+use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 use crate::vehicle::{Car, QuarterCar, Vehicle, VehicleKind, STANDARD_GRAVITY};
 
 /// Wheel radius [m] of the default Hertz constant (`vehicle.md`: 1.153e11 N/m^1.5).

@@ -379,7 +379,7 @@ impl Reference {
                     }
                 }
             }
-            let jac = trackdyn::fe::assemble::symmetrized(&CscMatrix::from(&coo));
+            let jac = trackdyn::linalg::symmetrized(&CscMatrix::from(&coo));
             let mut dx: Vec<f64> = r.iter().map(|v| -v).collect();
             FaerCholesky::new(&jac).unwrap().solve_in_place(&mut dx);
             let r0 = norm(&r);

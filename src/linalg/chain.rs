@@ -8,7 +8,7 @@ use nalgebra_sparse::CscMatrix;
 use super::kernels::Fused;
 use super::kernels::{has_fma, mul_add, mul_transposed_add, MultiplyAdd, Plain};
 use crate::error::{Error, Result};
-use crate::fe::mesh::Mesh;
+use crate::mesh::Mesh;
 
 /// A symmetric matrix with the track's chain structure, stored by 2x2 rail-node blocks
 /// (row-major `[a00, a01, a10, a11]`) plus the sleeper entries.
@@ -217,7 +217,7 @@ impl ChainMatrix {
 /// duplicates summed in the order pushed) straight into the node blocks of a
 /// [`ChainMatrix`], without storing triplets: 64 bytes per rail node while assembling. Both
 /// triangles are pushed and kept apart; [`ChainAssembly::finish`] averages each entry with
-/// its mirror (as [`crate::fe::assemble::symmetrized`] does), so the result is exactly
+/// its mirror (as [`crate::linalg::symmetrized`] does), so the result is exactly
 /// symmetric. An entry outside the chain structure is an error at `finish`.
 #[derive(Debug, Clone)]
 pub struct ChainAssembly {
@@ -421,6 +421,15 @@ impl Interior {
 }
 
 impl ChainPairProduct {
+    /// The periodic interior that the product runs four nodes at a time with constant blocks:
+    /// its chain nodes `start..end` and the number of nodes in it whose diagonal blocks are
+    /// corrected (e.g. the sleeper nodes' pad damping); `None` when the track has no such run.
+    pub fn interior_run(&self) -> Option<(std::ops::Range<usize>, usize)> {
+        self.interior
+            .as_ref()
+            .map(|run| (run.start..run.end, run.corrections.len()))
+    }
+
     /// Builds the fused product of `mass` and `damping`.
     pub fn new(mass: &ChainMatrix, damping: &ChainMatrix) -> Self {
         let nodes = mass.diagonal.len();
@@ -931,54 +940,6 @@ impl ChainSolver {
                 rail[2 * node],
                 self.sleeper_inverse[s] * sleeper[s],
             );
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::fe::{AbsorbingZone, Mesh, TrackModel};
-    use crate::newmark::SystemMatrix;
-
-    /// On the Table 1 track (101 sleepers, 10 elements per span, 12 m absorbing zones) the
-    /// four-node interior product covers the track between the zones, and the AVX2 + FMA
-    /// product equals the portable scalar one to 1e-13 of the largest entry (where the CPU has
-    /// AVX2 + FMA; elsewhere both are the scalar one).
-    #[test]
-    fn interior_product_covers_the_periodic_track_and_equals_the_scalar_product() {
-        let track = crate::track::Track::paper_table1();
-        let mesh = Mesh::new(101, 10, track.sleeper.spacing).unwrap();
-        let zone = AbsorbingZone {
-            length: 12.0,
-            ..AbsorbingZone::default()
-        };
-        let model = TrackModel::new(&track, mesh, zone).unwrap();
-        let (m, c) = (model.mass.chain().unwrap(), model.damping.chain().unwrap());
-        let mut product = ChainPairProduct::new(m, c);
-        let interior = product.interior.as_ref().expect("an interior run");
-        let nodes = m.diagonal.len();
-        let zone_nodes = (12.0 / mesh.element_length()) as usize;
-        assert!(interior.start <= zone_nodes + 4, "{}", interior.start);
-        assert!(interior.end + zone_nodes + 4 >= nodes, "{}", interior.end);
-        assert!(
-            !interior.corrections.is_empty(),
-            "the sleeper nodes' pad damping"
-        );
-        let n = m.dof_count();
-        let p: Vec<f64> = (0..n)
-            .map(|k| ((k * 7919) % 1000) as f64 / 500.0 - 1.0)
-            .collect();
-        let q: Vec<f64> = (0..n)
-            .map(|k| ((k * 104729) % 1000) as f64 / 500.0 - 1.0)
-            .collect();
-        let (mut fused, mut scalar) = (vec![0.0; n], vec![0.0; n]);
-        product.apply(&p, &q, &mut fused);
-        product.set_fma(false);
-        product.apply(&p, &q, &mut scalar);
-        let scale = fused.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        for k in 0..n {
-            assert!((fused[k] - scalar[k]).abs() <= 1e-13 * scale, "DOF {k}");
         }
     }
 }
