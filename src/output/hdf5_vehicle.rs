@@ -17,6 +17,8 @@
 //! | `/vehicle/in_contact` | rows x wheels | - (uint8: 1 in contact, 0 not) |
 //! | `/vehicle/dofs` | rows x dofs | m or rad (attribute `dof_units`) |
 //! | `/vehicle/support_force` | rows x supports | N |
+//! | `/vehicle/support_compression` | rows x supports | m (sleeper displacement - gap) |
+//! | `/vehicle/support_in_contact` | rows x supports | - (uint8: 1 closed, 0 open) |
 //! | `/vehicle/static_wheel_load` | wheels | N |
 //! | `/vehicle/profile/x`, `/vehicle/profile/r` | samples | m |
 //!
@@ -157,6 +159,8 @@ pub struct VehicleSets {
     in_contact: Dataset,
     dofs: Dataset,
     support_force: Dataset,
+    support_compression: Dataset,
+    support_in_contact: Dataset,
     wheels: usize,
     dof_count: usize,
     supports: usize,
@@ -164,6 +168,8 @@ pub struct VehicleSets {
     contact_buffer: Vec<u8>,
     dof_buffer: Vec<f64>,
     support_buffer: Vec<f64>,
+    support_compression_buffer: Vec<f64>,
+    support_contact_buffer: Vec<u8>,
     buffered: usize,
     written: usize,
 }
@@ -228,6 +234,22 @@ impl VehicleSets {
             "force of each unilateral support (hanging sleeper on its ballast), positive in \
              compression (attribute supports of /vehicle names them)",
         )?;
+        let support_compression = growing::<f64>(
+            &group,
+            "support_compression",
+            supports,
+            "m",
+            "compression of each unilateral support: the sleeper's displacement (down positive) \
+             minus its gap; negative while the gap is open",
+        )?;
+        let support_in_contact = growing::<u8>(
+            &group,
+            "support_in_contact",
+            supports,
+            "-",
+            "1 where the unilateral support is closed (compression > 0: the hanging sleeper is \
+             down on its ballast), else 0",
+        )?;
         fixed(
             &group,
             "static_wheel_load",
@@ -264,6 +286,8 @@ impl VehicleSets {
             in_contact,
             dofs,
             support_force,
+            support_compression,
+            support_in_contact,
             wheels,
             dof_count,
             supports,
@@ -271,6 +295,8 @@ impl VehicleSets {
             contact_buffer: Vec::with_capacity(CHUNK_ROWS * wheels),
             dof_buffer: with(dof_count),
             support_buffer: with(supports),
+            support_compression_buffer: with(supports),
+            support_contact_buffer: Vec::with_capacity(CHUNK_ROWS * supports),
             buffered: 0,
             written: 0,
         })
@@ -301,12 +327,26 @@ impl VehicleSets {
         check("in_contact", row.in_contact.len(), self.wheels)?;
         check("dofs", row.vehicle_displacement.len(), self.dof_count)?;
         check("support_force", row.support_force.len(), self.supports)?;
+        check(
+            "support_compression",
+            row.support_compression.len(),
+            self.supports,
+        )?;
+        check(
+            "support_in_contact",
+            row.support_in_contact.len(),
+            self.supports,
+        )?;
         for (buffer, values) in self.buffers.iter_mut().zip(quantities) {
             buffer.extend_from_slice(values);
         }
         self.contact_buffer.extend_from_slice(row.in_contact);
         self.dof_buffer.extend_from_slice(row.vehicle_displacement);
         self.support_buffer.extend_from_slice(row.support_force);
+        self.support_compression_buffer
+            .extend_from_slice(row.support_compression);
+        self.support_contact_buffer
+            .extend_from_slice(row.support_in_contact);
         self.buffered += 1;
         if self.buffered == CHUNK_ROWS {
             self.flush()?;
@@ -350,12 +390,30 @@ impl VehicleSets {
             self.supports,
             "support_force",
         )?;
+        append(
+            &self.support_compression,
+            &self.support_compression_buffer,
+            start,
+            k,
+            self.supports,
+            "support_compression",
+        )?;
+        append(
+            &self.support_in_contact,
+            &self.support_contact_buffer,
+            start,
+            k,
+            self.supports,
+            "support_in_contact",
+        )?;
         self.written += k;
         self.buffered = 0;
         self.buffers.iter_mut().for_each(Vec::clear);
         self.contact_buffer.clear();
         self.dof_buffer.clear();
         self.support_buffer.clear();
+        self.support_compression_buffer.clear();
+        self.support_contact_buffer.clear();
         Ok(())
     }
 }
@@ -393,6 +451,14 @@ pub struct VehicleData {
     pub profile_r: Vec<f64>,
     /// Sleeper positions [m].
     pub sleeper_x: Vec<f64>,
+    /// Label of each unilateral support (hanging sleeper).
+    pub supports: Vec<String>,
+    /// Force of each unilateral support [N] (rows x supports).
+    pub support_force: Vec<f64>,
+    /// Compression of each unilateral support [m] (rows x supports; negative: gap open).
+    pub support_compression: Vec<f64>,
+    /// 1 where the support is closed (rows x supports).
+    pub support_in_contact: Vec<u8>,
 }
 
 impl VehicleData {
@@ -400,6 +466,12 @@ impl VehicleData {
     pub fn column(&self, values: &[f64], wheel: usize) -> Vec<f64> {
         let n = self.wheels.len();
         (0..self.rows).map(|i| values[i * n + wheel]).collect()
+    }
+
+    /// Column `support` of a rows x supports history.
+    pub fn support_column<T: Copy>(&self, values: &[T], support: usize) -> Vec<T> {
+        let n = self.supports.len();
+        (0..self.rows).map(|i| values[i * n + support]).collect()
     }
 }
 
@@ -444,6 +516,19 @@ pub fn read_vehicles(path: &Path) -> Result<Option<VehicleData>> {
             .map_err(|e| err("in_contact", e))?
     };
     let dofs_set = group.dataset("dofs").map_err(|e| err("dofs", e))?;
+    // Files written before the contact state was recorded have no support_compression or
+    // support_in_contact: read as empty.
+    let support_contact = match group.dataset("support_in_contact") {
+        Ok(set) if set.size() > 0 => set
+            .read_raw::<u8>()
+            .map_err(|e| err("support_in_contact", e))?,
+        _ => Vec::new(),
+    };
+    let support_compression = if group.link_exists("support_compression") {
+        raw("support_compression")?
+    } else {
+        Vec::new()
+    };
     let profile = group.group("profile").map_err(|e| err("profile", e))?;
     let profile_raw = |name: &str| -> Result<Vec<f64>> {
         let set = profile.dataset(name).map_err(|e| err(name, e))?;
@@ -467,6 +552,10 @@ pub fn read_vehicles(path: &Path) -> Result<Option<VehicleData>> {
         profile_x: profile_raw("x")?,
         profile_r: profile_raw("r")?,
         sleeper_x: raw("sleeper_x")?,
+        supports: read_list(&group, "supports", path)?,
+        support_force: raw("support_force")?,
+        support_compression,
+        support_in_contact: support_contact,
         wheels,
     }))
 }

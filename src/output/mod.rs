@@ -12,6 +12,7 @@ pub mod moving_report;
 pub mod plot;
 pub mod run_file;
 pub mod run_plots;
+pub mod support_plots;
 pub mod sweep_plots;
 pub mod sweep_summary;
 pub mod track_report;

@@ -16,6 +16,8 @@
 //!   [`SNAPSHOTS_PER_FIGURE`]): one panel per snapshot time, the rail displacement as a line
 //!   along x and the sleeper displacements as markers (as Fig. 2 of the source paper), all
 //!   panels with the same y range;
+//! - `supports` (runs with hanging sleepers): each sleeper's ballast contact force and
+//!   compression against time ([`crate::output::support_plots`]);
 //! - `vehicle` (runs with vehicles): contact force, wheel and rail displacement and the
 //!   irregularity under each wheel against its position ([`crate::output::vehicle_plots`]).
 //!
@@ -98,6 +100,9 @@ pub fn plot_result_file(result: &Path, dir: &Path, force: bool) -> Result<Vec<Pa
         result, dir, force,
     )?);
     written.extend(crate::output::vehicle_plots::plot_vehicles(
+        result, dir, force,
+    )?);
+    written.extend(crate::output::support_plots::plot_supports(
         result, dir, force,
     )?);
     Ok(written)

@@ -24,7 +24,13 @@ pub const VEHICLE_STEM: &str = "vehicle";
 
 /// The curve of `y` (times `scale`) against `x`: the line itself when it has at most
 /// `2 HISTORY_BUCKETS` points, else its envelope (bucket maxima, then minima, unlabelled).
-fn curves(label: String, x: &[f64], y: &[f64], scale: f64, colour: usize) -> Vec<Series> {
+pub(crate) fn curves(
+    label: String,
+    x: &[f64],
+    y: &[f64],
+    scale: f64,
+    colour: usize,
+) -> Vec<Series> {
     let n = x.len().min(y.len());
     if n <= 2 * HISTORY_BUCKETS {
         let values = y[..n].iter().map(|v| v * scale).collect();

@@ -196,6 +196,10 @@ pub struct MemoryRecorder {
     pub vehicle_displacement: Vec<Vec<f64>>,
     /// Force of each unilateral support, per row [N].
     pub support_force: Vec<Vec<f64>>,
+    /// Compression of each unilateral support, per row [m] (negative: gap open).
+    pub support_compression: Vec<Vec<f64>>,
+    /// 1 where each unilateral support is closed, per row.
+    pub support_in_contact: Vec<Vec<u8>>,
     /// The per-sleeper envelopes given to [`Recorder::envelopes`].
     pub envelopes: Option<envelope::Envelopes>,
 }
@@ -245,6 +249,10 @@ impl Recorder for MemoryRecorder {
         self.vehicle_displacement
             .push(row.vehicle_displacement.to_vec());
         self.support_force.push(row.support_force.to_vec());
+        self.support_compression
+            .push(row.support_compression.to_vec());
+        self.support_in_contact
+            .push(row.support_in_contact.to_vec());
         Ok(())
     }
     fn envelopes(&mut self, envelopes: &envelope::Envelopes) -> Result<()> {

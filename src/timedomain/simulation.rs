@@ -11,6 +11,7 @@ use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::static_state::run_supports;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -26,6 +27,9 @@ struct Probe {
     /// Roll DOF of the sleeper (two rails with rolling sleepers).
     roll_dof: Option<usize>,
     sleeper: usize,
+    /// The contact (index in [`Interaction::forces`]) that is this sleeper's ballast, when it
+    /// hangs.
+    contact: Option<usize>,
 }
 
 /// One load's consistent nodal load at the current step: DOFs and values [N, N m] (four per
@@ -71,6 +75,9 @@ pub struct Simulation {
     /// each step; `None` in a linear run.
     interaction: Option<Interaction>,
     vehicle_buffers: VehicleBuffers,
+    /// The sleepers whose ballast is a unilateral contact: (mesh index, contact index in
+    /// [`Interaction::forces`]).
+    hanging: Vec<(usize, usize)>,
 }
 
 impl Simulation {
@@ -85,18 +92,13 @@ impl Simulation {
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
         let mut warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
-        if !spec.hanging_sleepers.is_empty() {
-            return Err(Error::invalid(
-                "hanging_sleeper",
-                "(given)",
-                "hanging sleepers are resolved by `trackdyn static`; time-domain runs with \
-                 hanging sleepers are not in this version",
-            ));
-        }
         let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;
         let band = run_band_hz(dt, spec.time.duration);
-        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        let mut model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        // Hanging sleepers: their ballast leaves K and C (before the factorisation) and
+        // becomes a unilateral contact of the Interaction.
+        let supports = run_supports(&mut model, spec)?;
         warnings.extend(model.pad.warnings.iter().cloned());
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
         // once), their history the right-hand side of each step. (None on two rails: the
@@ -142,6 +144,7 @@ impl Simulation {
                     sleeper_dof: model.bounce_dof(sleeper),
                     roll_dof: model.roll_dof(sleeper),
                     sleeper,
+                    contact: None,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -175,8 +178,9 @@ impl Simulation {
             warnings,
             interaction: None,
             vehicle_buffers: VehicleBuffers::default(),
+            hanging: Vec::new(),
         };
-        if !spec.interaction.is_empty() {
+        if !spec.interaction.vehicles.is_empty() || !supports.is_empty() {
             if !simulation.pad_branches.is_empty() {
                 // The contacts' condensed flexibility is formed from the model's own stiffness;
                 // with Maxwell branches K_eff also holds their instantaneous stiffness.
@@ -188,23 +192,25 @@ impl Simulation {
                      instantaneous stiffness",
                 ));
             }
-            let mesh = &simulation.model.mesh;
-            let supports: Vec<SupportSetup> = spec
-                .interaction
-                .supports
+            let wheels = spec.interaction.wheel_count();
+            simulation.hanging = supports
                 .iter()
-                .map(|s| SupportSetup {
-                    dof: mesh.sleeper_dof(s.sleeper),
-                    gap: s.gap,
-                    law: s.law,
-                    label: s.label.clone(),
-                })
+                .enumerate()
+                .map(|(j, (s, _))| (*s, wheels + j))
                 .collect();
+            for probe in simulation.probes.iter_mut() {
+                probe.contact = simulation
+                    .hanging
+                    .iter()
+                    .find(|(s, _)| *s == probe.sleeper)
+                    .map(|(_, c)| *c);
+            }
+            let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
             simulation.interaction = Some(Interaction::new(
                 &simulation.model,
                 spec.time.newmark(),
                 &spec.interaction.vehicles,
-                &supports,
+                &setups,
                 spec.interaction.profile.clone(),
             )?);
             simulation.vehicle_buffers =
@@ -409,6 +415,7 @@ impl Simulation {
     fn sample_probes(&mut self) -> Result<()> {
         let u = self.newmark.displacement();
         let v = self.newmark.velocity();
+        let contact_forces = self.interaction.as_ref().map_or(&[][..], |i| i.forces());
         for (i, probe) in self.probes.iter().enumerate() {
             let support = self.model.sleeper_supports[probe.sleeper];
             let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
@@ -441,12 +448,14 @@ impl Simulation {
                 }
             }
             self.sleeper_displacement[i] = us;
-            match self.two_rails {
-                None => {
+            match (self.two_rails, probe.contact) {
+                // A hanging sleeper: its ballast force is the contact's.
+                (None, Some(c)) => self.ballast_force[i] = contact_forces[c],
+                (None, None) => {
                     self.ballast_force[i] =
                         support.ballast_stiffness * us + support.ballast_damping * vs;
                 }
-                Some(_) => {
+                (Some(_), _) => {
                     // The whole sleeper's ballast: twice the per-rail (half) share.
                     self.ballast_force[i] =
                         2.0 * (support.ballast_stiffness * us + support.ballast_damping * vs);
@@ -585,11 +594,11 @@ impl Simulation {
             next_snapshot += 1;
         }
         let report_every = (total / 500).max(1);
-        let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
+        let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
         envelopes.update_with_pad_branches(
             self.newmark.displacement(),
             self.newmark.velocity(),
-            &[],
+            self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
             self.pad_branches.forces(),
         );
         progress(0, total);
@@ -604,7 +613,7 @@ impl Simulation {
             envelopes.update_with_pad_branches(
                 self.newmark.displacement(),
                 self.newmark.velocity(),
-                &[],
+                self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
                 self.pad_branches.forces(),
             );
             if k % every == 0 {

@@ -80,6 +80,72 @@ pub fn hanging_supports(
         .collect()
 }
 
+/// The unilateral ballast supports of a run on `model` (before its integrator is factored):
+/// one per `[[hanging_sleeper]]` of `spec` (label `hanging_sleeper[i] (sleeper N)`, the
+/// ballast's own stiffness and damping, no tension), then one per
+/// `spec.interaction.supports` entry (a library caller's own law and label). The ballast of
+/// each such sleeper is taken out of `model`'s stiffness and damping ([`hanging_supports`]).
+/// Returns `(sleeper mesh index, contact)` pairs, in the order the contacts are solved.
+///
+/// Errors: two supports on one sleeper; a two-rail track (key `track.rails`): the contact
+/// would act on the sleeper's bounce while the roll ballast stayed a linear spring, a model
+/// this version does not offer.
+pub fn run_supports(model: &mut TrackModel, spec: &RunSpec) -> Result<Vec<(usize, SupportSetup)>> {
+    let hanging = spec.hanging_sleeper_indices(&model.mesh)?;
+    if hanging.is_empty() && spec.interaction.supports.is_empty() {
+        return Ok(Vec::new());
+    }
+    if model.two_rails.is_some() {
+        return Err(Error::invalid(
+            "track.rails",
+            2,
+            "a hanging sleeper ([[hanging_sleeper]]) runs on the one-rail track in this version: \
+             on two rails its contact would carry the sleeper's bounce while its roll stayed on \
+             a linear rotational ballast; set track.rails = 1 (the same load on both rails is \
+             the one-rail model)",
+        ));
+    }
+    let mut list: Vec<(usize, SupportSetup)> = Vec::new();
+    let own = hanging
+        .iter()
+        .zip(&spec.hanging_sleepers)
+        .enumerate()
+        .map(|(i, (&s, h))| {
+            (
+                s,
+                h.gap,
+                None,
+                format!("hanging_sleeper[{i}] (sleeper {})", h.sleeper),
+            )
+        });
+    let given = spec
+        .interaction
+        .supports
+        .iter()
+        .map(|s| (s.sleeper, s.gap, Some(s.law), s.label.clone()));
+    for (s, gap, law, label) in own.chain(given) {
+        if let Some((_, other)) = list.iter().find(|(t, _)| *t == s) {
+            return Err(Error::invalid(
+                &label,
+                s,
+                &format!(
+                    "sleeper {s} (mesh index) already has a unilateral support ({})",
+                    other.label
+                ),
+            ));
+        }
+        let mut setup = hanging_supports(model, &[(s, gap)])?
+            .pop()
+            .expect("one support per sleeper");
+        if let Some(law) = law {
+            setup.law = law;
+        }
+        setup.label = label;
+        list.push((s, setup));
+    }
+    Ok(list)
+}
+
 /// The static state of `spec`'s track (with its zones, variation and hanging sleepers) under
 /// its loads at t = 0.
 pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {

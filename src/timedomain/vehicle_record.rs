@@ -57,6 +57,12 @@ pub struct VehicleRow<'a> {
     pub vehicle_displacement: &'a [f64],
     /// Force of each unilateral support [N], compression positive.
     pub support_force: &'a [f64],
+    /// Compression of each unilateral support [m]: the sleeper's displacement minus its gap
+    /// (negative: the gap is open by that much).
+    pub support_compression: &'a [f64],
+    /// 1 where the support is closed (compression > 0: the sleeper is down on its ballast),
+    /// else 0.
+    pub support_in_contact: &'a [u8],
 }
 
 /// Preallocated buffers of the vehicle rows of a run.
@@ -71,6 +77,8 @@ pub struct VehicleBuffers {
     in_contact: Vec<u8>,
     vehicle_displacement: Vec<f64>,
     support_force: Vec<f64>,
+    support_compression: Vec<f64>,
+    support_in_contact: Vec<u8>,
 }
 
 /// Sample spacing [m] that shows an irregularity's shape.
@@ -121,6 +129,8 @@ impl VehicleBuffers {
             in_contact: vec![0; nw],
             vehicle_displacement: vec![0.0; nv],
             support_force: vec![0.0; ns],
+            support_compression: vec![0.0; ns],
+            support_in_contact: vec![0; ns],
         }
     }
 
@@ -136,6 +146,11 @@ impl VehicleBuffers {
         self.contact_force.copy_from_slice(&forces[..nw]);
         self.compression.copy_from_slice(&compressions[..nw]);
         self.support_force.copy_from_slice(&forces[nw..]);
+        self.support_compression
+            .copy_from_slice(&compressions[nw..]);
+        for (b, d) in self.support_in_contact.iter_mut().zip(&compressions[nw..]) {
+            *b = u8::from(*d > 0.0);
+        }
         for (b, z) in self
             .wheel_displacement
             .iter_mut()
@@ -177,6 +192,8 @@ impl VehicleBuffers {
             in_contact: &self.in_contact,
             vehicle_displacement: &self.vehicle_displacement,
             support_force: &self.support_force,
+            support_compression: &self.support_compression,
+            support_in_contact: &self.support_in_contact,
         }
     }
 }
