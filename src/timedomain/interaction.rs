@@ -137,9 +137,33 @@ impl Interaction {
         supports: &[SupportSetup],
         profile: RailProfile,
     ) -> Result<Self> {
+        Self::with_stiffness(
+            model,
+            &model.stiffness,
+            parameters,
+            vehicles,
+            supports,
+            profile,
+        )
+    }
+
+    /// As [`Interaction::new`] for a track whose integrator forms `K_eff` from `stiffness`
+    /// [N/m, ...] instead of the model's own: the model's stiffness plus the pads' Maxwell
+    /// branches' instantaneous stiffness ([`crate::fe::PadBranches::instantaneous_stiffness`]),
+    /// so that the contacts' flexibility is that of exactly the matrix the track's integrator
+    /// factors. The branches' history is then part of the track's loads of each step (the
+    /// `add_loads` of [`Interaction::step`]) and the caller advances the branches after it.
+    pub fn with_stiffness(
+        model: &TrackModel,
+        stiffness: &CscMatrix<f64>,
+        parameters: NewmarkParameters,
+        vehicles: &[VehicleSetup],
+        supports: &[SupportSetup],
+        profile: RailProfile,
+    ) -> Result<Self> {
         let [a0, a1, ..] = parameters.coefficients();
         let layout = model.chain_layout();
-        let effective = effective_stiffness(&model.mass, &model.damping, &model.stiffness, a0, a1);
+        let effective = effective_stiffness(&model.mass, &model.damping, stiffness, a0, a1);
         let wheel_total: usize = vehicles
             .iter()
             .map(|v| v.vehicle.model().wheel_count())

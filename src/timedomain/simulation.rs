@@ -104,13 +104,9 @@ impl Simulation {
         let series = model.pad.series().clone();
         let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
         // Without branches K_eff is formed from the model's own stiffness (no copy of it).
-        let with_branches;
-        let stiffness = if pad_branches.is_empty() {
-            &model.stiffness
-        } else {
-            with_branches = pad_branches.instantaneous_stiffness(&model.stiffness);
-            &with_branches
-        };
+        let with_branches = (!pad_branches.is_empty())
+            .then(|| pad_branches.instantaneous_stiffness(&model.stiffness));
+        let stiffness = with_branches.as_ref().unwrap_or(&model.stiffness);
         let newmark = match (&model.two_rails, solver) {
             (Some(two), SolverKind::BlockChain) => Newmark::with_families(
                 &model.stiffness,
@@ -127,6 +123,33 @@ impl Simulation {
                 Some(&model.mesh),
             )?,
         };
+        // The contacts (vehicles' wheels, unilateral supports): their flexibility from the
+        // stiffness K_eff is formed from (with the branches' instantaneous stiffness), the
+        // branches' history in the loads of each step (`advance`).
+        let interaction = if spec.interaction.is_empty() {
+            None
+        } else {
+            let supports: Vec<SupportSetup> = spec
+                .interaction
+                .supports
+                .iter()
+                .map(|s| SupportSetup {
+                    dof: mesh.sleeper_dof(s.sleeper),
+                    gap: s.gap,
+                    law: s.law,
+                    label: s.label.clone(),
+                })
+                .collect();
+            Some(Interaction::with_stiffness(
+                &model,
+                stiffness,
+                spec.time.newmark(),
+                &spec.interaction.vehicles,
+                &supports,
+                spec.interaction.profile.clone(),
+            )?)
+        };
+        drop(with_branches);
         let rails = model.rail_count();
         let probes = spec
             .output
@@ -176,39 +199,9 @@ impl Simulation {
             interaction: None,
             vehicle_buffers: VehicleBuffers::default(),
         };
-        if !spec.interaction.is_empty() {
-            if !simulation.pad_branches.is_empty() {
-                // The contacts' condensed flexibility is formed from the model's own stiffness;
-                // with Maxwell branches K_eff also holds their instantaneous stiffness.
-                return Err(Error::invalid(
-                    "pad.model",
-                    "(a pad with Maxwell branches)",
-                    "vehicles and hanging sleepers run on a kelvin-voigt pad in this version: \
-                     the contacts' flexibility does not yet include the branches' \
-                     instantaneous stiffness",
-                ));
-            }
-            let mesh = &simulation.model.mesh;
-            let supports: Vec<SupportSetup> = spec
-                .interaction
-                .supports
-                .iter()
-                .map(|s| SupportSetup {
-                    dof: mesh.sleeper_dof(s.sleeper),
-                    gap: s.gap,
-                    law: s.law,
-                    label: s.label.clone(),
-                })
-                .collect();
-            simulation.interaction = Some(Interaction::new(
-                &simulation.model,
-                spec.time.newmark(),
-                &spec.interaction.vehicles,
-                &supports,
-                spec.interaction.profile.clone(),
-            )?);
-            simulation.vehicle_buffers =
-                VehicleBuffers::new(simulation.interaction.as_ref().expect("just set"));
+        if let Some(interaction) = interaction {
+            simulation.vehicle_buffers = VehicleBuffers::new(&interaction);
+            simulation.interaction = Some(interaction);
         } else if spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
