@@ -1,8 +1,9 @@
 //! Energy of undamped vehicle–track systems with contacts that do not dissipate.
 //!
 //! `E = v^T M v / 2 + u^T K u / 2 + sum over vehicles (z'^T M_v z' / 2 + z^T K_v z / 2 - f_v^T z)
-//!      + sum over contacts psi(delta)`, with `psi` the contact's stored energy (linear
-//! `k delta^2 / 2`, unilateral `k max(0, delta)^2 / 2`). Newmark's average acceleration conserves
+//!      + sum over contacts psi(delta) + sum over wheels c_p F^2 / 2`, with `psi` the contact's
+//! stored energy (linear `k delta^2 / 2`, unilateral `k max(0, delta)^2 / 2`) and `c_p` the
+//! rail element's particular compliance under the wheel (in series with its contact). Newmark's average acceleration conserves
 //! the energy of a linear undamped system exactly (Hughes 1987, sec. 9.3.2); a contact that
 //! stays where it is (a wheel standing on the rail with a linear contact) is such a system, so
 //! the coupled step must conserve `E` to round-off. A moving wheel makes the system time
@@ -15,6 +16,7 @@ mod contact_common;
 use contact_common::*;
 use nalgebra_sparse::CscMatrix;
 use trackdyn::contact::ContactLaw;
+use trackdyn::fe::element::particular_compliance;
 use trackdyn::irregularity::RailProfile;
 use trackdyn::newmark::csc_mul_add;
 use trackdyn::timedomain::interaction::{SupportSetup, VehicleSetup};
@@ -55,6 +57,17 @@ fn energy(run: &MechanismRun, models: &[VehicleModel], laws: &[ContactLaw]) -> f
     }
     for (law, &d) in laws.iter().zip(run.interaction.compressions()) {
         e += stored(law, d);
+    }
+    // The rail element's particular compliance in series with each wheel's contact stores
+    // `c_p F^2 / 2` (no two wheels of these runs share an element).
+    let h = run.model.mesh.element_length();
+    for (x, f) in run
+        .interaction
+        .wheel_positions()
+        .zip(run.interaction.forces())
+    {
+        let (_, xi) = run.model.mesh.locate(x).unwrap();
+        e += 0.5 * particular_compliance(&run.model.section, h, xi, xi) * f * f;
     }
     e
 }

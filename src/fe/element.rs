@@ -129,6 +129,51 @@ pub fn shape_values(h: f64, phi: f64, xi: f64) -> ShapeValues {
     }
 }
 
+/// The element's **particular compliance**: the deflection [m/N] at `xi_response` of the
+/// element clamped at both nodes (`w = theta = 0`) under a unit downward force at `xi_force`
+/// (local coordinates in [0, 1], element length `h` [m]); its Green's function.
+///
+/// The shape functions are homogeneous solutions (no load inside the element), so a force
+/// inside an element is carried by the nodes exactly (the IIE is exact at the nodes) but the
+/// deflection between them is `N(x)^T q` **plus** this fixed-fixed part. Under the force it
+/// is the compliance `c_p(xi)` that the contact point adds in series to the mesh's point
+/// compliance `N^T K^-1 N`. With `s = min(xi_r, xi_f)`, `a = max(xi_r, xi_f)` (the function is
+/// symmetric) and `Phi = 12 EI / (kappa G A h^2)`:
+///
+/// ```text
+/// G = h^3 s (1 - a) [Phi^2 + Phi (1 + a + 3 a s - 2 a^2 - 2 s^2)
+///                    + 4 a^2 s^2 - 6 a^2 s - 2 a s^2 + 6 a s - 2 s^2] / (12 EI (1 + Phi))
+/// c_p(xi) = G(xi, xi) = h^3 u [Phi^2 + Phi (1 + u) + 4 u^2] / (12 EI (1 + Phi)),  u = xi (1 - xi)
+///         = u h / (kappa G A) + h^3 u^2 (Phi + 4 u) / (12 EI (1 + Phi))
+/// ```
+///
+/// (integration of `EI theta' = M`, `kappa G A (w' - theta) = V` with the four clamped
+/// conditions). The first term of `c_p` is the shear deflection, the second the bending part;
+/// for `Phi = 0` it is the Euler-Bernoulli `h^3 xi^3 (1 - xi)^3 / (3 EI)`. It vanishes at the
+/// nodes. Its slope there is `+-1 / (kappa G A)` (Timoshenko) but 0 for Euler-Bernoulli: without
+/// it, a moving contact point on a Timoshenko mesh sees a slope kink of its point compliance at
+/// every node.
+pub fn particular_compliance(
+    section: &BeamSection,
+    h: f64,
+    xi_response: f64,
+    xi_force: f64,
+) -> f64 {
+    let phi = section.shear_parameter(h);
+    let (s, a) = if xi_response <= xi_force {
+        (xi_response, xi_force)
+    } else {
+        (xi_force, xi_response)
+    };
+    let bracket =
+        phi * phi + phi * (1.0 + a + 3.0 * a * s - 2.0 * a * a - 2.0 * s * s) + 4.0 * a * a * s * s
+            - 6.0 * a * a * s
+            - 2.0 * a * s * s
+            + 6.0 * a * s
+            - 2.0 * s * s;
+    h * h * h * s * (1.0 - a) * bracket / (12.0 * section.bending_stiffness * (1.0 + phi))
+}
+
 /// Five-point Gauss-Legendre rule on [0, 1]: (abscissa, weight); exact to polynomial degree 9.
 const GAUSS5: [(f64, f64); 5] = {
     const A: f64 = 0.906_179_845_938_664;
@@ -291,5 +336,74 @@ mod tests {
         let m = element_matrices(&section, h).mass;
         let total = m[0][0] + m[0][2] + m[2][0] + m[2][2];
         assert!((total - section.mass_per_length * h).abs() < 1e-12);
+    }
+
+    /// Independent check of [`particular_compliance`]: a clamped-clamped beam of length `h`
+    /// meshed with elements ending at the force point (and at the response point), loaded at
+    /// that node, solved with the closed-form element stiffness (exact at the nodes for any
+    /// element length). Both beam theories, points inside and at the middle.
+    #[test]
+    fn particular_compliance_is_the_clamped_element_deflection_under_the_force() {
+        for track in [Track::paper_table1(), Track::paper_table1_timoshenko()] {
+            let section = BeamSection::of_rail(&track.rail);
+            let h = 0.15;
+            for (xr, xf) in [(0.5, 0.5), (0.2, 0.2), (0.9, 0.9), (0.3, 0.7), (0.8, 0.35)] {
+                // Nodes at 0, the two points (sorted, merged if equal) and h.
+                let mut xs = vec![0.0, xr * h, xf * h, h];
+                xs.sort_by(f64::total_cmp);
+                xs.dedup();
+                let nodes = xs.len();
+                let free = 2 * (nodes - 2);
+                let mut k = vec![vec![0.0; free]; free];
+                for e in 0..nodes - 1 {
+                    let ke = closed_form_stiffness(&section, xs[e + 1] - xs[e]);
+                    for i in 0..4 {
+                        for j in 0..4 {
+                            let (gi, gj) = (2 * e + i, 2 * e + j);
+                            // Free DOFs are those of nodes 1..nodes-2.
+                            if gi >= 2 && gi < 2 + free && gj >= 2 && gj < 2 + free {
+                                k[gi - 2][gj - 2] += ke[i][j];
+                            }
+                        }
+                    }
+                }
+                let node_of = |x: f64| xs.iter().position(|&v| v == x).unwrap();
+                let mut f = vec![0.0; free];
+                f[2 * (node_of(xf * h) - 1)] = 1.0;
+                let kd = nalgebra::DMatrix::from_fn(free, free, |i, j| k[i][j]);
+                let u = kd.lu().solve(&nalgebra::DVector::from_vec(f)).unwrap();
+                let exact = u[2 * (node_of(xr * h) - 1)];
+                let c = particular_compliance(&section, h, xr, xf);
+                assert!(
+                    (c - exact).abs() <= 1e-12 * exact.abs(),
+                    "phi {} at ({xr}, {xf}): {c:e} vs {exact:e}",
+                    section.shear_parameter(h)
+                );
+            }
+        }
+    }
+
+    /// The limits: zero at the nodes; Euler-Bernoulli `h^3 xi^3 (1 - xi)^3 / (3 EI)`; for the
+    /// Timoshenko rail the shear term `xi (1 - xi) h / (kappa G A)` dominates.
+    #[test]
+    fn particular_compliance_limits() {
+        let eb = BeamSection::of_rail(&Track::paper_table1().rail);
+        let h = 0.06;
+        for xi in [0.1, 0.5, 0.77] {
+            let c = particular_compliance(&eb, h, xi, xi);
+            let exact = h.powi(3) * (xi * (1.0 - xi)).powi(3) / (3.0 * eb.bending_stiffness);
+            assert!((c - exact).abs() <= 1e-14 * exact);
+        }
+        let ti = BeamSection::of_rail(&Track::paper_table1_timoshenko().rail);
+        let shear = ti.shear_stiffness.unwrap();
+        for end in [0.0, 1.0] {
+            assert_eq!(particular_compliance(&ti, h, end, 0.4), 0.0);
+        }
+        let c = particular_compliance(&ti, h, 0.5, 0.5);
+        let shear_part = 0.25 * h / shear;
+        assert!(
+            c > shear_part && c < 1.01 * shear_part,
+            "{c:e} {shear_part:e}"
+        );
     }
 }

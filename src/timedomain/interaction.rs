@@ -9,7 +9,10 @@
 //!    functions at the wheel's position, as a moving load; a support: the sleeper's DOF), the
 //!    track's response to it from the selected inverse of `K_eff`
 //!    ([`crate::newmark::flexibility`]), the condensed compliance
-//!    `A = N^T K_eff^-1 N + B^T K_v,eff^-1 B` and the trial compressions
+//!    `A = N^T K_eff^-1 N + B^T K_v,eff^-1 B + C_p` (`C_p`: the rail element's particular
+//!    compliance at the wheels, [`particular_compliance`], the deflection inside the element
+//!    that its shape functions do not carry; nonzero between two wheels only on one element)
+//!    and the trial compressions
 //!    (wheel: `delta* = z*_wheel - N^T u* + r(x) - e(s)`; support: `delta* = N^T u* - gap`);
 //! 3. Newton on the contact forces ([`LocalSolver`]); a step that does not converge is an
 //!    error naming the contact and the time;
@@ -26,6 +29,7 @@ use nalgebra_sparse::CscMatrix;
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
+use crate::fe::element::particular_compliance;
 use crate::fe::loads::consistent_load;
 use crate::irregularity::{RailProfile, WheelFlat};
 use crate::newmark::flexibility::{ChainInverse, ChainLayout, Coupling, Response};
@@ -85,6 +89,12 @@ struct WheelContact {
     coupling: Coupling,
     response: Response,
     position: f64,
+    /// Element under the wheel and the local coordinate in it.
+    element: usize,
+    xi: f64,
+    /// The element's particular compliance at the contact point [m/N]
+    /// ([`particular_compliance`]), in series with the mesh's point compliance.
+    particular: f64,
     irregularity: f64,
     rail_displacement: f64,
 }
@@ -115,13 +125,17 @@ pub struct Interaction {
     static_loads: Vec<f64>,
 }
 
+/// Where a contact point at `x` [m] acts on the rail: its load vector (the element's shape
+/// functions, as a moving load), the element and the local coordinate in it; `None` off the
+/// mesh.
 fn rail_coupling(
     model_mesh: &crate::fe::mesh::Mesh,
     section: &crate::fe::element::BeamSection,
     x: f64,
-) -> Option<Coupling> {
+) -> Option<(Coupling, usize, f64)> {
+    let (element, xi) = model_mesh.locate(x)?;
     let (dofs, weights) = consistent_load(model_mesh, section, x).ok()?;
-    Some(Coupling::new(&dofs, &weights))
+    Some((Coupling::new(&dofs, &weights), element, xi))
 }
 
 impl Interaction {
@@ -222,6 +236,9 @@ impl Interaction {
                     coupling: Coupling::default(),
                     response: flexibility.new_response(),
                     position: x,
+                    element: 0,
+                    xi: 0.0,
+                    particular: 0.0,
                     irregularity: 0.0,
                     rail_displacement: 0.0,
                 });
@@ -314,7 +331,8 @@ impl Interaction {
         for (j, w) in self.wheels.iter_mut().enumerate() {
             let vehicle = &self.vehicles[w.vehicle].setup.vehicle;
             let x = vehicle.wheel_position(w.offset, t);
-            w.coupling = rail_coupling(&self.model_mesh, &self.section, x).ok_or_else(|| {
+            let (coupling, element, xi) = rail_coupling(&self.model_mesh, &self.section, x)
+                .ok_or_else(|| {
                 Error::Numerical(format!(
                     "vehicle[{}] wheel {} (contact {j}) left the meshed track [{}, {}] m at t = {t} s \
                      (x = {x} m)",
@@ -324,11 +342,39 @@ impl Interaction {
                     self.model_mesh.end()
                 ))
             })?;
+            w.coupling = coupling;
+            w.element = element;
+            w.xi = xi;
+            w.particular =
+                particular_compliance(&self.section, self.model_mesh.element_length(), xi, xi);
             w.position = x;
             let e = w.defect.map_or(0.0, |f| f.drop(vehicle.rolled(t)));
             w.irregularity = self.profile.elevation(x) - e;
         }
         Ok(())
+    }
+
+    /// The particular (within-element) compliance between wheels `j` and `k` [m/N]: nonzero
+    /// only when both are on the same element ([`particular_compliance`]).
+    fn wheel_particular(&self, j: usize, k: usize) -> f64 {
+        let (a, b) = (&self.wheels[j], &self.wheels[k]);
+        if j == k {
+            a.particular
+        } else if a.element == b.element {
+            particular_compliance(&self.section, self.model_mesh.element_length(), a.xi, b.xi)
+        } else {
+            0.0
+        }
+    }
+
+    /// The rail displacement under wheel `j` [m]: the mesh's `N^T u` plus the within-element
+    /// deflection under the wheel forces `force` on its element.
+    fn rail_under_wheel(&self, j: usize, u: &[f64], force: &[f64]) -> f64 {
+        let mut w = self.wheels[j].coupling.dot(u);
+        for k in 0..self.wheels.len() {
+            w += self.wheel_particular(j, k) * force[k];
+        }
+        w
     }
 
     fn describe(&self, contact: usize) -> String {
@@ -427,6 +473,9 @@ impl Interaction {
                 }
             }
             // Wheels sit on the deflected rail with their static compression.
+            let rail: Vec<f64> = (0..nwheels)
+                .map(|j| self.rail_under_wheel(j, &u, &self.force[..nwheels]))
+                .collect();
             for run in self.vehicles.iter_mut() {
                 let nw = run.model.wheel_count();
                 let mut wheel_displacement = vec![0.0; nw];
@@ -435,7 +484,7 @@ impl Interaction {
                     let p = self.force[run.first_contact + w];
                     let delta = run.setup.contact.static_compression(p);
                     self.compression[run.first_contact + w] = delta;
-                    c.rail_displacement = c.coupling.dot(&u);
+                    c.rail_displacement = rail[run.first_contact + w];
                     *z = delta + c.rail_displacement - c.irregularity;
                 }
                 let z = run.model.static_displacement(&wheel_displacement)?;
@@ -520,7 +569,11 @@ impl Interaction {
                 } else {
                     0.5 * (self.flexibility.value(rk, &cj) + self.flexibility.value(rj, &ck))
                 };
-                let a = sj * sk * a;
+                let mut a = sj * sk * a;
+                if j < nwheels && k < nwheels {
+                    // In series: the within-element deflection under the wheels.
+                    a += self.wheel_particular(j, k);
+                }
                 if a != 0.0 {
                     self.solver.add_compliance(j, k, a);
                     if k != j {
@@ -579,8 +632,9 @@ impl Interaction {
             self.flexibility
                 .add_response(&support.response, -self.force[nwheels + s], u);
         }
-        for w in self.wheels.iter_mut() {
-            w.rail_displacement = w.coupling.dot(u);
+        for j in 0..nwheels {
+            let w = self.rail_under_wheel(j, u, &self.force[..nwheels]);
+            self.wheels[j].rail_displacement = w;
         }
         track.commit();
         for run in self.vehicles.iter_mut() {

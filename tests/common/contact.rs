@@ -5,6 +5,7 @@
 
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 use trackdyn::contact::ContactLaw;
+use trackdyn::fe::element::particular_compliance;
 use trackdyn::fe::loads::consistent_load;
 use trackdyn::fe::{AbsorbingZone, Mesh, TrackModel};
 use trackdyn::irregularity::RailProfile;
@@ -182,6 +183,32 @@ pub struct Reference {
 /// Residual, forces, couplings and tangents of the reference's contacts at one iterate.
 type Evaluation = (Vec<f64>, Vec<f64>, Vec<Vec<(usize, f64)>>, Vec<f64>);
 
+/// The force and tangent of `law` in series with a linear compliance `series` [m/N] under
+/// the total compression `delta` [m]: `F = law(delta - series F)` (bisection on the monotone
+/// `F - law(delta - series F)` between 0 and `law(delta)`, to the last bit), tangent
+/// `k / (1 + series k)`.
+fn series_law(law: ContactLaw, delta: f64, series: f64) -> (f64, f64) {
+    let f0 = law.force(delta, 0.0);
+    if series == 0.0 || f0 == 0.0 {
+        return (f0, law.tangent(delta, 0.0));
+    }
+    let (mut lo, mut hi) = if f0 > 0.0 { (0.0, f0) } else { (f0, 0.0) };
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if mid - law.force(delta - series * mid, 0.0) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let f = 0.5 * (lo + hi);
+    let k = law.tangent(delta - series * f, 0.0);
+    (f, k / (1.0 + series * k))
+}
+
 fn dense_to_csc(m: &nalgebra::DMatrix<f64>) -> CscMatrix<f64> {
     VehicleModel::to_csc(m)
 }
@@ -263,7 +290,10 @@ impl Reference {
         }
     }
 
-    fn compression(&self, j: usize, u: &[f64], z: &[f64], t: f64) -> (f64, Vec<(usize, f64)>) {
+    /// The compression of contact `j` from the DOFs alone (wheel: `z - N^T u + r`), its
+    /// coupling, and the compliance in series with the law (a wheel: the rail element's
+    /// particular compliance at the contact point; a support: 0).
+    fn compression(&self, j: usize, u: &[f64], z: &[f64], t: f64) -> (f64, Vec<(usize, f64)>, f64) {
         let n = u.len();
         match &self.contacts[j] {
             RefContact::Wheel { dof, offset, .. } => {
@@ -276,9 +306,15 @@ impl Reference {
                     delta -= w[k] * u[dofs[k]];
                     c.push((dofs[k], -w[k]));
                 }
-                (delta, c)
+                let (_, xi) = self.model.mesh.locate(x).unwrap();
+                let h = self.model.mesh.element_length();
+                (
+                    delta,
+                    c,
+                    particular_compliance(&self.model.section, h, xi, xi),
+                )
             }
-            RefContact::Support { dof, gap, .. } => (u[*dof] - gap, vec![(*dof, 1.0)]),
+            RefContact::Support { dof, gap, .. } => (u[*dof] - gap, vec![(*dof, 1.0)], 0.0),
         }
     }
 
@@ -335,11 +371,10 @@ impl Reference {
             let mut tangents = vec![0.0; nc];
             let mut couplings = Vec::with_capacity(nc);
             for j in 0..nc {
-                let (delta, c) = this.compression(j, u, z, t);
-                let law = this.law(j);
-                let f = law.force(delta, 0.0);
+                let (delta, c, series) = this.compression(j, u, z, t);
+                let (f, tangent) = series_law(this.law(j), delta, series);
                 forces[j] = f;
-                tangents[j] = law.tangent(delta, 0.0);
+                tangents[j] = tangent;
                 // R += c F (the force acts as -c F on the system).
                 for &(i, w) in &c {
                     r[i] += w * f;
