@@ -130,7 +130,7 @@ fn ranges(track: &Track, speed: f64, dt: f64, start: f64) -> Vec<f64> {
             let r = smooth_rail_force_range(track, e, speed, dt, start);
             println!(
                 "{} rail, {speed} m/s, {e} elements per span: contact force range {r:.3} N",
-                track.rail.beam
+                beam_name(track)
             );
             r
         })

@@ -357,12 +357,12 @@ mod tests {
                 let mut k = vec![vec![0.0; free]; free];
                 for e in 0..nodes - 1 {
                     let ke = closed_form_stiffness(&section, xs[e + 1] - xs[e]);
-                    for i in 0..4 {
-                        for j in 0..4 {
+                    for (i, row) in ke.iter().enumerate() {
+                        for (j, value) in row.iter().enumerate() {
                             let (gi, gj) = (2 * e + i, 2 * e + j);
                             // Free DOFs are those of nodes 1..nodes-2.
-                            if gi >= 2 && gi < 2 + free && gj >= 2 && gj < 2 + free {
-                                k[gi - 2][gj - 2] += ke[i][j];
+                            if (2..2 + free).contains(&gi) && (2..2 + free).contains(&gj) {
+                                k[gi - 2][gj - 2] += value;
                             }
                         }
                     }

@@ -371,8 +371,8 @@ impl Interaction {
     /// deflection under the wheel forces `force` on its element.
     fn rail_under_wheel(&self, j: usize, u: &[f64], force: &[f64]) -> f64 {
         let mut w = self.wheels[j].coupling.dot(u);
-        for k in 0..self.wheels.len() {
-            w += self.wheel_particular(j, k) * force[k];
+        for (k, f) in force.iter().enumerate().take(self.wheels.len()) {
+            w += self.wheel_particular(j, k) * f;
         }
         w
     }
