@@ -244,7 +244,7 @@ impl Reference {
                     coo.push(a, b, tangent * wa * wb);
                 }
             }
-            let jacobian = trackdyn::fe::assemble::symmetrized(&CscMatrix::from(&coo));
+            let jacobian = trackdyn::linalg::symmetrized(&CscMatrix::from(&coo));
             let mut dx: Vec<f64> = r.iter().map(|v| -v).collect();
             FaerCholesky::new(&jacobian)
                 .unwrap()
