@@ -15,6 +15,7 @@
 use std::path::Path;
 
 use nalgebra_sparse::{CooMatrix, CscMatrix};
+use trackdyn::fe::element::particular_compliance;
 use trackdyn::fe::loads::consistent_load;
 use trackdyn::fe::PadBranches;
 use trackdyn::newmark::{csc_mul_add, effective_stiffness, FaerCholesky, Newmark, SolverKind};
@@ -90,6 +91,31 @@ fn elevation(x: f64) -> f64 {
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
+}
+
+/// The Hertz force and tangent in series with a compliance `series` [m/N] under the total
+/// compression `delta` [m]: `F = C_H (delta - series F)^1.5` (bisection on the monotone
+/// residual between 0 and `C_H delta^1.5`, to the last bit), tangent `k / (1 + series k)`.
+fn hertz_in_series(delta: f64, series: f64) -> (f64, f64) {
+    if delta <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let law = |d: f64| HERTZ * d.max(0.0).powf(1.5);
+    let (mut lo, mut hi) = (0.0, law(delta));
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if mid - law(delta - series * mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let f = 0.5 * (lo + hi);
+    let k = 1.5 * HERTZ * (delta - series * f).max(0.0).sqrt();
+    (f, k / (1.0 + series * k))
 }
 
 /// The monolithic reference of one wheel (1 DOF) on the track of `simulation`, from its state
@@ -198,6 +224,10 @@ impl Reference {
         let x_wheel = wheel().wheel_position(0.0, t);
         let (dofs, w) = consistent_load(&self.mesh, &self.section, x_wheel).unwrap();
         let r_x = elevation(x_wheel);
+        // The rail element's particular compliance at the contact point, in series with the
+        // Hertz spring (as the run's contact: `src/fe/element.rs`).
+        let (_, xi) = self.mesh.locate(x_wheel).unwrap();
+        let series = particular_compliance(&self.section, self.mesh.element_length(), xi, xi);
         let mut u = self.track.displacement().to_vec();
         let mut z = self.wheel.displacement()[0];
         let residual = |u: &[f64], z: f64| -> (Vec<f64>, f64, f64, f64) {
@@ -205,11 +235,7 @@ impl Reference {
             for k in 0..4 {
                 delta -= w[k] * u[dofs[k]];
             }
-            let (f, tangent) = if delta > 0.0 {
-                (HERTZ * delta.powf(1.5), 1.5 * HERTZ * delta.sqrt())
-            } else {
-                (0.0, 0.0)
-            };
+            let (f, tangent) = hertz_in_series(delta, series);
             let mut r = vec![0.0; n + 1];
             csc_mul_add(&self.track_effective, u, &mut r[..n]);
             for i in 0..n {
