@@ -22,11 +22,11 @@
 //! 3. a [`Variation`]: the ballast and pad stiffness of every sleeper multiplied by
 //!    lognormal factors of mean 1 and coefficient of variation `cov`, correlated along the
 //!    track as `exp(-|x_i - x_j| / correlation_length)`, drawn from the generator of `seed`
-//!    ([`crate::sweep::random::Generator`], reproducible on every machine).
+//!    ([`crate::random::Generator`], reproducible on every machine).
 
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::pad::{Pad, PadLaw};
-use crate::sweep::random::Generator;
+use crate::random::Generator;
 use crate::track::Track;
 
 /// The properties of one sleeper's support that may vary along the track, in the units of the
@@ -561,6 +561,15 @@ fn correlated_lognormal(
             (sigma * g - 0.5 * sigma * sigma).exp()
         })
         .collect()
+}
+
+/// A hanging (voided) sleeper: its ballast a unilateral contact with a gap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HangingSleeper {
+    /// Sleeper index, counted from the middle sleeper (0, at x = 0), negative to the left.
+    pub sleeper: i64,
+    /// Gap [m] >= 0.
+    pub gap: f64,
 }
 
 #[cfg(test)]

@@ -97,7 +97,7 @@ fn an_interrupted_sweep_resumes_and_gives_the_same_summary() {
     let resumed = collect(&sweep, &folder).unwrap();
     assert_eq!(resumed.summary, expected.summary);
     assert_eq!(
-        trackdyn::output::sweep_summary::csv_text(&resumed.summary),
-        trackdyn::output::sweep_summary::csv_text(&expected.summary)
+        trackdyn::sweep::summary_file::csv_text(&resumed.summary),
+        trackdyn::sweep::summary_file::csv_text(&expected.summary)
     );
 }

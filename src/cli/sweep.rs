@@ -8,12 +8,13 @@ use std::sync::Arc;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use trackdyn::output::{atomic, sweep_plots, sweep_summary};
+use trackdyn::output::atomic;
 use trackdyn::sweep::execute::{self, Progress};
 use trackdyn::sweep::folder::Folder;
 use trackdyn::sweep::slurm::{self, SlurmOptions};
 use trackdyn::sweep::summary::{self, Collected};
 use trackdyn::sweep::Sweep;
+use trackdyn::sweep::{plots as sweep_plots, summary_file as sweep_summary};
 
 use super::run::{install_interrupt, Interrupt};
 use super::{CliResult, Failure};

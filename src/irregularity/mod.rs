@@ -16,7 +16,6 @@
 
 pub mod joint;
 pub mod measured;
-pub mod random;
 pub mod spectrum;
 pub mod wheel;
 

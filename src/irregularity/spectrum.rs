@@ -39,8 +39,8 @@
 use realfft::num_complex::Complex;
 use realfft::RealFftPlanner;
 
-use super::random::SplitMix64;
 use crate::error::{Error, Result};
+use crate::random::SplitMix64;
 
 use std::f64::consts::PI;
 

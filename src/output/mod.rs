@@ -14,8 +14,6 @@ pub mod plot;
 pub mod run_file;
 pub mod run_plots;
 pub mod support_plots;
-pub mod sweep_plots;
-pub mod sweep_summary;
 pub mod track_report;
 pub mod validation_report;
 pub mod vehicle_plots;

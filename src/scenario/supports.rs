@@ -25,6 +25,7 @@
 //! tensionless = true        # the ballast pushes but never pulls (default and only choice)
 //! ```
 
+pub use crate::support_line::HangingSleeper;
 use serde::Deserialize;
 
 use crate::error::{require_non_negative, Error, Result};
@@ -126,15 +127,6 @@ pub struct HangingSleeperTable {
     pub gap: f64,
     /// The ballast pushes but never pulls; `true` is the default and the only choice.
     pub tensionless: Option<bool>,
-}
-
-/// A hanging (voided) sleeper: its ballast a unilateral contact with a gap.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HangingSleeper {
-    /// Sleeper index, counted from the middle sleeper (0, at x = 0), negative to the left.
-    pub sleeper: i64,
-    /// Gap [m] >= 0.
-    pub gap: f64,
 }
 
 impl ZoneTable {

@@ -25,10 +25,11 @@ use crate::scenario::Scenario;
 pub mod execute;
 pub mod folder;
 pub mod metrics;
-pub mod random;
+pub mod plots;
 pub mod slurm;
 pub mod spec;
 pub mod summary;
+pub mod summary_file;
 
 pub use spec::{Combine, Command, SweepSpec};
 

@@ -23,10 +23,10 @@ use std::path::Path;
 use toml::{Table, Value};
 
 use super::metrics::{Metric, MetricKind};
-use super::random;
 use crate::error::{Error, Result};
 pub use crate::floquet::receptance::ForceAt;
 use crate::floquet::RailLoad;
+use crate::random;
 use crate::scenario::keypath::KeyPath;
 
 /// Most runs one sweep may have.

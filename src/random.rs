@@ -1,4 +1,4 @@
-//! Reproducible random samples for sweeps: the same `seed` gives the same numbers on every
+//! Reproducible random samples (sweeps, support scatter, random rail profiles): the same `seed` gives the same numbers on every
 //! machine, build and thread count (nothing here depends on a crate's choice of generator).
 //!
 //! The generator is xoshiro256** (Blackman and Vigna 2018) seeded through splitmix64, the
@@ -16,6 +16,30 @@ fn splitmix64(x: &mut u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+/// SplitMix64 generator (Steele, Lea and Flood, OOPSLA 2014): one 64-bit state, integer
+/// arithmetic only; the synthesis of random rail profiles draws its phases from it.
+#[derive(Debug, Clone)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator from `seed`.
+    pub fn new(seed: u64) -> Self {
+        SplitMix64 { state: seed }
+    }
+
+    /// Next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        splitmix64(&mut self.state)
+    }
+
+    /// Uniform in `[0, 1)` (53 random bits).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
 }
 
 impl Generator {
@@ -126,5 +150,36 @@ mod tests {
         // Same seed, same numbers; another seed, other numbers.
         assert_eq!(lognormal(median, cov, 5, 1), v[..5].to_vec());
         assert_ne!(lognormal(median, cov, 5, 2), v[..5].to_vec());
+    }
+
+    /// Reference values of SplitMix64 for seed 1234567 (the generator's published test
+    /// vector, e.g. in the Java SplittableRandom and Vigna's C reference code).
+    #[test]
+    fn splitmix64_reproduces_the_reference_sequence() {
+        let mut g = SplitMix64::new(1234567);
+        let expected = [
+            6457827717110365317u64,
+            3203168211198807973,
+            9817491932198370423,
+            4593380528125082431,
+            16408922859458223821,
+        ];
+        for e in expected {
+            assert_eq!(g.next_u64(), e);
+        }
+    }
+
+    #[test]
+    fn uniform_values_are_in_the_unit_interval_with_mean_one_half() {
+        let mut g = SplitMix64::new(7);
+        let n = 100_000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let u = g.uniform();
+            assert!((0.0..1.0).contains(&u));
+            sum += u;
+        }
+        // Standard error of the mean 1/sqrt(12 n) = 9.1e-4.
+        assert!((sum / n as f64 - 0.5).abs() < 4e-3);
     }
 }
