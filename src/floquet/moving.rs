@@ -38,6 +38,16 @@
 //! Under the load, `G(x_L) exp(-i k x_L)` is `l`-periodic in `x_L`, so the deflection under the
 //! load is known from one bay.
 //!
+//! # Cost of a history
+//! One Bloch wave per `k` point and family: two complex square roots (the free rail's poles),
+//! one complex exponential per pole (`exp(i beta l)`; `exp(+/- i k l)` and the shifts of the
+//! FFT are walked along the grid by multiplication), the support's `Delta(w)` and `T(w)`,
+//! and about a dozen complex divisions; at an observation point inside a bay two more
+//! exponentials per pole. A constant load's integrand at `-k` is the conjugate of the one
+//! at `k`, so only half the grid is evaluated and one FFT of `rail + i seat` gives both (and
+//! one of half the size the `K/2` sum). The points are split over the threads in runs of
+//! 64 (the walked phases restart at each).
+//!
 //! # Accuracy
 //! The `k` integral is a midpoint sum over `|k| < K` with step `dk = 2 pi / L`: its error is
 //! the aliasing of the response at distance `L` (the window, exponentially small on a damped
@@ -53,7 +63,6 @@ use num_complex::Complex64 as C64;
 use rayon::prelude::*;
 use rustfft::FftPlanner;
 
-use super::beam::quadratic_roots;
 use super::receptance::{check_position, nearest_sleeper};
 use super::track_receptance::{FamilyWeights, RailLoad};
 use crate::error::{Error, Result};
@@ -68,6 +77,10 @@ pub const MAX_POSITIONS: usize = 1_000_000;
 
 /// Largest FFT size of a history (`2^23`).
 pub const MAX_FFT_POINTS: usize = 1 << 23;
+
+/// Points of the history's `k` grid per parallel task (a run); the phases walked by multiplication
+/// along the grid restart from `from_polar` at each (rounding grows by at most `64 eps`).
+const PHASE_RUN: usize = 64;
 
 /// A point load `force cos(2 pi frequency_hz t)` moving at `speed` along the rail, passing
 /// `x = 0` (a sleeper) at `t = 0`.
@@ -141,7 +154,10 @@ pub struct Quadrature {
 
 impl Quadrature {
     /// The default of a history (fixed observation point): `L >= 100 m`, `K >= 3000 rad/m`
-    /// for Timoshenko, `K >= 800 rad/m` for Euler-Bernoulli (about 1e-6 of the peak).
+    /// for Timoshenko, `K >= 800 rad/m` for Euler-Bernoulli. Measured on the 80 kN, 80 m/s
+    /// Table 1 case against window and cut-off 8 times larger: 1.2e-5 of the peak
+    /// (Timoshenko: the kinks where the load crosses the sleepers next to the point, which
+    /// the Richardson step over `K` and `K/2` leaves) and 4.6e-10 (Euler-Bernoulli).
     pub fn history(timoshenko: bool) -> Self {
         Quadrature {
             window_m: 100.0,
@@ -301,8 +317,10 @@ struct Pole {
     b: C64,
     r_minus: C64,
     r_plus: C64,
-    /// `l [R(a l)... ]` pieces at x = 0: `exp(b l)`.
+    /// `exp(b l)`.
     exp_bl: C64,
+    /// `(exp(b l) - 1) / (b l)`.
+    e1_bl: C64,
 }
 
 /// The Bloch wave of one family for the load `exp(i k x) exp(i w t)`, `w >= 0` (negative `w`
@@ -324,6 +342,26 @@ struct Wave {
     conj: bool,
 }
 
+/// `|z|^2` below which `e1` and `R` are summed as power series (`|z| < 1/4`).
+const SERIES_NORM_SQR: f64 = 0.0625;
+
+/// `1/(n+1)!` for `n = 12, 11, ..., 0`: the Horner coefficients of `e1`'s series.
+const E1_SERIES: [f64; 13] = [
+    1.6059043836821613e-10,
+    2.08767569878681e-09,
+    2.505210838544172e-08,
+    2.755731922398589e-07,
+    2.7557319223985893e-06,
+    2.48015873015873e-05,
+    0.0001984126984126984,
+    0.001388888888888889,
+    0.008333333333333333,
+    0.041666666666666664,
+    0.16666666666666666,
+    0.5,
+    1.0,
+];
+
 /// `exp(z) - 1`, accurate for small `|z|`.
 fn expm1(z: C64) -> C64 {
     let (s, c) = z.im.sin_cos();
@@ -332,27 +370,96 @@ fn expm1(z: C64) -> C64 {
     C64::new(e * c - 2.0 * h * h, (e + 1.0) * s)
 }
 
+/// `(exp(z) - 1) / z` by its power series to `z^12 / 13!` (for `|z| < 1/4`: the first term
+/// left out is below `1e-17`).
+fn e1_series(z: C64) -> C64 {
+    E1_SERIES[1..]
+        .iter()
+        .fold(C64::new(E1_SERIES[0], 0.0), |s, &c| s * z + c)
+}
+
 /// `(exp(z) - 1) / z` (1 at 0).
 fn e1(z: C64) -> C64 {
-    if z.norm() < 1e-8 {
-        C64::new(1.0, 0.0) + z * 0.5
+    if z.norm_sqr() < SERIES_NORM_SQR {
+        e1_series(z)
     } else {
         expm1(z) / z
     }
 }
 
+/// `(exp(z) - 1) / z` given `e = exp(z)` with `Re z <= 0`: from `e` for `|z| >= 1/4` (where
+/// `e - 1` loses at most two bits), the series below.
+fn e1_given(z: C64, e: C64) -> C64 {
+    if z.norm_sqr() < SERIES_NORM_SQR {
+        e1_series(z)
+    } else {
+        (e - 1.0) / z
+    }
+}
+
+/// `R(y)` by its Bernoulli series, for `|y| < 1/4`.
+fn r_series(y: C64) -> C64 {
+    let y2 = y * y;
+    // 1/2 - y/12 + y^3/720 - y^5/30240 + y^7/1209600 - y^9/47900160
+    let odd = y
+        * (-1.0 / 12.0
+            + y2 * (1.0 / 720.0
+                + y2 * (-1.0 / 30240.0 + y2 * (1.0 / 1_209_600.0 - y2 / 47_900_160.0))));
+    C64::new(0.5, 0.0) + odd
+}
+
 /// `R(y) = 1 / (1 - exp(y)) + 1 / y`, regular at 0 (Bernoulli series there).
+#[cfg(test)]
 fn r_of(y: C64) -> C64 {
-    if y.norm() < 0.25 {
-        let y2 = y * y;
-        // 1/2 - y/12 + y^3/720 - y^5/30240 + y^7/1209600 - y^9/47900160
-        let odd = y
-            * (-1.0 / 12.0
-                + y2 * (1.0 / 720.0
-                    + y2 * (-1.0 / 30240.0 + y2 * (1.0 / 1_209_600.0 - y2 / 47_900_160.0))));
-        C64::new(0.5, 0.0) + odd
+    if y.norm_sqr() < SERIES_NORM_SQR {
+        r_series(y)
     } else {
         -1.0 / expm1(y) + 1.0 / y
+    }
+}
+
+/// `R(y)` given `e = exp(y)` with `Re y <= 0` (the series for `|y| < 1/4`).
+fn r_given(y: C64, e: C64) -> C64 {
+    if y.norm_sqr() < SERIES_NORM_SQR {
+        r_series(y)
+    } else {
+        1.0 / (1.0 - e) + 1.0 / y
+    }
+}
+
+/// Principal `sqrt(z)` from `|z|` without the polar form (`num_complex`'s goes through
+/// `atan2` and `sin_cos`): `sqrt((|z| + Re z) / 2)` and `Im z / (2 that)`, or the mirror for
+/// `Re z < 0`, so nothing cancels. Falls back to the polar form for `|z|^2` outside
+/// `1e-280 .. 1e280`.
+fn csqrt(z: C64) -> C64 {
+    let r2 = z.norm_sqr();
+    if !(r2 > 1e-280 && r2 < 1e280) {
+        return z.sqrt();
+    }
+    let r = r2.sqrt();
+    if z.re >= 0.0 {
+        let t = (0.5 * (r + z.re)).sqrt();
+        C64::new(t, z.im / (2.0 * t))
+    } else {
+        let t = (0.5 * (r - z.re)).sqrt();
+        C64::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
+    }
+}
+
+/// The roots of `z^2 + p z + q = 0`, the larger from the sign of `sqrt(p^2 - 4 q)` that
+/// does not cancel and the other as `q / larger` (the formula of `beam::quadratic_roots`,
+/// with [`csqrt`]).
+fn roots_of_quadratic(p: C64, q: C64) -> [C64; 2] {
+    let d = csqrt(p * p - 4.0 * q);
+    let big = if (p.conj() * d).re >= 0.0 {
+        -(p + d) / 2.0
+    } else {
+        -(p - d) / 2.0
+    };
+    if big.norm_sqr() == 0.0 {
+        [big, big]
+    } else {
+        [big, q / big]
     }
 }
 
@@ -376,8 +483,15 @@ impl Family {
     /// The Bloch wave for the load `exp(i k x) exp(i w t)` (any sign of `w`; `w = 0` only with
     /// `k != 0` is not allowed: the grids avoid it).
     fn wave(&self, k: f64, omega: f64) -> Wave {
+        self.wave_phased(k, omega, C64::from_polar(1.0, k * self.spacing))
+    }
+
+    /// [`Family::wave`] given the Bloch phase `exp(i k l)` of the load's `k` (the history's
+    /// `k` grid walks it by multiplication): two complex square roots (the free rail's poles),
+    /// one complex exponential per pole, `exp(i beta l)`, and no other transcendental.
+    fn wave_phased(&self, k: f64, omega: f64, phase_kl: C64) -> Wave {
         if omega < 0.0 {
-            let mut w = self.wave(-k, -omega);
+            let mut w = self.wave_phased(-k, -omega, phase_kl.conj());
             w.conj = true;
             return w;
         }
@@ -390,26 +504,31 @@ impl Family {
         // Free-rail poles: EI z^2 - (J + m EI/K) z - m (1 - J/K) = 0, z = q^2.
         let p = -(j / ei + m * g);
         let q = -m * (1.0 - g * j) / ei;
-        let [z1, z2] = quadratic_roots(p, q);
+        let [z1, z2] = roots_of_quadratic(p, q);
         let a1 = (1.0 + g * (ei * z1 - j)) / (ei * (z1 - z2));
         let a2 = (1.0 + g * (ei * z2 - j)) / (ei * (z2 - z1));
         let e = ei * (k * k) - j;
         let d_k = e * (k * k) / (1.0 + g * e) - m;
         let pole = |a: C64, z: C64| {
-            let mut beta = z.sqrt();
+            let mut beta = csqrt(z);
             if beta.im < 0.0 || (beta.im == 0.0 && beta.re > 0.0) {
                 beta = -beta;
             }
             let i = C64::new(0.0, 1.0);
             let aa = i * (beta - k);
             let bb = i * (beta + k);
+            // exp(i beta l) once; exp(a l) and exp(b l) are it times exp(-/+ i k l), |.| <= 1.
+            let u = (i * beta * l).exp();
+            let exp_al = u * phase_kl.conj();
+            let exp_bl = u * phase_kl;
             Pole {
                 c: a * i / (2.0 * beta),
                 a: aa,
                 b: bb,
-                r_minus: r_of(aa * l),
-                r_plus: r_of(bb * l),
-                exp_bl: (bb * l).exp(),
+                r_minus: r_given(aa * l, exp_al),
+                r_plus: r_given(bb * l, exp_bl),
+                exp_bl,
+                e1_bl: e1_given(bb * l, exp_bl),
             }
         };
         let poles = [pole(a1, z1), pole(a2, z2)];
@@ -417,7 +536,7 @@ impl Family {
         let delta_l = delta / l;
         let s0: C64 = poles
             .iter()
-            .map(|p| p.c * (l * (p.r_minus + p.exp_bl * p.r_plus) - l * e1(p.b * l)))
+            .map(|p| p.c * (l * (p.r_minus + p.exp_bl * p.r_plus - p.e1_bl)))
             .sum();
         let w0 = 1.0 / (d_k + delta_l + d_k * delta_l * s0);
         Wave {
@@ -451,14 +570,29 @@ impl Wave {
                 let ea = (p.a * x).exp();
                 let eb = (p.b * (l - x)).exp();
                 p.c * (l * (ea * p.r_minus + eb * p.r_plus)
-                    - (x * e1(p.a * x) + (l - x) * e1(p.b * (l - x))))
+                    - (x * e1_given(p.a * x, ea) + (l - x) * e1_given(p.b * (l - x), eb)))
             })
             .sum()
     }
 
-    /// `G(x) exp(-i k x)` for `0 <= x <= l` (unconjugated).
+    /// `G(x) exp(-i k x)` for `0 <= x <= l` (unconjugated); `G(0) = w0` exactly.
     fn raw_under(&self, x: f64) -> C64 {
-        self.w0 * (self.head - self.delta_l * self.q(x))
+        if x == 0.0 {
+            self.w0
+        } else {
+            self.w0 * (self.head - self.delta_l * self.q(x))
+        }
+    }
+
+    /// `G(x; k, w) exp(-i k x)` for `0 <= x <= l` of the load's own `(k, w)` (conjugated
+    /// when the wave was computed at `(-k, -w)`): the rail is `exp(i k x)` times it.
+    fn rail_in_bay(&self, x: f64) -> C64 {
+        self.fix(self.raw_under(x))
+    }
+
+    /// The seat of sleeper 0 [m/N]; sleeper `n`'s is `exp(i k n l)` times it.
+    fn seat_of_sleeper_0(&self) -> C64 {
+        self.fix(self.seat * self.w0)
     }
 
     /// The rail `G(x)` at any `x` [m] (per unit load amplitude, [m/N]).
@@ -716,6 +850,23 @@ impl MovingSolver {
         count: usize,
         quadrature: &Quadrature,
     ) -> Result<(Amplitudes, QuadratureReport, i64)> {
+        self.amplitudes_on_grid(load, observation_x, from, step, count, quadrature, true)
+    }
+
+    /// [`MovingSolver::history_amplitudes`]; `use_symmetry`: a constant load's integrand is
+    /// evaluated on the half `k < 0` of the grid only (false: on all of it, for the test that
+    /// the two agree).
+    #[allow(clippy::too_many_arguments)]
+    fn amplitudes_on_grid(
+        &self,
+        load: &MovingLoad,
+        observation_x: f64,
+        from: f64,
+        step: f64,
+        count: usize,
+        quadrature: &Quadrature,
+        use_symmetry: bool,
+    ) -> Result<(Amplitudes, QuadratureReport, i64)> {
         load.validate()?;
         quadrature.validate()?;
         check_position("observation position", observation_x)?;
@@ -756,34 +907,50 @@ impl MovingSolver {
         let a = Self::grid_offset(omega, v, dk);
         let sleeper = nearest_sleeper(observation_x, self.spacing);
         let half = n / 2;
-        let values: Vec<(C64, C64)> = (0..n)
-            .into_par_iter()
-            .with_min_len(1024)
-            .map(|j| {
-                let k = (j as f64 - half as f64 + a) * dk;
-                let (r, s) = self.bloch_wave(k, omega - k * v, observation_x, sleeper);
-                let shift = C64::from_polar(dk / TWO_PI, -k * from);
-
-                (r * shift, s * shift)
-            })
-            .collect();
-        let mut planner = FftPlanner::<f64>::new();
-        let mut fine_rail: Vec<C64> = values.iter().map(|v| v.0).collect();
-        let mut fine_seat: Vec<C64> = values.iter().map(|v| v.1).collect();
         let quarter = n / 4;
-        let mut coarse_rail: Vec<C64> = values[quarter..quarter + half]
-            .iter()
-            .map(|v| v.0)
-            .collect();
-        let mut coarse_seat: Vec<C64> = values[quarter..quarter + half]
-            .iter()
-            .map(|v| v.1)
-            .collect();
-        drop(values);
-        planner_forward(&mut planner, &mut fine_rail, n);
-        planner_forward(&mut planner, &mut fine_seat, n);
-        planner_forward(&mut planner, &mut coarse_rail, half);
-        planner_forward(&mut planner, &mut coarse_seat, half);
+        let l = self.spacing;
+        // The observation point in its bay, x = bay l + xi: G(x) = exp(i k x) G(xi) exp(-i k xi).
+        let bay = (observation_x / l).floor();
+        let xi = (observation_x - bay * l).clamp(0.0, l);
+        // A constant load: the integrand at -k is the conjugate of the one at k
+        // (G(x; -k, -w) = conj G(x; k, w) with w = -k v, and the grid is symmetric for
+        // a = 1/2), so only k < 0 is evaluated and the amplitudes are real.
+        let symmetric = use_symmetry && omega == 0.0 && a == 0.5;
+        let evaluated = if symmetric { half } else { n };
+        let scale = dk / TWO_PI;
+        // Phases walked along the grid by multiplication, restarted every PHASE_RUN points:
+        // exp(i k l) (the Bloch phase), exp(i k (x - x_0)) (rail), exp(i k (n l - x_0)) (seat).
+        let walks = [l, observation_x - from, sleeper as f64 * l - from];
+        let steps = walks.map(|s| C64::from_polar(1.0, dk * s));
+        let mut rail = vec![C64::new(0.0, 0.0); n];
+        let mut seat = vec![C64::new(0.0, 0.0); n];
+        rail[..evaluated]
+            .par_chunks_mut(PHASE_RUN)
+            .zip(seat[..evaluated].par_chunks_mut(PHASE_RUN))
+            .enumerate()
+            .with_min_len(8)
+            .for_each(|(c, (rail, seat))| {
+                let j0 = c * PHASE_RUN;
+                let k0 = (j0 as f64 - half as f64 + a) * dk;
+                let mut phases = walks.map(|s| C64::from_polar(1.0, k0 * s));
+                for (i, (r, s)) in rail.iter_mut().zip(seat.iter_mut()).enumerate() {
+                    let k = ((j0 + i) as f64 - half as f64 + a) * dk;
+                    let (mut rr, mut ss) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+                    for f in &self.families {
+                        let wave = f.wave_phased(k, omega - k * v, phases[0]);
+                        rr += wave.rail_in_bay(xi) * f.weight;
+                        ss += wave.seat_of_sleeper_0() * f.weight;
+                    }
+                    *r = rr * phases[1] * scale;
+                    *s = ss * phases[2] * scale;
+                    for (p, st) in phases.iter_mut().zip(&steps) {
+                        *p *= st;
+                    }
+                }
+            });
+        let mut planner = FftPlanner::<f64>::new();
+        let fine_fft = planner.plan_fft_forward(n);
+        let coarse_fft = planner.plan_fft_forward(half);
         let order = self.richardson_order();
         let weight = 2f64.powi(order as i32);
         let mut amplitudes = Amplitudes {
@@ -792,22 +959,69 @@ impl MovingSolver {
             plain_rail: Vec::with_capacity(count),
             plain_sleeper: Vec::with_capacity(count),
         };
-        for i in 0..count {
-            let p = i * r; // index on the fine grid; p / 2 on the coarse one
-            let offset = p as f64 * delta;
-            // k_j = (j - n/2 + a) dk: the phase exp(i (n/2 - a) dk x_p) of the FFT.
-            let fine_phase = C64::from_polar(1.0, (half as f64 - a) * dk * offset);
-            let coarse_phase = C64::from_polar(1.0, (quarter as f64 - a) * dk * offset);
-            let f_r = fine_rail[p] * fine_phase;
-            let f_s = fine_seat[p] * fine_phase;
-            let c_r = coarse_rail[p / 2] * coarse_phase;
-            let c_s = coarse_seat[p / 2] * coarse_phase;
+        // k_j = (j - n/2 + a) dk: the phase exp(i (n/2 - a) dk x_p) of the FFT at x_p = p delta
+        // (fine grid) and exp(i (n/4 - a) dk x_p) at index p/2 of the coarse one. As
+        // dk delta = 2 pi / n, the angle is 2 pi ((n/2 - a) p mod n) / n, reduced exactly (a is
+        // a multiple of 1/8, so (n/2 - a) p is exact): the unreduced angle reaches 1e5 rad and
+        // would carry 1e-11 rad of rounding.
+        let turn = |shift: usize, p: usize| {
+            let t = ((shift as f64 - a) * p as f64).rem_euclid(n as f64);
+            C64::from_polar(1.0, TWO_PI * (t / n as f64))
+        };
+        let fine_phase = |p: usize| turn(half, p);
+        let coarse_phase = |p: usize| turn(quarter, p);
+        let mut push = |f_r: C64, f_s: C64, c_r: C64, c_s: C64| {
             amplitudes.rail.push((f_r * weight - c_r) / (weight - 1.0));
             amplitudes
                 .sleeper
                 .push((f_s * weight - c_s) / (weight - 1.0));
             amplitudes.plain_rail.push(f_r);
             amplitudes.plain_sleeper.push(f_s);
+        };
+        if symmetric {
+            // Both transforms are real (after their phase): one FFT of rail + i seat.
+            for j in 0..half {
+                rail[n - 1 - j] = rail[j].conj();
+                seat[n - 1 - j] = seat[j].conj();
+            }
+            for (r, s) in rail.iter_mut().zip(&seat) {
+                *r += C64::new(-s.im, s.re);
+            }
+            drop(seat);
+            let mut coarse = rail[quarter..quarter + half].to_vec();
+            rayon::join(
+                || fine_fft.process(&mut rail),
+                || coarse_fft.process(&mut coarse),
+            );
+            for i in 0..count {
+                let p = i * r; // index on the fine grid; p / 2 on the coarse one
+                let f = rail[p] * fine_phase(p);
+                let c = coarse[p / 2] * coarse_phase(p);
+                push(f.re.into(), f.im.into(), c.re.into(), c.im.into());
+            }
+        } else {
+            let mut coarse_rail = rail[quarter..quarter + half].to_vec();
+            let mut coarse_seat = seat[quarter..quarter + half].to_vec();
+            rayon::join(
+                || {
+                    fine_fft.process(&mut rail);
+                    coarse_fft.process(&mut coarse_rail);
+                },
+                || {
+                    fine_fft.process(&mut seat);
+                    coarse_fft.process(&mut coarse_seat);
+                },
+            );
+            for i in 0..count {
+                let p = i * r;
+                let (fp, cp) = (fine_phase(p), coarse_phase(p));
+                push(
+                    rail[p] * fp,
+                    seat[p] * fp,
+                    coarse_rail[p / 2] * cp,
+                    coarse_seat[p / 2] * cp,
+                );
+            }
         }
         let report = QuadratureReport {
             window_m: window,
@@ -1034,11 +1248,6 @@ fn check_range_step(step: f64) -> Result<()> {
     }
 }
 
-fn planner_forward(planner: &mut FftPlanner<f64>, buf: &mut [C64], size: usize) {
-    let fft = planner.plan_fft_forward(size);
-    fft.process(buf);
-}
-
 /// The largest of periodic samples, refined by a parabola through the largest and its two
 /// neighbours.
 fn parabolic_max_periodic(u: &[f64]) -> f64 {
@@ -1132,6 +1341,105 @@ mod tests {
         let m = C64::new(f.mass * omega * omega, -omega * f.damping);
         let e = ei * (q * q) - f.rotary * omega * omega;
         e * (q * q) / (1.0 + g * e) - m
+    }
+
+    /// Points of the complex plane for the helpers' tests: every quadrant, both signs of zero
+    /// on the real axis, |z| from 1e-12 to 1e12.
+    fn plane() -> Vec<C64> {
+        let mut z = vec![
+            C64::new(-4.0, 0.0),
+            C64::new(-4.0, -0.0),
+            C64::new(4.0, 0.0),
+            C64::new(0.0, 3.0),
+            C64::new(0.0, -3.0),
+        ];
+        for e in -12..=12 {
+            for t in 0..16 {
+                z.push(C64::from_polar(
+                    10f64.powi(e),
+                    0.1 + t as f64 * std::f64::consts::PI / 8.0,
+                ));
+            }
+        }
+        z
+    }
+
+    /// The algebraic square root against `num_complex`'s polar one (principal branch,
+    /// including the cut's two sides), to 4 ulp.
+    #[test]
+    fn algebraic_square_root_equals_the_polar_one() {
+        for z in plane() {
+            let (a, b) = (csqrt(z), z.sqrt());
+            assert!(
+                (a - b).norm() <= 4.0 * f64::EPSILON * b.norm(),
+                "{z}: {a} vs {b}"
+            );
+        }
+    }
+
+    /// The quadratic's roots with the algebraic square root against `beam::quadratic_roots`
+    /// and against the equation itself (the free rail's poles at 30 Hz and 30 kHz, both
+    /// beams).
+    #[test]
+    fn quadratic_roots_equal_the_cell_solvers_and_solve_the_equation() {
+        for track in [Track::paper_table1(), Track::paper_table1_timoshenko()] {
+            let f = Family::new(1.0, &track.families()[0].problem);
+            for omega in [TWO_PI * 30.0, TWO_PI * 3.0e4] {
+                let loss = C64::new(1.0, f.loss);
+                let ei = f.bending * loss;
+                let g = C64::new(f.inv_shear, 0.0) / loss;
+                let m = C64::new(f.mass * omega * omega, -omega * f.damping);
+                let j = f.rotary * omega * omega;
+                let p = -(j / ei + m * g);
+                let q = -m * (1.0 - g * j) / ei;
+                let ours = roots_of_quadratic(p, q);
+                let theirs = super::super::beam::quadratic_roots(p, q);
+                for (a, b) in ours.iter().zip(&theirs) {
+                    assert!((a - b).norm() <= 1e-14 * b.norm(), "{a} vs {b}");
+                    let residual = a * a + p * a + q;
+                    assert!(residual.norm() <= 1e-13 * (a * a).norm().max(q.norm()));
+                }
+            }
+        }
+    }
+
+    /// `(exp(z) - 1)/z` and `R(z)` from a given `exp(z)` (and their series below |z| = 1/4)
+    /// against the `expm1` forms, for `Re z <= 0`, |z| from 1e-9 to 30, to 1e-14 (`R` from
+    /// |z| = 0.02, where the direct `-1/expm1(z) + 1/z` still has 13 digits: 1e-13).
+    #[test]
+    fn e1_and_r_from_the_exponential_equal_their_expm1_forms() {
+        for e in -9..=1 {
+            for scale in [1.0, 2.0, 3.0, 5.0] {
+                for t in 0..9 {
+                    let z = C64::from_polar(
+                        scale * 10f64.powi(e),
+                        std::f64::consts::FRAC_PI_2 + 0.05 + t as f64 * 0.37,
+                    );
+                    if z.re > 0.0 {
+                        continue;
+                    }
+                    let direct_e1 = if z.norm() < 1e-8 {
+                        C64::new(1.0, 0.0) + z * 0.5
+                    } else {
+                        expm1(z) / z
+                    };
+                    let direct_r = -1.0 / expm1(z) + 1.0 / z;
+                    let got_e1 = e1_given(z, z.exp());
+                    assert!(
+                        (got_e1 - direct_e1).norm() <= 1e-14 * direct_e1.norm(),
+                        "{z}"
+                    );
+                    if z.norm() > 0.02 {
+                        let got_r = r_given(z, z.exp());
+                        assert!((got_r - direct_r).norm() <= 1e-13 * direct_r.norm(), "{z}");
+                        assert!(
+                            (r_of(z) - direct_r).norm() <= 1e-13 * direct_r.norm(),
+                            "{z}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// The closed-form Bloch wave against its Fourier series `sum_m c_m exp(i q_m x)`,
@@ -1276,6 +1584,76 @@ mod limits {
                     .fold(0.0f64, f64::max);
                 println!("K {k} f {f}: {:.2e} of the peak", worst / peak);
                 assert!(worst < 1e-8 * peak, "f = {f}: {:e}", worst / peak);
+            }
+        }
+    }
+
+    /// A constant load's history from the half `k < 0` of the grid (the integrand at `-k` is
+    /// the conjugate of the one at `k`) equals the sum over the whole grid, rail and seat, to
+    /// 1e-12 of the peak: Timoshenko at 80 m/s above a sleeper and at mid-span,
+    /// Euler-Bernoulli at 450 m/s (above the critical speed, radiating behind the load).
+    #[test]
+    fn constant_load_history_from_half_the_grid_equals_the_whole_grid() {
+        let cases = [
+            (Track::paper_table1_timoshenko(), 80.0, 0.0),
+            (Track::paper_table1_timoshenko(), 80.0, 0.3),
+            (Track::paper_table1(), 450.0, 0.3),
+        ];
+        for (track, v, x) in cases {
+            let solver = MovingSolver::new(&track).unwrap();
+            let q = Quadrature::history(solver.is_timoshenko());
+            let load = MovingLoad::constant(1.0, v);
+            let run = |half: bool| {
+                solver
+                    .amplitudes_on_grid(&load, x, -6.0, 0.012, 1001, &q, half)
+                    .unwrap()
+                    .0
+            };
+            let (half, whole) = (run(true), run(false));
+            for (a, b) in [(&half.rail, &whole.rail), (&half.sleeper, &whole.sleeper)] {
+                let peak = b.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+                let worst = a
+                    .iter()
+                    .zip(b)
+                    .fold(0.0f64, |m, (p, q)| m.max((p - q).norm()));
+                assert!(worst < 1e-12 * peak, "v {v} x {x}: {:e}", worst / peak);
+            }
+        }
+    }
+
+    /// The default quadrature of a history (`Quadrature::history`) against one with the window
+    /// and the cut-off 4 times larger, the 80 kN, 80 m/s Table 1 case over x_L = -12 .. 12 m
+    /// (the bench's): Timoshenko within 2e-5 of the peak (measured 1.45e-5 / 9.4e-6 above a
+    /// sleeper / at mid-span; 1.1e-5 / 1.2e-5 against 8 times larger: the kinks where the
+    /// load crosses the next sleepers, which the Richardson step over K and K/2 does not
+    /// remove), Euler-Bernoulli within 1e-9 (measured 4.7e-10); and the reported error
+    /// estimate (6.7e-5 and 3e-9 of the peak) is above the error.
+    #[test]
+    fn default_history_quadrature_is_within_its_error_estimate_of_a_refined_one() {
+        for (track, tolerance) in [
+            (Track::paper_table1_timoshenko(), 2e-5),
+            (Track::paper_table1(), 1e-9),
+        ] {
+            let solver = MovingSolver::new(&track).unwrap();
+            let q = Quadrature::history(solver.is_timoshenko());
+            let load = MovingLoad::constant(8.0e4, 80.0);
+            for x in [0.0, 0.3] {
+                let run = |q: &Quadrature| solver.history(&load, x, -12.0, 0.012, 2001, q).unwrap();
+                let (coarse, fine) = (run(&q), run(&q.refined(4.0)));
+                let peak = fine.rail.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+                let worst = coarse
+                    .rail
+                    .iter()
+                    .zip(&fine.rail)
+                    .chain(coarse.sleeper.iter().zip(&fine.sleeper))
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                println!(
+                    "x {x}: {:.2e} of the peak, estimate {:.2e}",
+                    worst / peak,
+                    coarse.quadrature.error_estimate_m / peak
+                );
+                assert!(worst < tolerance * peak, "x {x}: {:e}", worst / peak);
+                assert!(worst < coarse.quadrature.error_estimate_m, "x {x}");
             }
         }
     }
