@@ -226,8 +226,12 @@ pub struct PadBranches {
     force: Vec<f64>,
     /// Compression `d = u_rail - u_sleeper` of each pad at the last committed step [m].
     compression: Vec<f64>,
-    /// Sum of each pad's branch forces [N].
+    /// Sum of each pad's branch forces and its static offset [N].
     total: Vec<f64>,
+    /// Static offset of each pad [N] (0 unless set): the constant part of the pad's force that
+    /// its linearised spring does not carry, `F_static - k d_static` of a pad linearised about
+    /// its static state ([`crate::timedomain::pad_preload`]).
+    offset: Vec<f64>,
 }
 
 impl PadBranches {
@@ -264,10 +268,33 @@ impl PadBranches {
             force: vec![0.0; n * branches],
             compression: vec![0.0; n],
             total: vec![0.0; n],
+            offset: Vec::new(),
         }
     }
 
-    /// True when no pad has a branch (a Kelvin-Voigt pad): every method is then a no-op.
+    /// Sets each pad's static offset `offset[p]` [N] (compression positive, one per pad): a
+    /// constant internal force of the pad beside its spring, dashpot and branches, so that a pad
+    /// linearised about its static state `(d_s, F_s)` with the spring `k` carries
+    /// `F_s + k (d - d_s)` = `k d + (F_s - k d_s)`. It enters the right-hand side of every step
+    /// with the history ([`PadBranches::add_history`]), the static load at t = 0
+    /// ([`PadBranches::add_static`]) and the pads' forces ([`PadBranches::forces`]).
+    pub fn set_static_offset(&mut self, offset: &[f64]) {
+        assert_eq!(offset.len(), self.rail.len(), "one offset per pad");
+        self.offset = offset.to_vec();
+        self.total.copy_from_slice(offset);
+    }
+
+    /// Adds the pads' static offsets to the load vector `rhs` [N] of a static solve at t = 0
+    /// (`-F_o` on the rail DOF, `+F_o` on the sleeper DOF); nothing without offsets.
+    pub fn add_static(&self, rhs: &mut [f64]) {
+        for (p, o) in self.offset.iter().enumerate() {
+            rhs[self.rail[p]] -= o;
+            rhs[self.sleeper[p]] += o;
+        }
+    }
+
+    /// True when no pad has a branch (a Kelvin-Voigt pad): the effective stiffness is the
+    /// model's own, and only the static offsets, if set, enter the loads and forces.
     pub fn is_empty(&self) -> bool {
         self.branches == 0
     }
@@ -290,60 +317,38 @@ impl PadBranches {
         if self.is_empty() {
             return stiffness.clone();
         }
-        if let Some(chain) = stiffness.chain_form() {
-            let rail_dofs = 2 * chain.diagonal.len();
-            let mut chain = chain.clone();
-            let fits = (0..self.rail.len()).all(|p| {
-                let s = self.sleeper[p].wrapping_sub(rail_dofs);
-                s < chain.sleeper_node.len() && 2 * chain.sleeper_node[s] == self.rail[p]
-            });
-            if fits {
-                for p in 0..self.rail.len() {
-                    let (s, k) = (self.sleeper[p] - rail_dofs, self.instantaneous[p]);
-                    chain.diagonal[self.rail[p] / 2][0] += k;
-                    chain.sleeper_diagonal[s] += k;
-                    chain.sleeper_coupling[s] -= k;
-                }
-                return AssembledMatrix::from_chain(chain);
-            }
-        }
-        let csc: &CscMatrix<f64> = stiffness;
-        let n = csc.nrows();
-        let mut coo = CooMatrix::new(n, n);
-        for (i, j, &v) in csc.triplet_iter() {
-            coo.push(i, j, v);
-        }
-        for p in 0..self.rail.len() {
-            let (r, s, k) = (self.rail[p], self.sleeper[p], self.instantaneous[p]);
-            coo.push(r, r, k);
-            coo.push(s, s, k);
-            coo.push(r, s, -k);
-            coo.push(s, r, -k);
-        }
-        AssembledMatrix::from(crate::fe::assemble::symmetrized(&CscMatrix::from(&coo)))
+        with_pad_springs(stiffness, &self.rail, &self.sleeper, &self.instantaneous)
     }
 
     /// Relaxed branches (`f_i = 0`) at the displacement `displacement` [m, rad].
     pub fn reset(&mut self, displacement: &[f64]) {
         self.force.fill(0.0);
         self.total.fill(0.0);
+        for (t, o) in self.total.iter_mut().zip(&self.offset) {
+            *t = *o;
+        }
         for p in 0..self.rail.len() {
             self.compression[p] = displacement[self.rail[p]] - displacement[self.sleeper[p]];
         }
     }
 
     /// Adds `-h(n)` of every pad to the right-hand side `rhs` [N] of the next step (module
-    /// docs): `-h` on the rail DOF, `+h` on the sleeper DOF. Allocation-free.
+    /// docs), with the pad's static offset in `h` ([`PadBranches::set_static_offset`]): `-h`
+    /// on the rail DOF, `+h` on the sleeper DOF. Allocation-free.
     #[inline]
     pub fn add_history(&self, rhs: &mut [f64]) {
         let nb = self.branches;
         if nb == 0 {
+            self.add_static(rhs);
             return;
         }
         for p in 0..self.rail.len() {
             let decay = &self.decay[p * nb..(p + 1) * nb];
             let force = &self.force[p * nb..(p + 1) * nb];
             let mut h = -self.instantaneous[p] * self.compression[p];
+            if let Some(o) = self.offset.get(p) {
+                h += o;
+            }
             for (a, f) in decay.iter().zip(force) {
                 h += a * f;
             }
@@ -367,7 +372,7 @@ impl PadBranches {
             let decay = &self.decay[p * nb..(p + 1) * nb];
             let gain = &self.gain[p * nb..(p + 1) * nb];
             let force = &mut self.force[p * nb..(p + 1) * nb];
-            let mut total = 0.0;
+            let mut total = self.offset.get(p).copied().unwrap_or(0.0);
             for ((f, a), g) in force.iter_mut().zip(decay).zip(gain) {
                 *f = a * *f + g * increment;
                 total += *f;
@@ -376,16 +381,59 @@ impl PadBranches {
         }
     }
 
-    /// Sum of the branch forces of pad `pad` [N], positive in compression (0 without branches).
+    /// Sum of the branch forces of pad `pad` and its static offset [N], positive in
+    /// compression (0 without branches and offset).
     pub fn force(&self, pad: usize) -> f64 {
         self.total.get(pad).copied().unwrap_or(0.0)
     }
 
-    /// Sum of the branch forces of every pad [N], in the order of the pads given to
-    /// [`PadBranches::new`] (zeros without branches).
+    /// Sum of the branch forces and the static offset of every pad [N], in the order of the
+    /// pads given to [`PadBranches::new`] (zeros without branches and offsets).
     pub fn forces(&self) -> &[f64] {
         &self.total
     }
+}
+
+/// `matrix` plus a spring of `values[p]` [N/m] (or a dashpot [N s/m]) between the DOFs
+/// `rail[p]` and `sleeper[p]` of every pad `p`: the pattern is unchanged (a pad always has its
+/// long-term spring there), and a matrix in chain form stays in chain form.
+pub fn with_pad_springs(
+    matrix: &AssembledMatrix,
+    rail: &[usize],
+    sleeper: &[usize],
+    values: &[f64],
+) -> AssembledMatrix {
+    if let Some(chain) = matrix.chain_form() {
+        let rail_dofs = 2 * chain.diagonal.len();
+        let mut chain = chain.clone();
+        let fits = (0..rail.len()).all(|p| {
+            let s = sleeper[p].wrapping_sub(rail_dofs);
+            s < chain.sleeper_node.len() && 2 * chain.sleeper_node[s] == rail[p]
+        });
+        if fits {
+            for p in 0..rail.len() {
+                let (s, k) = (sleeper[p] - rail_dofs, values[p]);
+                chain.diagonal[rail[p] / 2][0] += k;
+                chain.sleeper_diagonal[s] += k;
+                chain.sleeper_coupling[s] -= k;
+            }
+            return AssembledMatrix::from_chain(chain);
+        }
+    }
+    let csc: &CscMatrix<f64> = matrix;
+    let n = csc.nrows();
+    let mut coo = CooMatrix::new(n, n);
+    for (i, j, &v) in csc.triplet_iter() {
+        coo.push(i, j, v);
+    }
+    for p in 0..rail.len() {
+        let (r, s, k) = (rail[p], sleeper[p], values[p]);
+        coo.push(r, r, k);
+        coo.push(s, s, k);
+        coo.push(r, s, -k);
+        coo.push(s, r, -k);
+    }
+    AssembledMatrix::from(crate::fe::assemble::symmetrized(&CscMatrix::from(&coo)))
 }
 
 #[cfg(test)]

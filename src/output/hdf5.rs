@@ -25,6 +25,13 @@
 //! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
 //! | `/vehicle/...` | runs with vehicles | see [`crate::output::hdf5_vehicle`] |
 //! | `/envelopes/...`, `/supports/...` | sleepers | per sleeper: see [`crate::output::hdf5_envelopes`] |
+//! | `/pads/x`, `/pads/static_force`, `/pads/tangent_stiffness`, `/pads/factor` | sleepers | m, N, N/m, - |
+//!
+//! `/pads` is written when the run linearised each pad about its static state under the loads
+//! at t = 0 ([`crate::timedomain::pad_preload`]: a pad with a static curve, a run from the static
+//! state): each pad's static force (its rest force, attribute `at_rest` [N], included), the
+//! tangent stiffness `k_t(F)` of the static curve there and the factor `k_t(F) / k_t(F_rest)` on
+//! its dynamic law.
 //!
 //! On a two-rail track (`[track] rails = 2`) the rail quantities gain a last axis of 2 (left,
 //! right; a `rails` attribute `["left", "right"]` on each says so), the sleeper displacement is
@@ -635,6 +642,39 @@ impl Recorder for Hdf5Recorder {
             write_scalar_attr(file, "pad_fit_error_magnitude", &magnitude)?;
             write_scalar_attr(file, "pad_fit_error_phase_deg", &phase_deg)?;
         }
+        if let Some(p) = &layout.pad_preload {
+            let pads = file.create_group("pads").map_err(h5err("pads"))?;
+            write_scalar_attr(&pads, "at_rest", &p.at_rest)?;
+            fixed_1d(
+                &pads,
+                "x",
+                &layout.sleeper_x,
+                "m",
+                "sleeper (pad) positions",
+            )?;
+            fixed_1d(
+                &pads,
+                "static_force",
+                &p.static_force,
+                "N",
+                "static force of each pad under the loads at t = 0, compression positive, its \
+                 force at rest (attribute at_rest) included, on the pad's static curve",
+            )?;
+            fixed_1d(
+                &pads,
+                "tangent_stiffness",
+                &p.tangent_stiffness,
+                "N/m",
+                "tangent stiffness dF/du of the pad's static curve at its static force",
+            )?;
+            fixed_1d(
+                &pads,
+                "factor",
+                &p.factor,
+                "-",
+                "factor k_t(F) / k_t(F_rest) on each pad's dynamic law (its linearisation)",
+            )?;
+        }
 
         let group = |name: &str| file.create_group(name).map_err(h5err(name));
         let root: &Group = file;
@@ -1077,6 +1117,9 @@ pub struct RunData {
     /// A fitted pad law's fit error, `|k*|` [-] and phase [deg] (root attributes
     /// `pad_fit_error_magnitude`, `pad_fit_error_phase_deg`); `None` when not fitted.
     pub pad_fit_error: Option<(f64, f64)>,
+    /// The pads' linearisation about their static state (group `/pads`); `None` when the file
+    /// has none.
+    pub pad_preload: Option<crate::timedomain::PadPreloadRecord>,
     /// Number of time steps taken (root attribute `steps`).
     pub steps: usize,
     /// Wall-clock time of the stepping [s].
@@ -1334,6 +1377,21 @@ fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
                 r.f64_attr("pad_fit_error_magnitude")?,
                 r.f64_attr("pad_fit_error_phase_deg")?,
             ))
+        } else {
+            None
+        },
+        pad_preload: if r.file.link_exists("pads") {
+            Some(crate::timedomain::PadPreloadRecord {
+                at_rest: r
+                    .file
+                    .group("pads")
+                    .and_then(|g| g.attr("at_rest"))
+                    .and_then(|a| a.read_scalar::<f64>())
+                    .map_err(|e| r.err("pads/at_rest", e))?,
+                static_force: r.vector("pads/static_force")?,
+                tangent_stiffness: r.vector("pads/tangent_stiffness")?,
+                factor: r.vector("pads/factor")?,
+            })
         } else {
             None
         },

@@ -150,6 +150,29 @@ impl StaticCurve {
         }
     }
 
+    /// Slope `dF/du` [N/m] of the curve at deflection `u` [m] (`u >= 0`; a table's last
+    /// segment continues beyond its last point).
+    pub fn slope(&self, u: f64) -> f64 {
+        match self {
+            StaticCurve::Exponential {
+                tangent_stiffness,
+                force_scale,
+            } => tangent_stiffness * (u * tangent_stiffness / force_scale).exp(),
+            StaticCurve::Power {
+                coefficient,
+                exponent,
+            } => exponent * coefficient * u.powf(exponent - 1.0),
+            StaticCurve::Table {
+                deflection,
+                force,
+                slopes,
+            } => {
+                let i = segment(deflection, u);
+                hermite(deflection, force, slopes, i, u).1
+            }
+        }
+    }
+
     /// Static deflection `u(F)` [m] under the force `force` [N] (the inverse of the curve); an
     /// error naming `key` when the force is negative or beyond a table.
     pub fn deflection(&self, force: f64, key: &str) -> Result<f64> {

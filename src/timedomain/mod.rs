@@ -9,6 +9,7 @@ use crate::error::Result;
 
 pub mod envelope;
 pub mod interaction;
+pub mod pad_preload;
 pub mod scenario;
 pub mod simulation;
 pub mod static_state;
@@ -64,6 +65,26 @@ pub struct RecordLayout {
     /// `|k*|` error [-] and phase error [deg] (root attributes `pad_fit_error_magnitude`,
     /// `pad_fit_error_phase_deg`); `None` for a pad that is its own Prony series.
     pub pad_fit_error: Option<(f64, f64)>,
+    /// The pads linearised about their static state under the loads at t = 0
+    /// ([`pad_preload`]; group `/pads` of the result file); `None` when every pad runs as
+    /// assembled (no static curve, a start from rest, nothing loading the track at t = 0).
+    pub pad_preload: Option<PadPreloadRecord>,
+}
+
+/// What a run records of its pads' linearisation about their static state
+/// ([`pad_preload::PadPreload`]), one entry per pad (sleeper), left to right.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PadPreloadRecord {
+    /// Static force of every pad at rest [N] (`pad.preload.value`).
+    pub at_rest: f64,
+    /// Static force of each pad under the loads at t = 0 [N], compression positive, rest
+    /// included (`/pads/static_force`).
+    pub static_force: Vec<f64>,
+    /// Tangent stiffness of the static curve at that force, `k_t(F)` [N/m]
+    /// (`/pads/tangent_stiffness`).
+    pub tangent_stiffness: Vec<f64>,
+    /// Factor `k_t(F) / k_t(F_rest)` [-] on each pad's dynamic law (`/pads/factor`).
+    pub factor: Vec<f64>,
 }
 
 /// One recorded row at one instant. Slices are indexed like [`RecordLayout`].

@@ -10,9 +10,10 @@ use crate::fe::pad_branches::{run_band_hz, PadBranches};
 use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
+use crate::timedomain::pad_preload::PadPreload;
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
-use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
+use crate::timedomain::{PadPreloadRecord, ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
 
 /// A probe: where it interpolates the rail (DOFs of the only or the left rail) and which
@@ -51,6 +52,8 @@ pub struct Simulation {
     spec: RunSpec,
     newmark: Newmark,
     pad_branches: PadBranches,
+    /// The pads linearised about their static state at t = 0 (`None`: as assembled).
+    pad_preload: Option<PadPreload>,
     initial_displacement: Vec<f64>,
     probes: Vec<Probe>,
     nodal_loads: Vec<NodalLoad>,
@@ -96,13 +99,23 @@ impl Simulation {
         let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;
         let band = run_band_hz(dt, spec.time.duration);
-        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        let mut model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
         warnings.extend(model.pad.warnings.iter().cloned());
+        // A pad with a static curve, in a run from the static state: each pad linearised about
+        // its own static force under the loads at t = 0 (its law scaled, its static offset).
+        let pad_preload = PadPreload::for_run(track, spec, &mut model, &mut warnings)?;
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
         // once), their history the right-hand side of each step. (None on two rails: the
         // assembly refuses a pad law with relaxation there.)
         let series = model.pad.series().clone();
-        let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
+        let per_pad = pad_preload
+            .as_ref()
+            .map_or(Vec::new(), |p| p.series(&series));
+        let mut pad_branches =
+            PadBranches::new(&model.pad_dofs(), |p| per_pad.get(p).unwrap_or(&series), dt);
+        if let Some(p) = &pad_preload {
+            pad_branches.set_static_offset(&p.offset);
+        }
         // Without branches K_eff is formed from the model's own stiffness (no copy of it).
         let with_branches = (!pad_branches.is_empty())
             .then(|| pad_branches.instantaneous_stiffness(&model.stiffness));
@@ -185,6 +198,7 @@ impl Simulation {
             spec: spec.clone(),
             newmark,
             pad_branches,
+            pad_preload,
             probes,
             nodal_loads: vec![NodalLoad::default(); n_loads],
             load_force: vec![0.0; n_loads],
@@ -238,9 +252,22 @@ impl Simulation {
         Ok(())
     }
 
-    /// The assembled model.
+    /// The assembled model (with each pad's law scaled when the pads are linearised about
+    /// their static state, [`Simulation::pad_preload`]).
     pub fn model(&self) -> &TrackModel {
         &self.model
+    }
+
+    /// The pads' linearisation about their static state under the loads at t = 0 (static
+    /// forces, tangent stiffnesses, factors, offsets and the static displacement on the
+    /// nonlinear curve); `None` when the pads run as assembled.
+    pub fn pad_preload(&self) -> Option<&PadPreload> {
+        self.pad_preload.as_ref()
+    }
+
+    /// The pads' Maxwell branches and static offsets.
+    pub fn pad_branches(&self) -> &PadBranches {
+        &self.pad_branches
     }
 
     /// The contacts of the run (vehicles' wheels, unilateral supports), `None` in a linear
@@ -310,7 +337,8 @@ impl Simulation {
         )
     }
 
-    /// Full load vector at time `t` [s] [N, N m] (allocates; for the initial state).
+    /// Full load vector at time `t` [s] [N, N m], with the pads' static offsets (allocates; for
+    /// the initial state).
     fn load_vector(&mut self, t: f64) -> Result<Vec<f64>> {
         self.update_loads(t)?;
         let mut f = vec![0.0; self.model.dof_count()];
@@ -319,6 +347,8 @@ impl Simulation {
                 f[load.dofs[k]] += load.values[k];
             }
         }
+        // The pads' static offsets of a linearisation about the static state at t = 0.
+        self.pad_branches.add_static(&mut f);
         Ok(f)
     }
 
@@ -476,6 +506,12 @@ impl Simulation {
                 self.model.pad.fit.error.magnitude,
                 self.model.pad.fit.error.phase_deg,
             )),
+            pad_preload: self.pad_preload.as_ref().map(|p| PadPreloadRecord {
+                at_rest: p.at_rest,
+                static_force: p.static_force.clone(),
+                tangent_stiffness: p.tangent_stiffness.clone(),
+                factor: p.factor.clone(),
+            }),
         }
     }
 

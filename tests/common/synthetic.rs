@@ -167,6 +167,7 @@ impl SyntheticRun {
             warnings: WARNINGS.iter().map(|w| w.to_string()).collect(),
             pad: String::new(),
             pad_fit_error: None,
+            pad_preload: None,
         }
     }
 
