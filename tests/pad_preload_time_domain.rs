@@ -14,7 +14,7 @@ use std::sync::atomic::AtomicBool;
 
 use trackdyn::fe::pad_branches::with_pad_springs;
 use trackdyn::fe::{AbsorbingZone, Mesh, TrackModel};
-use trackdyn::newmark::SystemMatrix;
+use trackdyn::linalg::SystemMatrix;
 use trackdyn::output::hdf5::{read_run, Hdf5Recorder};
 use trackdyn::pad::StaticCurve;
 use trackdyn::scenario::Scenario;

@@ -433,7 +433,7 @@ pub fn with_pad_springs(
         coo.push(r, s, -k);
         coo.push(s, r, -k);
     }
-    AssembledMatrix::from(crate::fe::assemble::symmetrized(&CscMatrix::from(&coo)))
+    AssembledMatrix::from(crate::linalg::symmetrized(&CscMatrix::from(&coo)))
 }
 
 #[cfg(test)]

@@ -40,7 +40,7 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::consistent_load;
 use crate::fe::pad_branches::with_pad_springs;
-use crate::newmark::SystemMatrix;
+use crate::linalg::SystemMatrix;
 use crate::pad::{Prony, StaticCurve};
 use crate::timedomain::interaction::VehicleSetup;
 use crate::timedomain::scenario::RunSpec;
