@@ -30,7 +30,10 @@
 //! warning).
 //!
 //! Branch forces start at zero: the pads are relaxed at t = 0 (at rest, or under loads that have
-//! stood for ever, the static start from the long-term stiffness `k_inf`).
+//! stood for ever, the static start from the long-term stiffness `k_inf`). A pad linearised
+//! about its static state ([`crate::timedomain::pad_preload`]) also carries a constant static
+//! offset ([`PadBranches::set_static_offset`]), the part of its static force its scaled spring
+//! does not carry, which enters the right-hand side with the history.
 
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 
@@ -89,8 +92,8 @@ impl TimeDomainPad {
                  loss is not causal",
             ));
         }
-        // Uniform linearisation: every pad about `[pad.preload] value` (per-sleeper static
-        // forces need the per-sleeper supports).
+        // Every pad about `[pad.preload] value` (its force at rest); a run from the static
+        // state rescales each pad about its own static force (`timedomain::pad_preload`).
         let pad = pad.at_preload(None)?;
         let mut warnings = Vec::new();
         let exact = matches!(pad.law, PadLaw::Maxwell(_) | PadLaw::KelvinVoigt { .. });
