@@ -243,7 +243,7 @@ impl PadPreload {
             displacement: Vec::new(),
             iterations,
         };
-        for p in 0..pads.len() {
+        for (p, k_p) in spring.iter().enumerate() {
             let d = compression(&u, p);
             let force = curve.force(rest + d);
             let k = curve.tangent_stiffness(force, "pad.preload.force")?;
@@ -252,7 +252,7 @@ impl PadPreload {
             preload.static_compression.push(d);
             preload.tangent_stiffness.push(k);
             preload.factor.push(s);
-            preload.offset.push(force - at_rest - s * spring[p] * d);
+            preload.offset.push(force - at_rest - s * k_p * d);
         }
         preload.displacement = u;
         Ok(preload)
