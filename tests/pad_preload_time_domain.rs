@@ -372,7 +372,8 @@ hertz_constant = 1.153e11
 }
 
 /// The result file holds each pad's static force, tangent stiffness [N/m] and factor
-/// (`/pads`), as the simulation computed them.
+/// (`/pads`), as the simulation computed them, and its `pad` note (printed by `trackdyn run`)
+/// says the pads were linearised.
 #[test]
 fn result_file_records_the_pads_tangent_stiffness() {
     let mut sim = simulation(&format!("{}\n{}", studded(), run_tables(0.002, STANDING)));
@@ -389,6 +390,13 @@ fn result_file_records_the_pads_tangent_stiffness() {
     assert_eq!(record.static_force, state.static_force);
     assert_eq!(record.factor, state.factor);
     assert_eq!(record.tangent_stiffness.len(), 41);
+    assert!(
+        data.pad
+            .contains("each pad linearised about its static force"),
+        "the pad note says so: {}",
+        data.pad
+    );
+    println!("{}", data.pad);
 }
 
 /// A clamp force too small for the uplift beside a heavy load opens a pad: `trackdyn run`

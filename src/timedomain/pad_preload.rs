@@ -322,6 +322,23 @@ impl PadPreload {
         }
         let linearised = Self::solve(model, &preload.curve, at_rest, &load)?;
         linearised.apply(model);
+        let range = |v: &[f64]| {
+            v.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                })
+        };
+        let (f, s) = (range(&linearised.static_force), range(&linearised.factor));
+        model.pad.note += &format!(
+            "; each pad linearised about its static force under the loads at t = 0 on the \
+             {} static curve ({:.4e}-{:.4e} N, at rest {at_rest:e} N; factors k_t(F) / \
+             k_t(F_rest) {:.4}-{:.4}; recorded in /pads)",
+            preload.curve.name(),
+            f.0,
+            f.1,
+            s.0,
+            s.1
+        );
         Ok(Some(linearised))
     }
 }
