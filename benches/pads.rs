@@ -2,8 +2,9 @@
 //! the impulse scenario (`scenarios/impulse_above_sleeper.toml`: Table 1 Timoshenko track,
 //! 201 sleepers, 10 elements per span, step 2e-5 s) with its Kelvin-Voigt pad (today's step),
 //! with the EVA pad of set A (`scenarios/pads/paper_table1_eva_pad.toml`: 4 Maxwell branches per
-//! pad) and with the fractional-Zener EVA pad (a fitted Prony series over the run's band), one
-//! thread, block solver.
+//! pad), with the fractional-Zener EVA pad (a fitted Prony series over the run's band) and with
+//! the studded Kelvin-Voigt pad linearised per pad about its static force under a standing load
+//! (its static offsets in every step), one thread, block solver.
 //!
 //!     cargo bench --bench pads
 
@@ -20,7 +21,15 @@ fn read(relative: &str) -> String {
 /// The impulse scenario with its `[pad]` table replaced by the pad tables of `pad_file`
 /// (everything of that file from `[pad]` up to `[sleeper]`), or unchanged for `None`.
 fn scenario(pad_file: Option<&str>) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/impulse_above_sleeper.toml");
+    Scenario::from_str(&scenario_text(pad_file), &scenario_path()).unwrap()
+}
+
+fn scenario_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/impulse_above_sleeper.toml")
+}
+
+/// The text of [`scenario`].
+fn scenario_text(pad_file: Option<&str>) -> String {
     let mut text = read("scenarios/impulse_above_sleeper.toml");
     if let Some(file) = pad_file {
         let pads = read(file);
@@ -29,7 +38,17 @@ fn scenario(pad_file: Option<&str>) -> Scenario {
         let end = start + 1 + text[start + 1..].find("\n[").unwrap();
         text = format!("{}{}{}", &text[..start], pad_tables, &text[end..]);
     }
-    Scenario::from_str(&text, &path).unwrap()
+    text
+}
+
+/// The studded pad of `scenarios/pads/paper_table1_studded_pad_preload.toml` (Kelvin-Voigt,
+/// exponential static curve, 20 kN at rest) under a standing 100 kN from the static state: every
+/// pad linearised about its own static force, with its static offset in every step.
+fn linearised_studded() -> Scenario {
+    let text = scenario_text(Some("scenarios/pads/paper_table1_studded_pad_preload.toml"))
+        .replace("start_from_static = false", "start_from_static = true")
+        + "\n[[load]]\nkind = \"moving\"\nforce = 1.0e5\nspeed = 0.0\nstart = 0.0\n";
+    Scenario::from_str(&text, &scenario_path()).unwrap()
 }
 
 fn per_step(c: &mut Criterion) {
@@ -45,9 +64,19 @@ fn per_step(c: &mut Criterion) {
             "fractional_zener_fitted",
             Some("scenarios/pads/paper_table1_eva_fractional_zener.toml"),
         ),
+        ("kelvin_voigt_linearised_per_pad", Some("linearised")),
     ] {
-        let s = scenario(file);
+        let s = match file {
+            Some("linearised") => linearised_studded(),
+            _ => scenario(file),
+        };
         let mut simulation = Simulation::new(&s.track, s.run.as_ref().unwrap()).unwrap();
+        if file == Some("linearised") {
+            assert!(
+                simulation.pad_preload().is_some(),
+                "the pads are linearised"
+            );
+        }
         let branches = simulation.model().pad.series().branches.len();
         group.bench_function(format!("{name}/{branches}_branches/201_sleepers"), |b| {
             b.iter(|| {
