@@ -60,3 +60,58 @@ fn time_steps_with_maxwell_branches_allocate_nothing() {
         }
     }
 }
+
+/// The EVA pad of set A with the studded pad's static curve (every pad linearised about its
+/// static force under the moving load at t = 0: scaled branches and static offsets), and a
+/// Hertz wheel on the set A pad (the contact step with the branches' history): no allocation
+/// in 2,000 steps either.
+#[test]
+fn linearised_pads_and_a_wheel_on_maxwell_pads_allocate_nothing() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pads/paper_table1_eva_pad.toml");
+    let eva = std::fs::read_to_string(&path).unwrap();
+    let curve = "\n[pad.preload]\nlaw = \"exponential\"\ntangent_stiffness = 2.667e7\n\
+                 force_scale = 1.0e4\nreference = 2.0e4\nvalue = 2.0e4\n";
+    let wheel = r#"
+[mesh]
+sleepers = 41
+elements_per_span = 4
+absorbing_length = 6.0
+[time]
+step = 2.0e-5
+duration = 0.04
+[[vehicle]]
+kind = "wheel"
+unsprung_mass = 900.0
+static_load = 98.1e3
+speed = 30.0
+start = -1.5
+[contact]
+model = "hertz"
+hertz_constant = 1.153e11
+[output]
+probes = [0.0, 0.3]
+"#;
+    for (label, text) in [
+        ("linearised EVA pads", format!("{eva}{curve}{RUN}")),
+        ("wheel on EVA pads", format!("{eva}{wheel}")),
+    ] {
+        let scenario = Scenario::from_str(&text, &path).unwrap();
+        let spec = scenario.run.as_ref().unwrap();
+        let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
+        assert!(!simulation.model().pad.series().branches.is_empty());
+        if label.starts_with("linearised") {
+            assert!(simulation.pad_preload().is_some(), "{label}");
+        } else {
+            assert!(simulation.interaction().is_some(), "{label}");
+        }
+        simulation.advance().unwrap();
+        let allocations = counting_alloc::allocations_during(|| {
+            for _ in 0..2000 {
+                simulation.advance().unwrap();
+                std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
+            }
+        });
+        assert_eq!(allocations, 0, "{label}");
+    }
+}
