@@ -33,8 +33,8 @@
 //!
 //! Limits: the pads stay linearised about their t = 0 state for the whole run (a wheel that
 //! moves on leaves stiffened pads behind and meets pads at `F_0`); zones and variations of the
-//! pad change its dynamic law but every pad follows the one static curve; one rail only (a
-//! two-rail run is linearised uniformly about `value`, with a warning).
+//! pad change its dynamic law but every pad follows the one static curve; one rail only, and
+//! no hanging sleepers (such a run is linearised uniformly about `value`, with a warning).
 
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
@@ -286,12 +286,15 @@ impl PadPreload {
 
     /// For a run of `spec` on `track` whose model is `model`: `None` (every pad at rest, as
     /// assembled) when the pad has no static curve, the run starts from rest, or nothing loads
-    /// the track at t = 0; otherwise the linearisation, applied to `model`. A two-rail run is
-    /// left uniform, with a warning in `warnings`.
+    /// the track at t = 0; otherwise the linearisation, applied to `model`. A two-rail run and
+    /// a run with unilateral supports (`hanging_supports`: hanging sleepers, whose static
+    /// contacts this static solve does not resolve) are left uniform, with a warning in
+    /// `warnings`.
     pub fn for_run(
         track: &Track,
         spec: &RunSpec,
         model: &mut TrackModel,
+        hanging_supports: bool,
         warnings: &mut Vec<String>,
     ) -> Result<Option<Self>> {
         let Some(preload) = &track.pad.preload else {
@@ -313,6 +316,14 @@ impl PadPreload {
                 "pad.preload: on two rails every pad is linearised about value = {at_rest} N (the \
                  per-pad linearisation about the static forces under the loads at t = 0 is \
                  one-rail in this version): the loaded pads are as soft as the others"
+            ));
+            return Ok(None);
+        }
+        if hanging_supports {
+            warnings.push(format!(
+                "pad.preload: with hanging sleepers every pad is linearised about value = \
+                 {at_rest} N (the static state on the pads' curve with the sleepers' unilateral \
+                 contacts is not in this version): the loaded pads are as soft as the others"
             ));
             return Ok(None);
         }

@@ -12,6 +12,7 @@ use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::pad_preload::PadPreload;
 use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::static_state::run_supports;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{PadPreloadRecord, ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -27,6 +28,9 @@ struct Probe {
     /// Roll DOF of the sleeper (two rails with rolling sleepers).
     roll_dof: Option<usize>,
     sleeper: usize,
+    /// The contact (index in [`Interaction::forces`]) that is this sleeper's ballast, when it
+    /// hangs.
+    contact: Option<usize>,
 }
 
 /// One load's consistent nodal load at the current step: DOFs and values [N, N m] (four per
@@ -74,6 +78,9 @@ pub struct Simulation {
     /// each step; `None` in a linear run.
     interaction: Option<Interaction>,
     vehicle_buffers: VehicleBuffers,
+    /// The sleepers whose ballast is a unilateral contact: (mesh index, contact index in
+    /// [`Interaction::forces`]).
+    hanging: Vec<(usize, usize)>,
 }
 
 impl Simulation {
@@ -88,22 +95,18 @@ impl Simulation {
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
         let mut warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
-        if !spec.hanging_sleepers.is_empty() {
-            return Err(Error::invalid(
-                "hanging_sleeper",
-                "(given)",
-                "hanging sleepers are resolved by `trackdyn static`; time-domain runs with \
-                 hanging sleepers are not in this version",
-            ));
-        }
         let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;
         let band = run_band_hz(dt, spec.time.duration);
         let mut model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        // Hanging sleepers: their ballast leaves K and C (before the factorisation) and
+        // becomes a unilateral contact of the Interaction.
+        let supports = run_supports(&mut model, spec)?;
         warnings.extend(model.pad.warnings.iter().cloned());
         // A pad with a static curve, in a run from the static state: each pad linearised about
         // its own static force under the loads at t = 0 (its law scaled, its static offset).
-        let pad_preload = PadPreload::for_run(track, spec, &mut model, &mut warnings)?;
+        let pad_preload =
+            PadPreload::for_run(track, spec, &mut model, !supports.is_empty(), &mut warnings)?;
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
         // once), their history the right-hand side of each step. (None on two rails: the
         // assembly refuses a pad law with relaxation there.)
@@ -139,26 +142,22 @@ impl Simulation {
         // The contacts (vehicles' wheels, unilateral supports): their flexibility from the
         // stiffness K_eff is formed from (with the branches' instantaneous stiffness), the
         // branches' history in the loads of each step (`advance`).
-        let interaction = if spec.interaction.is_empty() {
+        let wheels = spec.interaction.wheel_count();
+        let hanging: Vec<(usize, usize)> = supports
+            .iter()
+            .enumerate()
+            .map(|(j, (s, _))| (*s, wheels + j))
+            .collect();
+        let interaction = if spec.interaction.vehicles.is_empty() && supports.is_empty() {
             None
         } else {
-            let supports: Vec<SupportSetup> = spec
-                .interaction
-                .supports
-                .iter()
-                .map(|s| SupportSetup {
-                    dof: mesh.sleeper_dof(s.sleeper),
-                    gap: s.gap,
-                    law: s.law,
-                    label: s.label.clone(),
-                })
-                .collect();
+            let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
             Some(Interaction::with_stiffness(
                 &model,
                 stiffness,
                 spec.time.newmark(),
                 &spec.interaction.vehicles,
-                &supports,
+                &setups,
                 spec.interaction.profile.clone(),
             )?)
         };
@@ -178,6 +177,7 @@ impl Simulation {
                     sleeper_dof: model.bounce_dof(sleeper),
                     roll_dof: model.roll_dof(sleeper),
                     sleeper,
+                    contact: None,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -212,8 +212,16 @@ impl Simulation {
             warnings,
             interaction: None,
             vehicle_buffers: VehicleBuffers::default(),
+            hanging: Vec::new(),
         };
         if let Some(interaction) = interaction {
+            for probe in simulation.probes.iter_mut() {
+                probe.contact = hanging
+                    .iter()
+                    .find(|(s, _)| *s == probe.sleeper)
+                    .map(|(_, c)| *c);
+            }
+            simulation.hanging = hanging;
             simulation.vehicle_buffers = VehicleBuffers::new(&interaction);
             simulation.interaction = Some(interaction);
         } else if spec.time.start_from_static {
@@ -432,6 +440,7 @@ impl Simulation {
     fn sample_probes(&mut self) -> Result<()> {
         let u = self.newmark.displacement();
         let v = self.newmark.velocity();
+        let contact_forces = self.interaction.as_ref().map_or(&[][..], |i| i.forces());
         for (i, probe) in self.probes.iter().enumerate() {
             let support = self.model.sleeper_supports[probe.sleeper];
             let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
@@ -464,12 +473,14 @@ impl Simulation {
                 }
             }
             self.sleeper_displacement[i] = us;
-            match self.two_rails {
-                None => {
+            match (self.two_rails, probe.contact) {
+                // A hanging sleeper: its ballast force is the contact's.
+                (None, Some(c)) => self.ballast_force[i] = contact_forces[c],
+                (None, None) => {
                     self.ballast_force[i] =
                         support.ballast_stiffness * us + support.ballast_damping * vs;
                 }
-                Some(_) => {
+                (Some(_), _) => {
                     // The whole sleeper's ballast: twice the per-rail (half) share.
                     self.ballast_force[i] =
                         2.0 * (support.ballast_stiffness * us + support.ballast_damping * vs);
@@ -614,11 +625,11 @@ impl Simulation {
             next_snapshot += 1;
         }
         let report_every = (total / 500).max(1);
-        let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
+        let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
         envelopes.update_with_pad_branches(
             self.newmark.displacement(),
             self.newmark.velocity(),
-            &[],
+            self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
             self.pad_branches.forces(),
         );
         progress(0, total);
@@ -633,7 +644,7 @@ impl Simulation {
             envelopes.update_with_pad_branches(
                 self.newmark.displacement(),
                 self.newmark.velocity(),
-                &[],
+                self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
                 self.pad_branches.forces(),
             );
             if k % every == 0 {
