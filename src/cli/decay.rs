@@ -11,6 +11,7 @@ use clap::Args;
 use super::floquet::{finish, OutputOptions, RailOption};
 use super::{CliResult, Failure};
 use trackdyn::decay_rate::{self, DecayRates};
+use trackdyn::fe::loads::LoadRail;
 use trackdyn::floquet::{self, decay::track_decay, RailLoad, TrackReceptance};
 use trackdyn::output::{decay_report, hdf5};
 use trackdyn::scenario::Scenario;
@@ -202,13 +203,30 @@ fn from_run(a: DecayArgs) -> CliResult {
         ));
     }
     let scenario = Scenario::from_str(&data.scenario, &a.input)?;
-    if scenario.track.rails != Rails::One {
-        return Err(Failure::input(format!(
-            "{}: a two-rail run; the decay rate of a result file is formed for one-rail runs \
-             ([track] rails = 1) in this build",
-            a.input.display()
-        )));
-    }
+    // On two rails the rate is the loaded rail's: the rail the blow is on (`[[load]] rail`;
+    // "both": the same force on each rail, whose rails move alike, the left one is read).
+    let loaded_rail = (scenario.track.rails == Rails::Two).then(|| {
+        scenario
+            .run
+            .as_ref()
+            .and_then(|run| run.load_rails.first().copied())
+            .unwrap_or_default()
+    });
+    let (rail_table, floquet_load) = match loaded_rail {
+        Some(LoadRail::Right) => match &data.probes.right {
+            Some(right) => (&right.rail_displacement, RailLoad::Left),
+            None => {
+                return Err(Failure::input(format!(
+                    "{}: a two-rail run without the right rail's histories",
+                    a.input.display()
+                )))
+            }
+        },
+        // The right rail's response to a force on it is the left rail's to a force on the
+        // left (the track is symmetric): the Floquet reference is RailLoad::Left.
+        Some(LoadRail::Left) => (&data.probes.rail_displacement, RailLoad::Left),
+        Some(LoadRail::Both) | None => (&data.probes.rail_displacement, RailLoad::Both),
+    };
     let spacing = scenario.track.sleeper_spacing();
     let load_x = position[0];
     if !decay_rate::is_mid_span(load_x, spacing) {
@@ -218,7 +236,7 @@ fn from_run(a: DecayArgs) -> CliResult {
         );
     }
     let rail: Vec<Vec<f64>> = (0..data.probes.x.len())
-        .map(|i| data.probes.rail_displacement.column(i))
+        .map(|i| rail_table.column(i))
         .collect();
     let hammer = decay_rate::hammer_responses(
         dt,
@@ -262,7 +280,7 @@ fn from_run(a: DecayArgs) -> CliResult {
         .collect();
     let r = rates(true, a.third_octave, &lines, &hammer.distances, &responses)?;
     // The same processing of the infinite track's receptances at the same lines.
-    let floquet = track_decay(&scenario.track, &lines, RailLoad::Both)?;
+    let floquet = track_decay(&scenario.track, &lines, floquet_load)?;
     let floquet_rates = rates(
         false,
         a.third_octave,
@@ -284,16 +302,33 @@ fn from_run(a: DecayArgs) -> CliResult {
     json["usable_band_hz"] = serde_json::json!(hammer.usable_band_hz);
     json["tail_ratio"] = serde_json::json!(hammer.tail_ratio);
     json["probes_mirrored"] = serde_json::json!(hammer.mirrored);
+    let mut table = decay_report::table(&summary);
+    let mut title = String::from("track decay rate of the hammer run");
+    if let Some(rail) = loaded_rail {
+        json["loaded_rail"] = serde_json::json!(rail.as_str());
+        let what = match rail {
+            LoadRail::Both => "the same blow on both rails; the left rail's response (both \
+                               rails move alike)"
+                .to_string(),
+            r => format!(
+                "the blow on the {} rail; the {} (loaded) rail's response",
+                r.as_str(),
+                r.as_str()
+            ),
+        };
+        table += &format!("(two rails: {what})\n");
+        title += &format!(", {} rail", rail.as_str());
+        if rail == LoadRail::Both {
+            title += "s";
+        }
+    }
     let stem = stem_of(&a.input);
     finish(
         &a.output,
         json,
-        decay_report::table(&summary),
+        table,
         vec![(
-            decay_report::figure(
-                &summary,
-                &format!("{stem}: track decay rate of the hammer run"),
-            ),
+            decay_report::figure(&summary, &format!("{stem}: {title}")),
             format!(
                 "{stem}_decay_rate{}",
                 if a.third_octave { "_third_octave" } else { "" }

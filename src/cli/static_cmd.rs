@@ -60,15 +60,40 @@ fn figure(s: &StaticState, title: &str) -> Figure {
     let (xr, wr) = pick(&s.x_rail, &s.rail_displacement, 1e3);
     let (xs, ws) = pick(&s.x_sleeper, &s.sleeper_displacement, 1e3);
     let (xp, fp) = pick(&s.x_sleeper, &s.pad_force, 1e-3);
+    let two_rails = !s.right_rail_displacement.is_empty();
     let mut deflection = vec![
-        Series::line("rail", xr, wr),
-        Series::line_markers("sleeper", xs, ws),
+        Series::line(if two_rails { "left rail" } else { "rail" }, xr, wr),
+        Series::line_markers(
+            if two_rails {
+                "sleeper bounce"
+            } else {
+                "sleeper"
+            },
+            xs,
+            ws,
+        ),
     ];
     let mut forces = vec![Series::line_markers(
-        "rail-seat (pad) load = ballast force (static)",
+        if two_rails {
+            "left rail-seat (pad) load"
+        } else {
+            "rail-seat (pad) load = ballast force (static)"
+        },
         xp,
         fp,
     )];
+    if two_rails {
+        let (x, w) = pick(&s.x_rail, &s.right_rail_displacement, 1e3);
+        deflection.insert(1, Series::line("right rail", x, w));
+        let (x, f) = pick(&s.x_sleeper, &s.right_pad_force, 1e-3);
+        forces.push(Series::line_markers("right rail-seat (pad) load", x, f));
+        let (x, f) = pick(&s.x_sleeper, &s.ballast_force, 1e-3);
+        forces.push(Series::line_markers(
+            "ballast force (whole sleeper) = sum of the pads (static)",
+            x,
+            f,
+        ));
+    }
     if !s.hanging.is_empty() {
         let x: Vec<f64> = s.hanging.iter().map(|h| s.x_sleeper[h.0]).collect();
         let u: Vec<f64> = s
@@ -98,7 +123,75 @@ fn figure(s: &StaticState, title: &str) -> Figure {
     ])
 }
 
+/// The two-rail table: the largest deflection of either rail, the sleepers around it with
+/// both rails, bounce, roll, both pads and the whole sleeper's ballast force.
+fn table_two_rails(s: &StaticState) -> String {
+    let mut peak = (0, 0, f64::NEG_INFINITY);
+    for (rail, w) in [&s.rail_displacement, &s.right_rail_displacement]
+        .iter()
+        .enumerate()
+    {
+        for (i, &v) in w.iter().enumerate() {
+            if v > peak.2 {
+                peak = (rail, i, v);
+            }
+        }
+    }
+    let (rail, node, value) = peak;
+    let mut out = format!(
+        "total load {:.3} kN (both rails); largest rail deflection {:.4} mm on the {} rail at \
+         x = {} m\n",
+        s.total_load * 1e-3,
+        value * 1e3,
+        ["left", "right"][rail],
+        s.x_rail[node]
+    );
+    let carried: f64 = s.ballast_force.iter().sum();
+    out += &format!(
+        "ballast forces (whole sleepers) sum to {:.3} kN (the load is carried by the sleepers)\n",
+        carried * 1e-3
+    );
+    let centre = s
+        .x_sleeper
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1 - s.x_rail[node])
+                .abs()
+                .total_cmp(&(b.1 - s.x_rail[node]).abs())
+        })
+        .map_or(0, |(i, _)| i);
+    let n = s.x_sleeper.len();
+    let (first, last) = (centre.saturating_sub(3), (centre + 3).min(n - 1));
+    out +=
+        "sleepers around the largest deflection (roll positive when the left seat moves down):\n";
+    out += "       x [m]   left [mm]  right [mm]  bounce [mm]  roll [mrad]  left pad [kN]  \
+            right pad [kN]  ballast [kN]\n";
+    for i in first..=last {
+        let node = s
+            .x_rail
+            .iter()
+            .position(|&x| (x - s.x_sleeper[i]).abs() < 1e-9)
+            .unwrap_or(0);
+        out += &format!(
+            "{:>12.4} {:>11.4} {:>11.4} {:>12.4} {:>12.5} {:>14.3} {:>15.3} {:>13.3}\n",
+            s.x_sleeper[i],
+            s.rail_displacement[node] * 1e3,
+            s.right_rail_displacement[node] * 1e3,
+            s.sleeper_displacement[i] * 1e3,
+            s.sleeper_roll[i] * 1e3,
+            s.pad_force[i] * 1e-3,
+            s.right_pad_force[i] * 1e-3,
+            s.ballast_force[i] * 1e-3,
+        );
+    }
+    out
+}
+
 fn table(s: &StaticState) -> String {
+    if !s.right_rail_displacement.is_empty() {
+        return table_two_rails(s);
+    }
     let mut out = String::new();
     let (peak_node, peak) =
         s.rail_displacement
@@ -187,7 +280,7 @@ pub fn execute(a: StaticArgs) -> CliResult {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "scenario".into());
-    let document = json!({
+    let mut document = json!({
         "x_rail": state.x_rail,
         "rail_displacement_m": state.rail_displacement,
         "x_sleeper": state.x_sleeper,
@@ -195,6 +288,12 @@ pub fn execute(a: StaticArgs) -> CliResult {
         "pad_force_n": state.pad_force,
         "ballast_force_n": state.ballast_force,
     });
+    if !state.right_rail_displacement.is_empty() {
+        document["rails"] = json!(2);
+        document["right_rail_displacement_m"] = json!(state.right_rail_displacement);
+        document["right_pad_force_n"] = json!(state.right_pad_force);
+        document["sleeper_roll_rad"] = json!(state.sleeper_roll);
+    }
     let fig = figure(&state, &stem);
     super::floquet::finish(
         &a.output,

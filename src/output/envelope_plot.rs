@@ -21,6 +21,9 @@ pub struct EnvelopeData {
     pub envelopes: Vec<(String, Vec<f64>)>,
     /// (name, values) of every dataset in `/supports` (N/m, N s/m, kg).
     pub supports: Vec<(String, Vec<f64>)>,
+    /// Rails of the run: 1, or 2 (the ballast force is then the whole sleeper's, the pad
+    /// envelope covers both pads of a sleeper).
+    pub rails: usize,
 }
 
 impl EnvelopeData {
@@ -69,10 +72,16 @@ pub fn read_envelopes(path: &Path) -> Result<Option<EnvelopeData>> {
         .find(|(n, _)| n == "x_sleeper")
         .map(|(_, v)| v.clone())
         .unwrap_or_default();
+    // A two-rail file's probe rail quantities are rows x probes x 2 (issue 8's layout).
+    let rails = match file.dataset("probes/rail_displacement") {
+        Ok(set) if set.ndim() == 3 => 2,
+        _ => 1,
+    };
     Ok(Some(EnvelopeData {
         x,
         envelopes,
         supports,
+        rails,
     }))
 }
 
@@ -96,17 +105,28 @@ pub fn envelope_figure(data: &EnvelopeData) -> Figure {
             .with_colour(1),
         ]
     };
+    let two_rails = data.rails == 2;
     let mut panels = vec![
         Panel {
-            title: "rail-seat (pad) force of each sleeper over the run (compression positive)"
-                .into(),
+            title: if two_rails {
+                "rail-seat (pad) force of each sleeper over the run, both pads (compression \
+                 positive)"
+            } else {
+                "rail-seat (pad) force of each sleeper over the run (compression positive)"
+            }
+            .into(),
             x_label: "x [m]".into(),
             y_label: "pad force [kN]".into(),
             series: pair("pad_force_max", "pad_force_min", 1e-3, "pad force"),
             y_range: None,
         },
         Panel {
-            title: "ballast force under each sleeper (per rail) over the run".into(),
+            title: if two_rails {
+                "ballast force under each sleeper (whole sleeper) over the run"
+            } else {
+                "ballast force under each sleeper (per rail) over the run"
+            }
+            .into(),
             x_label: "x [m]".into(),
             y_label: "ballast force [kN]".into(),
             series: pair(
@@ -118,7 +138,12 @@ pub fn envelope_figure(data: &EnvelopeData) -> Figure {
             y_range: None,
         },
         Panel {
-            title: "sleeper displacement over the run (down positive)".into(),
+            title: if two_rails {
+                "sleeper bounce over the run (down positive)"
+            } else {
+                "sleeper displacement over the run (down positive)"
+            }
+            .into(),
             x_label: "x [m]".into(),
             y_label: "displacement [mm]".into(),
             series: pair(

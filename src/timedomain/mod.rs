@@ -12,6 +12,7 @@ pub mod interaction;
 pub mod scenario;
 pub mod simulation;
 pub mod static_state;
+pub mod static_two_rails;
 pub mod vehicle_record;
 pub mod vehicle_scenario;
 

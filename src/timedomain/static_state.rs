@@ -19,23 +19,33 @@ use crate::timedomain::interaction::{static_with_supports, StaticFailure, Suppor
 use crate::timedomain::scenario::RunSpec;
 use crate::track::Track;
 
-/// The static state of a track, per rail (one-rail model).
+/// The static state of a track: per rail on the one-rail model; on two rails the left rail in
+/// the one-rail fields, the right rail and the roll beside them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaticState {
     /// Rail node positions [m].
     pub x_rail: Vec<f64>,
-    /// Rail deflection at each node [m], down positive.
+    /// Rail deflection at each node [m], down positive (two rails: the left rail).
     pub rail_displacement: Vec<f64>,
     /// Sleeper positions [m].
     pub x_sleeper: Vec<f64>,
-    /// Sleeper displacement [m], down positive.
+    /// Sleeper displacement [m], down positive (two rails: the bounce, at the centre).
     pub sleeper_displacement: Vec<f64>,
-    /// Rail-seat (pad) force of each sleeper [N], compression positive.
+    /// Rail-seat (pad) force of each sleeper [N], compression positive (two rails: the left
+    /// rail's pad).
     pub pad_force: Vec<f64>,
-    /// Ballast force under each sleeper (per rail) [N], compression positive.
+    /// Ballast force under each sleeper [N], compression positive: per rail on one rail, the
+    /// whole sleeper's vertical force on two rails.
     pub ballast_force: Vec<f64>,
-    /// Total vertical load on the rail at t = 0 [N].
+    /// Total vertical load on the rail(s) at t = 0 [N].
     pub total_load: f64,
+    /// Two rails: the right rail's deflection at each node [m] (empty on one rail).
+    pub right_rail_displacement: Vec<f64>,
+    /// Two rails: the right rail's pad force of each sleeper [N] (empty on one rail).
+    pub right_pad_force: Vec<f64>,
+    /// Two rails: the roll of each sleeper [rad], positive when the left seat moves down
+    /// (empty on one rail, and zero for sleepers that cannot roll).
+    pub sleeper_roll: Vec<f64>,
     /// The hanging sleepers: (mesh index, gap [m], contact force [N]).
     pub hanging: Vec<(usize, f64, f64)>,
 }
@@ -84,12 +94,7 @@ pub fn hanging_supports(
 /// its loads at t = 0.
 pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
     if track.rails == crate::track::Rails::Two {
-        return Err(Error::invalid(
-            "track.rails",
-            2,
-            "`trackdyn static` solves the one-rail track in this version (the same load on \
-             both rails of a two-rail track is the one-rail model): set track.rails = 1",
-        ));
+        return crate::timedomain::static_two_rails::static_state_two_rails(track, spec);
     }
     let mesh = spec.mesh(track)?;
     let line = spec.support_line(track, &mesh)?;
@@ -147,6 +152,9 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
         pad_force,
         ballast_force,
         total_load,
+        right_rail_displacement: Vec::new(),
+        right_pad_force: Vec::new(),
+        sleeper_roll: Vec::new(),
         hanging: hanging
             .iter()
             .zip(&forces)

@@ -133,6 +133,40 @@ pub struct ReceptanceComparison {
     pub usable_top_hz: f64,
 }
 
+impl ReceptanceComparison {
+    /// The comparison of `time_domain` with `floquet` [m/N] at `frequency_hz` [Hz] (all of the
+    /// same length), with its worst deviations; `usable_top_hz` [Hz] is the top of the FFT's
+    /// usable band.
+    pub fn new(
+        label: String,
+        frequency_hz: Vec<f64>,
+        time_domain: Vec<C64>,
+        floquet: Vec<C64>,
+        usable_top_hz: f64,
+    ) -> Self {
+        let mut worst_db = (0.0f64, 0.0);
+        let mut worst_deg = (0.0f64, 0.0);
+        for ((f, g), w) in frequency_hz.iter().zip(&time_domain).zip(&floquet) {
+            let (db, deg) = db_deg(*g, *w);
+            if db.abs() > worst_db.0.abs() {
+                worst_db = (db, *f);
+            }
+            if deg.abs() > worst_deg.0.abs() {
+                worst_deg = (deg, *f);
+            }
+        }
+        ReceptanceComparison {
+            label,
+            frequency_hz,
+            time_domain,
+            floquet,
+            worst_db,
+            worst_deg,
+            usable_top_hz,
+        }
+    }
+}
+
 /// Impulse runs at `force_x` [m] (a 0.4 ms half-sine: first spectral zero 3.7 kHz), FFT
 /// receptance of the rail under the load and of the nearest sleeper, compared with the
 /// Floquet receptance over [`Tolerances::IMPULSE_BAND_HZ`].
@@ -183,31 +217,16 @@ pub fn impulse_comparison(
         })
         .collect::<Result<_>>()?;
     let build = |which: usize, name: &str| {
-        let time_domain: Vec<C64> = picks.iter().map(|&k| fft.receptance[which][k]).collect();
-        let reference: Vec<C64> = floquet
-            .iter()
-            .map(|p| if which == 0 { p.0 } else { p.1 })
-            .collect();
-        let mut worst_db = (0.0f64, 0.0);
-        let mut worst_deg = (0.0f64, 0.0);
-        for ((f, g), w) in frequency_hz.iter().zip(&time_domain).zip(&reference) {
-            let (db, deg) = db_deg(*g, *w);
-            if db.abs() > worst_db.0.abs() {
-                worst_db = (db, *f);
-            }
-            if deg.abs() > worst_deg.0.abs() {
-                worst_deg = (deg, *f);
-            }
-        }
-        ReceptanceComparison {
-            label: format!("{label}, {name}"),
-            frequency_hz: frequency_hz.clone(),
-            time_domain,
-            floquet: reference,
-            worst_db,
-            worst_deg,
-            usable_top_hz: fft.usable_band_hz[1],
-        }
+        ReceptanceComparison::new(
+            format!("{label}, {name}"),
+            frequency_hz.clone(),
+            picks.iter().map(|&k| fft.receptance[which][k]).collect(),
+            floquet
+                .iter()
+                .map(|p| if which == 0 { p.0 } else { p.1 })
+                .collect(),
+            fft.usable_band_hz[1],
+        )
     };
     Ok([
         build(0, "rail under the load"),

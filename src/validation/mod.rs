@@ -7,6 +7,7 @@ pub mod floquet_two_rails;
 pub mod moving;
 pub mod pads;
 pub mod pads_time;
+pub mod two_rails_fe;
 pub mod vehicle;
 
 use serde::{Deserialize, Serialize};

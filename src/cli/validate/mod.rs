@@ -18,6 +18,7 @@ mod floquet_two_rails;
 mod moving;
 mod pads;
 mod paper;
+mod two_rails_time;
 mod vehicle;
 
 #[derive(Debug, Args)]
@@ -84,6 +85,7 @@ const SECTIONS: &[SectionFn] = &[
     paper::section,
     floquet_two_rails::section,
     cross::section,
+    two_rails_time::section,
     pads::section,
     moving::section,
     vehicle::section,

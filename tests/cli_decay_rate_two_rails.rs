@@ -1,0 +1,96 @@
+//! Issue 8, item 4: `trackdyn decay-rate RESULT.h5` on a two-rail run. The hammer test of
+//! `scenarios/decay_rate_hammer.toml` on the two-rail Table 1 track with the blow on the
+//! RIGHT rail: the rate is the loaded (right) rail's, the document says so (`loaded_rail`),
+//! and it agrees with the Floquet rate of the same load processed the same way (the
+//! decomposition of `two_rails.md`) in every one-third-octave band 100-2500 Hz within the
+//! one-rail test's bounds (`tests/cli_decay_rate.rs`: 1 dB/m and 10 %). The same result file's
+//! envelope plot titles the ballast force the whole sleeper's (not "per rail").
+
+use std::process::Command;
+
+use serde_json::Value;
+
+const HAMMER: &str = include_str!("../scenarios/decay_rate_hammer.toml");
+
+fn trackdyn(dir: &std::path::Path, args: &[&str]) -> (i32, String, Vec<u8>) {
+    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        out.stdout,
+    )
+}
+
+#[test]
+fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        "[track]\nrails = 2\n\n{}",
+        HAMMER.replace(
+            "at = 0.3                     # [m]: mid-span",
+            "rail = \"right\"\nat = 0.3                     # [m]: mid-span"
+        )
+    );
+    assert!(text.contains("rail = \"right\""));
+    std::fs::write(dir.path().join("hammer.toml"), text).unwrap();
+    let (code, err, _) = trackdyn(dir.path(), &["run", "hammer.toml"]);
+    assert_eq!(code, 0, "{err}");
+    let envelopes =
+        trackdyn::output::envelope_plot::read_envelopes(&dir.path().join("decay_rate_hammer.h5"))
+            .unwrap()
+            .expect("a run writes its envelopes");
+    assert_eq!(envelopes.rails, 2);
+    let figure = trackdyn::output::envelope_plot::envelope_figure(&envelopes);
+    let titles: Vec<&str> = figure.panels.iter().map(|p| p.title.as_str()).collect();
+    assert!(
+        titles
+            .iter()
+            .any(|t| t.contains("ballast force") && t.contains("(whole sleeper)")),
+        "{titles:?}"
+    );
+    assert!(!titles.iter().any(|t| t.contains("per rail")), "{titles:?}");
+    let (code, err, out) = trackdyn(
+        dir.path(),
+        &[
+            "decay-rate",
+            "decay_rate_hammer.h5",
+            "--third-octave",
+            "--json",
+            "--to",
+            "2900",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let r: Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(r["source"], "time-domain");
+    assert_eq!(r["loaded_rail"], "right");
+    let mut checked = 0;
+    for (i, band) in r["frequency_hz"].as_array().unwrap().iter().enumerate() {
+        let band = band.as_f64().unwrap();
+        let td = r["decay_rate_db_per_m"][i].as_f64().unwrap();
+        let fl = r["floquet_decay_rate_db_per_m"][i].as_f64().unwrap();
+        if (100.0..=2500.0).contains(&band) {
+            println!("{band} Hz: run {td:.3}, Floquet {fl:.3} dB/m");
+            assert!(
+                (td - fl).abs() <= 1.0 && (td / fl - 1.0).abs() <= 0.1,
+                "{band}: {td} vs {fl}"
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 15);
+    let (code, _, out) = trackdyn(
+        dir.path(),
+        &["decay-rate", "decay_rate_hammer.h5", "--third-octave"],
+    );
+    assert_eq!(code, 0);
+    let table = String::from_utf8_lossy(&out);
+    assert!(
+        table.contains("the blow on the right rail; the right (loaded) rail's response"),
+        "{table}"
+    );
+}
