@@ -27,9 +27,9 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::assemble::TrackModel;
 use crate::fe::frequency::FrequencyResponse;
 use crate::fe::loads::{consistent_load, Load, LoadKind, LoadRail, PulseShape};
-use crate::fe::mesh::Mesh;
 use crate::fe::two_rails::Matrices;
 use crate::floquet::{RailLoad, TrackReceptance};
+use crate::mesh::Mesh;
 use crate::signal::{fft_receptance, FftOptions};
 use crate::track::{Rails, Track};
 
