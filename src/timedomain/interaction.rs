@@ -37,6 +37,12 @@ use crate::newmark::local::{LocalFailure, LocalSolver};
 use crate::newmark::{effective_stiffness, FaerCholesky, Newmark, NewmarkParameters, SolverKind};
 use crate::vehicle::{Vehicle, VehicleModel};
 
+/// Most fixed-point iterations of the static wheel loads ([`Interaction::start`]).
+const STATIC_ITERATIONS: usize = 100;
+/// Their convergence: the largest change of a wheel load below this fraction of the largest
+/// static wheel load.
+const STATIC_TOLERANCE: f64 = 1e-13;
+
 /// A vehicle with its contact law and the defects of its wheels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleSetup {
@@ -83,6 +89,8 @@ struct VehicleRun {
 struct WheelContact {
     vehicle: usize,
     wheel: usize,
+    /// The rail it rolls on (0: the only or the left rail, 1: the right rail).
+    rail: usize,
     dof: usize,
     offset: f64,
     defect: Option<WheelFlat>,
@@ -114,7 +122,10 @@ pub struct Interaction {
     vehicles: Vec<VehicleRun>,
     wheels: Vec<WheelContact>,
     supports: Vec<SupportContact>,
-    profile: RailProfile,
+    /// The surface of each rail.
+    profiles: Vec<RailProfile>,
+    /// DOF offset of each rail ([`TrackModel::rail_offset`]).
+    rail_offsets: Vec<usize>,
     solver: LocalSolver,
     force: Vec<f64>,
     compression: Vec<f64>,
@@ -132,18 +143,23 @@ fn rail_coupling(
     model_mesh: &crate::fe::mesh::Mesh,
     section: &crate::fe::element::BeamSection,
     x: f64,
+    rail_offset: usize,
 ) -> Option<(Coupling, usize, f64)> {
     let (element, xi) = model_mesh.locate(x)?;
-    let (dofs, weights) = consistent_load(model_mesh, section, x).ok()?;
+    let (mut dofs, weights) = consistent_load(model_mesh, section, x).ok()?;
+    for d in dofs.iter_mut() {
+        *d += rail_offset;
+    }
     Some((Coupling::new(&dofs, &weights), element, xi))
 }
 
 impl Interaction {
     /// Prepares the contacts of `vehicles` and `supports` on the track `model`, whose
-    /// integrator uses `parameters`; `profile` is the rail's surface. Builds each vehicle's
-    /// integrator and the selected inverse of the track's effective stiffness (the same
-    /// matrix the track's integrator factors). Errors when a wheel starts off the track, a
-    /// defect names a wheel the vehicle does not have, or a DOF is out of range.
+    /// integrator uses `parameters`; `profile` is the rail's surface (on two rails: of both
+    /// rails). Builds each vehicle's integrator and the selected inverse of the track's
+    /// effective stiffness (the same matrix the track's integrator factors). Errors when a
+    /// wheel starts off the track, a defect names a wheel the vehicle does not have, or a DOF
+    /// is out of range.
     pub fn new(
         model: &TrackModel,
         parameters: NewmarkParameters,
@@ -151,12 +167,45 @@ impl Interaction {
         supports: &[SupportSetup],
         profile: RailProfile,
     ) -> Result<Self> {
+        let profiles = vec![profile; model.rail_count()];
+        Self::on_rails(model, parameters, vehicles, supports, profiles)
+    }
+
+    /// As [`Interaction::new`] with a surface per rail (`profiles`: one per rail of `model`,
+    /// left then right). On a two-rail track every vehicle is the whole vehicle built from
+    /// its per-rail half ([`VehicleModel::on_two_rails`]): each wheel a wheelset with a
+    /// wheel on each rail (contacts ordered by wheelset, left then right); a wheel defect is
+    /// on both wheels of its wheelset (a flat comes from the wheelset sliding: both wheels
+    /// at the same angle).
+    pub fn on_rails(
+        model: &TrackModel,
+        parameters: NewmarkParameters,
+        vehicles: &[VehicleSetup],
+        supports: &[SupportSetup],
+        profiles: Vec<RailProfile>,
+    ) -> Result<Self> {
+        let rails = model.rail_count();
+        if profiles.len() != rails {
+            return Err(Error::Numerical(format!(
+                "{} rail profile(s) for a track with {rails} rail(s)",
+                profiles.len()
+            )));
+        }
+        let rail_offsets: Vec<usize> = (0..rails).map(|r| model.rail_offset(r)).collect();
+        let vehicle_model = |v: &Vehicle| {
+            let half = v.model();
+            if rails == 2 {
+                half.on_two_rails()
+            } else {
+                half
+            }
+        };
         let [a0, a1, ..] = parameters.coefficients();
         let layout = model.chain_layout();
         let effective = effective_stiffness(&model.mass, &model.damping, &model.stiffness, a0, a1);
         let wheel_total: usize = vehicles
             .iter()
-            .map(|v| v.vehicle.model().wheel_count())
+            .map(|v| vehicle_model(&v.vehicle).wheel_count())
             .sum();
         let mut flexibility =
             ChainInverse::new(&effective, &layout, 2 * wheel_total + supports.len() + 2)?;
@@ -173,13 +222,14 @@ impl Interaction {
                     "a wheel-rail contact law has no damping",
                 ));
             }
-            let vm = setup.vehicle.model();
+            let axles = setup.vehicle.model().wheel_count();
+            let vm = vehicle_model(&setup.vehicle);
             for (wheel, flat) in &setup.defects {
-                if *wheel >= vm.wheel_count() {
+                if *wheel >= axles {
                     return Err(Error::invalid(
                         "wheel_defect.wheel",
                         wheel + 1,
-                        &format!("{key} has {} wheel(s), numbered from 1", vm.wheel_count()),
+                        &format!("{key} has {axles} wheel(s), numbered from 1"),
                     ));
                 }
                 flat.validate("wheel_defect")?;
@@ -214,8 +264,11 @@ impl Interaction {
             let first_contact = wheels.len();
             for w in 0..nw {
                 let offset = vm.wheel_offsets[w];
+                let rail = vm.wheel_rails[w];
+                // The wheel's index in the per-rail half (its wheelset on two rails).
+                let axle = if rails == 2 { w / 2 } else { w };
                 let x = setup.vehicle.wheel_position(offset, 0.0);
-                if rail_coupling(&model.mesh, &model.section, x).is_none() {
+                if rail_coupling(&model.mesh, &model.section, x, 0).is_none() {
                     return Err(Error::invalid(
                         &format!("{key}.start"),
                         setup.vehicle.start,
@@ -229,10 +282,15 @@ impl Interaction {
                 }
                 wheels.push(WheelContact {
                     vehicle: v,
-                    wheel: w,
+                    wheel: axle,
+                    rail,
                     dof: vm.wheel_dofs[w],
                     offset,
-                    defect: setup.defects.iter().find(|(i, _)| *i == w).map(|(_, f)| *f),
+                    defect: setup
+                        .defects
+                        .iter()
+                        .find(|(i, _)| *i == axle)
+                        .map(|(_, f)| *f),
                     coupling: Coupling::default(),
                     response: flexibility.new_response(),
                     position: x,
@@ -289,7 +347,8 @@ impl Interaction {
             vehicles: runs,
             wheels,
             supports: support_runs,
-            profile,
+            profiles,
+            rail_offsets,
             solver: LocalSolver::new(contacts),
             force: vec![0.0; contacts],
             compression: vec![0.0; contacts],
@@ -331,8 +390,9 @@ impl Interaction {
         for (j, w) in self.wheels.iter_mut().enumerate() {
             let vehicle = &self.vehicles[w.vehicle].setup.vehicle;
             let x = vehicle.wheel_position(w.offset, t);
-            let (coupling, element, xi) = rail_coupling(&self.model_mesh, &self.section, x)
-                .ok_or_else(|| {
+            let offset = self.rail_offsets[w.rail];
+            let (coupling, element, xi) =
+                rail_coupling(&self.model_mesh, &self.section, x, offset).ok_or_else(|| {
                 Error::Numerical(format!(
                     "vehicle[{}] wheel {} (contact {j}) left the meshed track [{}, {}] m at t = {t} s \
                      (x = {x} m)",
@@ -349,7 +409,7 @@ impl Interaction {
                 particular_compliance(&self.section, self.model_mesh.element_length(), xi, xi);
             w.position = x;
             let e = w.defect.map_or(0.0, |f| f.drop(vehicle.rolled(t)));
-            w.irregularity = self.profile.elevation(x) - e;
+            w.irregularity = self.profiles[w.rail].elevation(x) - e;
         }
         Ok(())
     }
@@ -360,7 +420,7 @@ impl Interaction {
         let (a, b) = (&self.wheels[j], &self.wheels[k]);
         if j == k {
             a.particular
-        } else if a.element == b.element {
+        } else if a.element == b.element && a.rail == b.rail {
             particular_compliance(&self.section, self.model_mesh.element_length(), a.xi, b.xi)
         } else {
             0.0
@@ -377,14 +437,24 @@ impl Interaction {
         w
     }
 
+    /// The label of wheel contact `j`: `vehicle[0] wheel 3` (one rail), `vehicle[0] wheel 3
+    /// left` (two rails: the wheel of wheelset 3 on the left rail).
+    pub fn wheel_label(&self, j: usize) -> String {
+        let w = &self.wheels[j];
+        let side = match (self.rail_offsets.len(), w.rail) {
+            (1, _) => "",
+            (_, 0) => " left",
+            _ => " right",
+        };
+        format!("vehicle[{}] wheel {}{side}", w.vehicle, w.wheel + 1)
+    }
+
     fn describe(&self, contact: usize) -> String {
         if contact < self.wheels.len() {
-            let w = &self.wheels[contact];
             format!(
-                "vehicle[{}] wheel {} at x = {} m",
-                w.vehicle,
-                w.wheel + 1,
-                w.position
+                "{} at x = {} m",
+                self.wheel_label(contact),
+                self.wheels[contact].position
             )
         } else {
             self.supports[contact - self.wheels.len()]
@@ -428,7 +498,13 @@ impl Interaction {
         let mut force = external.to_vec();
         let mut u = vec![0.0; n];
         if from_static {
-            // Wheel loads by statics (the vehicles are statically determinate).
+            // Wheel loads by statics with the wheels held level (`F0`), then, for a vehicle
+            // that is not statically determinate on its wheels (a car on two rails),
+            // `F = F0 - S z_w(F)` by fixed-point iteration with the track's static response
+            // (`S`, the vehicle's condensed stiffness, is small against the track's and the
+            // contact's: it contracts by about `S / k_track`). On one rail `S = 0`: one pass.
+            let mut held = vec![0.0; nwheels];
+            let mut condensed = Vec::with_capacity(self.vehicles.len());
             for run in &self.vehicles {
                 let loads = run.model.static_wheel_loads()?;
                 for (w, p) in loads.iter().enumerate() {
@@ -439,58 +515,96 @@ impl Interaction {
                             self.describe(j)
                         )));
                     }
+                    held[j] = *p;
                     self.force[j] = *p;
                 }
+                condensed.push(run.model.wheel_condensed_stiffness()?);
+            }
+            let mut cholesky = FaerCholesky::new(&model.stiffness)?;
+            let setups: Vec<SupportSetup> = self.supports.iter().map(|s| s.setup.clone()).collect();
+            let scale = held.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+            let mut wheel_displacement = vec![0.0; nwheels];
+            let mut converged = false;
+            for _ in 0..STATIC_ITERATIONS {
+                force.copy_from_slice(external);
+                for j in 0..nwheels {
+                    self.wheels[j].coupling.scatter(self.force[j], &mut force);
+                }
+                u.copy_from_slice(&force);
+                cholesky.solve_in_place(&mut u);
+                if !setups.is_empty() {
+                    let (solution, forces) =
+                        static_with_supports(&model.stiffness, &self.layout, &force, &setups)
+                            .map_err(|e| match e {
+                                StaticFailure::Contact(e) => self.failure(
+                                    LocalFailure {
+                                        contact: e.contact + nwheels,
+                                        ..e
+                                    },
+                                    0.0,
+                                ),
+                                StaticFailure::Other(e) => e,
+                            })?;
+                    u.copy_from_slice(&solution);
+                    for (j, f) in forces.iter().enumerate() {
+                        self.force[nwheels + j] = *f;
+                        self.compression[nwheels + j] =
+                            self.supports[j].coupling.dot(&u) - setups[j].gap;
+                        self.supports[j].coupling.scatter(-f, &mut force);
+                    }
+                }
+                // Wheels sit on the deflected rail with their static compression.
+                for (j, z) in wheel_displacement.iter_mut().enumerate() {
+                    let rail = self.rail_under_wheel(j, &u, &self.force[..nwheels]);
+                    let law = self.vehicles[self.wheels[j].vehicle].setup.contact;
+                    let delta = law.static_compression(self.force[j]);
+                    self.compression[j] = delta;
+                    self.wheels[j].rail_displacement = rail;
+                    *z = delta + rail - self.wheels[j].irregularity;
+                }
+                let mut change = 0.0f64;
+                for (run, s) in self.vehicles.iter().zip(&condensed) {
+                    let nw = run.model.wheel_count();
+                    let first = run.first_contact;
+                    for a in 0..nw {
+                        let mut f = held[first + a];
+                        for b in 0..nw {
+                            f -= s[a * nw + b] * wheel_displacement[first + b];
+                        }
+                        change = change.max((f - self.force[first + a]).abs());
+                        self.force[first + a] = f;
+                    }
+                }
+                if change <= STATIC_TOLERANCE * scale {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                return Err(Error::Numerical(format!(
+                    "the static wheel loads did not converge in {STATIC_ITERATIONS} iterations \
+                     (the vehicles' suspension is too stiff against the track for the \
+                     fixed-point iteration): start with time.start_from_static = false"
+                )));
             }
             for j in 0..nwheels {
-                self.wheels[j].coupling.scatter(self.force[j], &mut force);
-            }
-            let mut linear = force.clone();
-            FaerCholesky::new(&model.stiffness)?.solve_in_place(&mut linear);
-            u.copy_from_slice(&linear);
-            if !self.supports.is_empty() {
-                let setups: Vec<SupportSetup> =
-                    self.supports.iter().map(|s| s.setup.clone()).collect();
-                let (solution, forces) =
-                    static_with_supports(&model.stiffness, &self.layout, &force, &setups).map_err(
-                        |e| match e {
-                            StaticFailure::Contact(e) => self.failure(
-                                LocalFailure {
-                                    contact: e.contact + nwheels,
-                                    ..e
-                                },
-                                0.0,
-                            ),
-                            StaticFailure::Other(e) => e,
-                        },
-                    )?;
-                u.copy_from_slice(&solution);
-                for (j, f) in forces.iter().enumerate() {
-                    self.force[nwheels + j] = *f;
-                    self.compression[nwheels + j] =
-                        self.supports[j].coupling.dot(&u) - setups[j].gap;
-                    self.supports[j].coupling.scatter(-f, &mut force);
+                if self.force[j].partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+                    return Err(Error::Numerical(format!(
+                        "{}: static wheel load {} N is not a compression",
+                        self.describe(j),
+                        self.force[j]
+                    )));
                 }
             }
-            // Wheels sit on the deflected rail with their static compression.
-            let rail: Vec<f64> = (0..nwheels)
-                .map(|j| self.rail_under_wheel(j, &u, &self.force[..nwheels]))
-                .collect();
             for run in self.vehicles.iter_mut() {
                 let nw = run.model.wheel_count();
-                let mut wheel_displacement = vec![0.0; nw];
-                for (w, z) in wheel_displacement.iter_mut().enumerate() {
-                    let c = &mut self.wheels[run.first_contact + w];
-                    let p = self.force[run.first_contact + w];
-                    let delta = run.setup.contact.static_compression(p);
-                    self.compression[run.first_contact + w] = delta;
-                    c.rail_displacement = rail[run.first_contact + w];
-                    *z = delta + c.rail_displacement - c.irregularity;
-                }
-                let z = run.model.static_displacement(&wheel_displacement)?;
+                let first = run.first_contact;
+                let z = run
+                    .model
+                    .static_displacement(&wheel_displacement[first..first + nw])?;
                 let mut f = run.model.load.clone();
                 for (w, &dof) in run.model.wheel_dofs.iter().enumerate() {
-                    f[dof] -= self.force[run.first_contact + w];
+                    f[dof] -= self.force[first + w];
                 }
                 run.start_force = f.clone();
                 let zero = vec![0.0; z.len()];
@@ -676,6 +790,11 @@ impl Interaction {
     /// Contact compressions [m] (wheels, then supports).
     pub fn compressions(&self) -> &[f64] {
         &self.compression
+    }
+
+    /// The rail of each wheel: 0 (the only or the left rail), 1 (the right rail).
+    pub fn wheel_rails(&self) -> impl Iterator<Item = usize> + '_ {
+        self.wheels.iter().map(|w| w.rail)
     }
 
     /// Position of each wheel [m].

@@ -733,6 +733,7 @@ impl RunSpec {
         }
         warnings.extend(vehicle_scenario::validate(
             &self.interaction,
+            if track.rails == Rails::One { 1 } else { 2 },
             &mesh,
             (inner_start, inner_end),
             duration,

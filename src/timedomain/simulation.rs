@@ -200,12 +200,20 @@ impl Simulation {
                     label: s.label.clone(),
                 })
                 .collect();
-            simulation.interaction = Some(Interaction::new(
+            let left = spec.interaction.profile.clone();
+            let profiles = match simulation.model.rail_count() {
+                1 => vec![left],
+                _ => {
+                    let right = spec.interaction.right_profile.clone();
+                    vec![left.clone(), right.unwrap_or(left)]
+                }
+            };
+            simulation.interaction = Some(Interaction::on_rails(
                 &simulation.model,
                 spec.time.newmark(),
                 &spec.interaction.vehicles,
                 &supports,
-                spec.interaction.profile.clone(),
+                profiles,
             )?);
             simulation.vehicle_buffers =
                 VehicleBuffers::new(simulation.interaction.as_ref().expect("just set"));

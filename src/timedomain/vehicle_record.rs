@@ -193,10 +193,12 @@ pub fn layout(
     let mut wheel_labels = Vec::new();
     let mut wheel_vehicle = Vec::new();
     let mut vehicle_dofs = Vec::new();
+    let mut contact = 0;
     for (v, model) in interaction.vehicle_models().enumerate() {
-        for w in 0..model.wheel_count() {
-            wheel_labels.push(format!("vehicle[{v}] wheel {}", w + 1));
+        for _ in 0..model.wheel_count() {
+            wheel_labels.push(interaction.wheel_label(contact));
             wheel_vehicle.push(v);
+            contact += 1;
         }
         vehicle_dofs.push(
             model

@@ -3,7 +3,11 @@
 //! the [`InteractionSpec`] of a [`crate::timedomain::RunSpec`]: the vehicles with their contact
 //! law and wheel defects, and the rail's profile. On a one-rail track a vehicle is the
 //! **per-rail half** of a real one (half the body and bogie masses and inertias, one wheel
-//! per axle, one primary spring per wheel, one secondary spring per bogie side).
+//! per axle, one primary spring per wheel, one secondary spring per bogie side). On a two-rail
+//! track the same tables describe the same vehicle: the whole vehicle is its per-rail half
+//! mirrored, each wheel a wheelset with a wheel on each rail, bounce and roll
+//! ([`crate::vehicle::VehicleModel::on_two_rails`]); a `[[wheel_defect]]` is on both wheels of
+//! its wheelset.
 //!
 //! | key | unit | default | meaning |
 //! | --- | --- | --- | --- |
@@ -35,6 +39,7 @@
 //! | `irregularity.at`, `irregularity.half_width` | m | required | dipped joint: the joint and the reach of the dip on each side |
 //! | `irregularity.depth` or `irregularity.angle` | m or rad | one required | dipped joint: depth at the joint, or total kink angle `2 alpha` there |
 //! | `irregularity.shape` | - | `"cosine"` | dipped joint: `"cosine"` (Kabo et al. 2006) or `"v"` |
+//! | `irregularity.rail` | - | `"both"` | two-rail tracks: `"left"`, `"right"` or `"both"` (the same profile, the same random realisation, on each rail) |
 //! | `wheel_defect.kind` | - | required | `"flat"` |
 //! | `wheel_defect.vehicle` | - | 0 | index of the `[[vehicle]]` table (0-based, as `vehicle[0]` in messages) |
 //! | `wheel_defect.wheel` | - | 1 | the wheel, counted from the leading one (1-based) |
@@ -57,6 +62,7 @@ use crate::irregularity::{
 };
 use crate::newmark::NewmarkParameters;
 use crate::timedomain::interaction::VehicleSetup;
+use crate::timedomain::scenario::LoadRailName;
 use crate::timedomain::scenario::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 use crate::vehicle::{Car, QuarterCar, Vehicle, VehicleKind, STANDARD_GRAVITY};
 
@@ -201,6 +207,8 @@ pub struct IrregularityTable {
     pub angle: Option<f64>,
     /// Joint shape.
     pub shape: Option<DipShapeName>,
+    /// The rail it is on (two-rail tracks; default both).
+    pub rail: Option<LoadRailName>,
 }
 
 /// Wheel defect kind names.
@@ -275,8 +283,14 @@ pub struct SleeperSupport {
 pub struct InteractionSpec {
     /// The vehicles, their contact law and wheel defects.
     pub vehicles: Vec<VehicleSetup>,
-    /// The rail's surface (sum of the irregularities).
+    /// The rail's surface (sum of the irregularities); on two rails the left rail's.
     pub profile: RailProfile,
+    /// The right rail's surface when it differs from the left one (an irregularity with
+    /// `rail = "left"` or `"right"`); `None`: the same surface on both rails.
+    pub right_profile: Option<RailProfile>,
+    /// The first `[[irregularity]]` with a `rail` key other than `"both"` (refused on one
+    /// rail).
+    pub sided_irregularity: Option<usize>,
     /// Unilateral supports of sleepers (hanging sleepers; set by the non-uniform supports).
     pub supports: Vec<SleeperSupport>,
 }
@@ -792,6 +806,21 @@ impl<'a> VehicleTables<'a> {
             .enumerate()
             .map(|(i, t)| t.to_irregularity(i, mesh, dir))
             .collect::<Result<Vec<_>>>()?;
+        // Per rail: a part without `rail` (or "both") is on both rails, the same profile.
+        let rail_of = |i: usize| self.irregularities[i].rail.unwrap_or(LoadRailName::Both);
+        let sided_irregularity = (0..parts.len()).find(|&i| rail_of(i) != LoadRailName::Both);
+        let on = |side: LoadRailName| RailProfile {
+            parts: parts
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| rail_of(*i) == LoadRailName::Both || rail_of(*i) == side)
+                .map(|(_, p)| p.clone())
+                .collect(),
+        };
+        let (profile, right_profile) = match sided_irregularity {
+            None => (RailProfile { parts }, None),
+            Some(_) => (on(LoadRailName::Left), Some(on(LoadRailName::Right))),
+        };
         let mut setups: Vec<VehicleSetup> = vehicles
             .iter()
             .map(|&vehicle| VehicleSetup {
@@ -813,7 +842,9 @@ impl<'a> VehicleTables<'a> {
         }
         Ok(InteractionSpec {
             vehicles: setups,
-            profile: RailProfile { parts },
+            profile,
+            right_profile,
+            sided_irregularity,
             supports: Vec::new(),
         })
     }
@@ -834,7 +865,8 @@ fn excitation_scales(
             "sleeper passing".to_string(),
             speed / sleeper_spacing,
         ));
-        for part in &spec.profile.parts {
+        let right = spec.right_profile.iter().flat_map(|p| p.parts.iter());
+        for part in spec.profile.parts.iter().chain(right) {
             let (length, what) = match part {
                 RailIrregularity::Sinusoid(s) => (s.wavelength, "wavelength of the sinusoid"),
                 RailIrregularity::Random(p) => (p.shortest, "shortest wavelength of the spectrum"),
@@ -873,8 +905,10 @@ fn excitation_scales(
 /// [s]), and at least [`MIN_STEPS_PER_LOAD_SCALE`] steps per excitation time scale (sleeper
 /// passing, irregularity, flat; a warning below [`ADVISED_STEPS_PER_LOAD_SCALE`]). Returns the
 /// warnings.
+#[allow(clippy::too_many_arguments)]
 pub fn validate(
     spec: &InteractionSpec,
+    rails: usize,
     mesh: &Mesh,
     inner: (f64, f64),
     duration: f64,
@@ -882,6 +916,14 @@ pub fn validate(
     sleeper_spacing: f64,
 ) -> Result<Vec<String>> {
     let mut warnings = Vec::new();
+    if let (1, Some(i)) = (rails, spec.sided_irregularity) {
+        return Err(Error::invalid(
+            &format!("irregularity[{i}].rail"),
+            "(left or right)",
+            "a one-rail track (track.rails = 1, the default) has no left or right rail: remove \
+             the key, or set track.rails = 2",
+        ));
+    }
     let (lo, hi) = inner;
     let range = format!(
         "the meshed track spans [{}, {}] m, its interior outside the absorbing zones [{lo}, {hi}] m",

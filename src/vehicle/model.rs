@@ -27,6 +27,8 @@ pub struct VehicleModel {
     pub wheel_dofs: Vec<usize>,
     /// Distance of each wheel behind the leading wheel [m].
     pub wheel_offsets: Vec<f64>,
+    /// The rail of each wheel: 0 (the only rail, or the left one), 1 (the right one).
+    pub wheel_rails: Vec<usize>,
 }
 
 /// Adds the spring (or dashpot) `value` acting on the extension `a . z` (a spring between two
@@ -57,6 +59,7 @@ impl VehicleModel {
                 dof_units: vec!["m"],
                 wheel_dofs: vec![0],
                 wheel_offsets: vec![0.0],
+                wheel_rails: vec![0],
             },
             VehicleKind::QuarterCar(q) => {
                 let n = 3;
@@ -85,6 +88,7 @@ impl VehicleModel {
                     dof_units: vec!["m", "m", "m"],
                     wheel_dofs: vec![0],
                     wheel_offsets: vec![0.0],
+                    wheel_rails: vec![0],
                 }
             }
             VehicleKind::Car(car) => {
@@ -157,10 +161,84 @@ impl VehicleModel {
                     load,
                     dof_names: names,
                     dof_units: units,
+                    wheel_rails: vec![0; wheel_dofs.len()],
                     wheel_dofs,
                     wheel_offsets,
                 }
             }
+        }
+    }
+
+    /// The whole vehicle on a two-rail track from its per-rail half (this model, one rail):
+    /// the left and the right half share every DOF but the wheels' (the body's and bogies'
+    /// bounce and pitch carry both halves: their masses, inertias, springs and loads double),
+    /// and every wheel becomes a **wheelset**, a left and a right wheel whose displacements
+    /// `z_left`, `z_right` [m] are its DOFs: the wheelset's bounce is their mean and its roll
+    /// `(z_left - z_right) / (2 a)` (positive when the left wheel moves down, as a sleeper's;
+    /// `a` half the distance of the rails). Each half keeps its primary springs above its wheel,
+    /// so a wheelset has the mass `2 m_u`, the roll inertia `2 m_u a^2` (its mass at the
+    /// rails) and the roll stiffness `2 k_p a^2` against its bogie (`k_p` per wheel); the bogies
+    /// and the body do not roll (a planar car carrying a wheelset roll). The energy is the
+    /// sum of the two halves', `M = L^T M_half L + R^T M_half R` (likewise `C`, `K`, and the
+    /// loads), so a symmetric motion is the half-vehicle's exactly. Wheels are ordered by
+    /// wheelset, left then right (`wheel_rails` 0, 1); the right wheels' DOFs follow the
+    /// half's DOFs.
+    pub fn on_two_rails(&self) -> VehicleModel {
+        let n1 = self.dof_count();
+        let nw = self.wheel_count();
+        let n = n1 + nw;
+        // Where each half's DOFs go: the left half in place, the right half's wheels after.
+        let left: Vec<usize> = (0..n1).collect();
+        let mut right = left.clone();
+        for (w, &dof) in self.wheel_dofs.iter().enumerate() {
+            right[dof] = n1 + w;
+        }
+        let mirror = |a: &DMatrix<f64>| {
+            let mut out = DMatrix::zeros(n, n);
+            for map in [&left, &right] {
+                for i in 0..n1 {
+                    for j in 0..n1 {
+                        out[(map[i], map[j])] += a[(i, j)];
+                    }
+                }
+            }
+            out
+        };
+        let mut load = vec![0.0; n];
+        for map in [&left, &right] {
+            for i in 0..n1 {
+                load[map[i]] += self.load[i];
+            }
+        }
+        let mut dof_names = self.dof_names.clone();
+        let mut dof_units = self.dof_units.clone();
+        for &dof in &self.wheel_dofs {
+            dof_names[dof] = format!("{} left", self.dof_names[dof]);
+        }
+        for &dof in &self.wheel_dofs {
+            dof_names.push(format!("{} right", self.dof_names[dof]));
+            dof_units.push(self.dof_units[dof]);
+        }
+        let mut wheel_dofs = Vec::with_capacity(2 * nw);
+        let mut wheel_offsets = Vec::with_capacity(2 * nw);
+        let mut wheel_rails = Vec::with_capacity(2 * nw);
+        for w in 0..nw {
+            for (rail, map) in [(0, &left), (1, &right)] {
+                wheel_dofs.push(map[self.wheel_dofs[w]]);
+                wheel_offsets.push(self.wheel_offsets[w]);
+                wheel_rails.push(rail);
+            }
+        }
+        VehicleModel {
+            mass: mirror(&self.mass),
+            damping: mirror(&self.damping),
+            stiffness: mirror(&self.stiffness),
+            load,
+            dof_names,
+            dof_units,
+            wheel_dofs,
+            wheel_offsets,
+            wheel_rails,
         }
     }
 
@@ -189,21 +267,32 @@ impl VehicleModel {
         CscMatrix::from(&coo)
     }
 
-    /// The static wheel loads [N] (compression, one per wheel) and the split of the DOFs into
-    /// wheels and the rest: the contact forces that hold the vehicle when its wheels are held
-    /// (`F_w = f_w - K_wf K_ff^-1 f_f`). The vehicles here are statically determinate on their
-    /// wheels (the springs above the wheels take no load from a displacement of the wheels
-    /// alone), so these are the static contact forces whatever the track does; an
-    /// indeterminate vehicle is refused.
+    /// The static wheel loads [N] (compression, one per wheel): the contact forces that hold
+    /// the vehicle when its wheels are held at zero displacement (`F_w = f_w - K_wf K_ff^-1
+    /// f_f`). With the wheels displaced by `z_w` the forces are `F_w - S z_w`
+    /// ([`VehicleModel::wheel_condensed_stiffness`]). On one rail the vehicles are statically
+    /// determinate on their wheels (`S = 0`: the springs above the wheels take no load from a
+    /// displacement of the wheels alone), so these are the static contact forces whatever the
+    /// track does; a car on two rails is not (its bogies do not roll), and the static start
+    /// solves for the forces with the track ([`crate::timedomain::interaction`]).
     pub fn static_wheel_loads(&self) -> Result<Vec<f64>> {
-        let (loads, _) = self.static_solution_parts()?;
+        let (loads, _, _) = self.static_solution_parts()?;
         Ok(loads)
     }
 
-    /// `(F_w, K_ff^-1 K_fw)`: static wheel loads and the response of the other DOFs to unit
-    /// wheel displacements (columns), plus `K_ff^-1 f_f` in the last column.
+    /// The vehicle's static stiffness condensed on its wheels, `S = K_ww - K_wf K_ff^-1 K_fw`
+    /// [N/m] (wheels x wheels, row-major): the change of the wheels' static contact forces is
+    /// `-S z_w` for wheel displacements `z_w` (exactly 0 on one rail).
+    pub fn wheel_condensed_stiffness(&self) -> Result<Vec<f64>> {
+        let (_, _, condensed) = self.static_solution_parts()?;
+        Ok(condensed)
+    }
+
+    /// `(F_w, K_ff^-1 K_fw, S)`: static wheel loads, the response of the other DOFs to unit
+    /// wheel displacements (columns) plus `K_ff^-1 f_f` in the last column, and the condensed
+    /// stiffness (row-major).
     #[allow(clippy::type_complexity)]
-    fn static_solution_parts(&self) -> Result<(Vec<f64>, DMatrix<f64>)> {
+    fn static_solution_parts(&self) -> Result<(Vec<f64>, DMatrix<f64>, Vec<f64>)> {
         let n = self.dof_count();
         let free: Vec<usize> = (0..n).filter(|i| !self.wheel_dofs.contains(i)).collect();
         let nw = self.wheel_count();
@@ -232,23 +321,17 @@ impl VehicleModel {
                     )
                 })?
         };
-        // Determinacy: S = K_ww - K_wf K_ff^-1 K_fw must vanish.
+        // S = K_ww - K_wf K_ff^-1 K_fw; entries at round-off of K (a determinate vehicle) are 0.
         let scale = self.stiffness.amax().max(f64::MIN_POSITIVE);
         let mut loads = vec![0.0; nw];
+        let mut condensed = vec![0.0; nw * nw];
         for (w, &dw) in self.wheel_dofs.iter().enumerate() {
             for (v, &dv) in self.wheel_dofs.iter().enumerate() {
                 let mut s = self.stiffness[(dw, dv)];
                 for (a, &i) in free.iter().enumerate() {
                     s -= self.stiffness[(dw, i)] * solution[(a, v)];
                 }
-                if s.abs() > 1e-9 * scale {
-                    return Err(Error::Numerical(format!(
-                        "the vehicle is statically indeterminate on its wheels (condensed \
-                         stiffness {s:e} N/m between wheels {} and {})",
-                        w + 1,
-                        v + 1
-                    )));
-                }
+                condensed[w * nw + v] = if s.abs() > 1e-12 * scale { s } else { 0.0 };
             }
             let mut f = self.load[dw];
             for (a, &i) in free.iter().enumerate() {
@@ -256,14 +339,14 @@ impl VehicleModel {
             }
             loads[w] = f;
         }
-        Ok((loads, solution))
+        Ok((loads, solution, condensed))
     }
 
     /// The static displacement [m, rad] of every DOF when the wheels sit at
     /// `wheel_displacement` [m] and carry their static loads (the other DOFs from
     /// `K_ff z_f = f_f - K_fw z_w`).
     pub fn static_displacement(&self, wheel_displacement: &[f64]) -> Result<Vec<f64>> {
-        let (_, solution) = self.static_solution_parts()?;
+        let (_, solution, _) = self.static_solution_parts()?;
         let n = self.dof_count();
         let nw = self.wheel_count();
         let mut z = vec![0.0; n];
