@@ -195,6 +195,16 @@ fn an_irregularity_off_the_track_is_refused() {
     );
 }
 
+/// The track tables here have one rail (the default): an irregularity on one side is refused.
+#[test]
+fn an_irregularity_on_one_rail_of_a_one_rail_track_is_refused() {
+    rejected(
+        "depth = 3.0e-3",
+        "depth = 3.0e-3\nrail = \"left\"",
+        &["irregularity[0].rail", "track.rails = 2"],
+    );
+}
+
 #[test]
 fn bad_csv_profiles_are_refused() {
     let profile = "kind = \"profile\"\nfile = \"p.csv\"\n";

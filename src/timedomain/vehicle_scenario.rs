@@ -301,7 +301,8 @@ impl InteractionSpec {
         self.vehicles.is_empty() && self.supports.is_empty()
     }
 
-    /// Total number of wheels.
+    /// Total number of wheels of the per-rail vehicles (on two rails each is a wheelset of two
+    /// contacts).
     pub fn wheel_count(&self) -> usize {
         self.vehicles
             .iter()

@@ -10,7 +10,9 @@
 //! On a one-rail track a vehicle is the **per-rail half** of a real one: give the masses,
 //! inertias and loads that one rail carries (half the body and bogie masses and pitch
 //! inertias, the mass of one wheel with its share of the axle, one primary spring per wheel,
-//! one secondary spring per bogie side). The kinds:
+//! one secondary spring per bogie side); on a two-rail track the whole vehicle is that half
+//! mirrored, each wheel a wheelset with a wheel on each rail ([`VehicleModel::on_two_rails`]).
+//! The kinds:
 //! - [`VehicleKind::Wheel`]: one unsprung mass `m` pressed by `static_load - m g` (the rest of
 //!   the vehicle, as a constant force) plus its own weight: the static wheel load is
 //!   `static_load`.
