@@ -302,6 +302,9 @@ pub struct ChainInverse {
     leaves: Vec<usize>,
     slots: Vec<BlockColumn>,
     clock: u64,
+    /// True when node `i`'s DOFs are `b i .. b (i + 1)` (one rail): [`ChainInverse::add_response`]
+    /// then adds a window as one contiguous slice.
+    contiguous_nodes: bool,
 }
 
 impl ChainInverse {
@@ -520,6 +523,7 @@ impl ChainInverse {
             leaves,
             slots,
             clock: 0,
+            contiguous_nodes: layout.node_dofs.iter().enumerate().all(|(i, &d)| d == i),
         })
     }
 
@@ -687,6 +691,18 @@ impl ChainInverse {
             let column = &self.slots[slot_of[k]];
             debug_assert_eq!(column.node, loads[k].0);
             let load = &loads[k].1;
+            if b == 2 {
+                // One rail (the common case): the same sums, unrolled over whole blocks.
+                let (x, y) = (
+                    &column.values[column.first * 4..(column.last + 1) * 4],
+                    &mut out.values[column.first * 2..(column.last + 1) * 2],
+                );
+                for (x, y) in x.chunks_exact(4).zip(y.chunks_exact_mut(2)) {
+                    y[0] += x[0] * load[0] + x[1] * load[1];
+                    y[1] += x[2] * load[0] + x[3] * load[1];
+                }
+                continue;
+            }
             for node in column.first..=column.last {
                 let x = &column.values[node * bb..(node + 1) * bb];
                 let y = &mut out.values[node * b..(node + 1) * b];
@@ -751,10 +767,17 @@ impl ChainInverse {
         }
         let b = self.layout.block;
         let l = self.layout.leaf_size;
-        for node in response.first..=response.last {
-            for r in 0..b {
-                u[self.layout.node_dofs[node * b + r]] += factor * response.values[node * b + r];
+        let window = response.first * b..(response.last + 1) * b;
+        if self.contiguous_nodes {
+            for (ui, x) in u[window.clone()].iter_mut().zip(&response.values[window]) {
+                *ui += factor * x;
             }
+        } else {
+            for i in window {
+                u[self.layout.node_dofs[i]] += factor * response.values[i];
+            }
+        }
+        for node in response.first..=response.last {
             for &leaf in &self.leaves[self.leaf_offsets[node]..self.leaf_offsets[node + 1]] {
                 for r in 0..l {
                     u[self.layout.leaf_dofs[leaf * l + r]] +=
