@@ -115,7 +115,7 @@ struct SupportContact {
 
 /// The contacts of a run and their solver (module docs).
 pub struct Interaction {
-    model_mesh: crate::fe::mesh::Mesh,
+    model_mesh: crate::mesh::Mesh,
     section: crate::fe::element::BeamSection,
     layout: ChainLayout,
     flexibility: ChainInverse,
@@ -140,7 +140,7 @@ pub struct Interaction {
 /// functions, as a moving load), the element and the local coordinate in it; `None` off the
 /// mesh.
 fn rail_coupling(
-    model_mesh: &crate::fe::mesh::Mesh,
+    model_mesh: &crate::mesh::Mesh,
     section: &crate::fe::element::BeamSection,
     x: f64,
     rail_offset: usize,
@@ -167,18 +167,43 @@ impl Interaction {
         supports: &[SupportSetup],
         profile: RailProfile,
     ) -> Result<Self> {
-        let profiles = vec![profile; model.rail_count()];
-        Self::on_rails(model, parameters, vehicles, supports, profiles)
+        Self::with_stiffness(
+            model,
+            &model.stiffness,
+            parameters,
+            vehicles,
+            supports,
+            profile,
+        )
     }
 
-    /// As [`Interaction::new`] with a surface per rail (`profiles`: one per rail of `model`,
-    /// left then right). On a two-rail track every vehicle is the whole vehicle built from
-    /// its per-rail half ([`VehicleModel::on_two_rails`]): each wheel a wheelset with a
+    /// As [`Interaction::new`] for a track whose integrator forms `K_eff` from `stiffness`
+    /// [N/m, ...] instead of the model's own: the model's stiffness plus the pads' Maxwell
+    /// branches' instantaneous stiffness ([`crate::fe::PadBranches::instantaneous_stiffness`]),
+    /// so that the contacts' flexibility is that of exactly the matrix the track's integrator
+    /// factors. The branches' history is then part of the track's loads of each step (the
+    /// `add_loads` of [`Interaction::step`]) and the caller advances the branches after it.
+    pub fn with_stiffness(
+        model: &TrackModel,
+        stiffness: &CscMatrix<f64>,
+        parameters: NewmarkParameters,
+        vehicles: &[VehicleSetup],
+        supports: &[SupportSetup],
+        profile: RailProfile,
+    ) -> Result<Self> {
+        let profiles = vec![profile; model.rail_count()];
+        Self::on_rails(model, stiffness, parameters, vehicles, supports, profiles)
+    }
+
+    /// As [`Interaction::with_stiffness`] with a surface per rail (`profiles`: one per rail of
+    /// `model`, left then right). On a two-rail track every vehicle is the whole vehicle built
+    /// from its per-rail half ([`VehicleModel::on_two_rails`]): each wheel a wheelset with a
     /// wheel on each rail (contacts ordered by wheelset, left then right); a wheel defect is
     /// on both wheels of its wheelset (a flat comes from the wheelset sliding: both wheels
     /// at the same angle).
     pub fn on_rails(
         model: &TrackModel,
+        stiffness: &CscMatrix<f64>,
         parameters: NewmarkParameters,
         vehicles: &[VehicleSetup],
         supports: &[SupportSetup],
@@ -202,7 +227,7 @@ impl Interaction {
         };
         let [a0, a1, ..] = parameters.coefficients();
         let layout = model.chain_layout();
-        let effective = effective_stiffness(&model.mass, &model.damping, &model.stiffness, a0, a1);
+        let effective = effective_stiffness(&model.mass, &model.damping, stiffness, a0, a1);
         let wheel_total: usize = vehicles
             .iter()
             .map(|v| vehicle_model(&v.vehicle).wheel_count())
