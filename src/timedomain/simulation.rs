@@ -142,7 +142,8 @@ impl Simulation {
         // The contacts (vehicles' wheels, unilateral supports): their flexibility from the
         // stiffness K_eff is formed from (with the branches' instantaneous stiffness), the
         // branches' history in the loads of each step (`advance`).
-        let wheels = spec.interaction.wheel_count();
+        // (On two rails every wheel is a wheelset of two contacts.)
+        let wheels = spec.interaction.wheel_count() * model.rail_count();
         let hanging: Vec<(usize, usize)> = supports
             .iter()
             .enumerate()
@@ -152,13 +153,22 @@ impl Simulation {
             None
         } else {
             let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
-            Some(Interaction::with_stiffness(
+            // A surface per rail: the right rail's own when an irregularity names a rail.
+            let left = spec.interaction.profile.clone();
+            let profiles = match model.rail_count() {
+                1 => vec![left],
+                _ => {
+                    let right = spec.interaction.right_profile.clone();
+                    vec![left.clone(), right.unwrap_or(left)]
+                }
+            };
+            Some(Interaction::on_rails(
                 &model,
                 stiffness,
                 spec.time.newmark(),
                 &spec.interaction.vehicles,
                 &setups,
-                spec.interaction.profile.clone(),
+                profiles,
             )?)
         };
         drop(with_branches);
