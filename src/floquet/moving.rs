@@ -614,12 +614,13 @@ impl Wave {
 
     /// `G(x) exp(-i k x)` at `x_i = i l / (count - 1)`, i = 0..count, added with `weight` into
     /// `out` (the under-load integrand over one bay).
-    fn add_under_row(&self, weight: f64, out: &mut [C64]) {
+    /// `q` and `eb_table` are scratch of `out.len()` points (the hot loop allocates nothing).
+    fn add_under_row(&self, weight: f64, out: &mut [C64], q: &mut [C64], eb_table: &mut [C64]) {
         let count = out.len();
         let l = self.spacing;
         let h = l / (count - 1) as f64;
         // Q at every x by recurrences of exp(a x) and exp(b (l - x)).
-        let mut q = vec![C64::new(0.0, 0.0); count];
+        q.iter_mut().for_each(|z| *z = C64::new(0.0, 0.0));
         for p in &self.poles {
             let step_a = (p.a * h).exp();
             let step_b = (p.b * h).exp();
@@ -627,7 +628,6 @@ impl Wave {
             let small_b = (p.b * l).norm() < 0.05;
             let mut ea = C64::new(1.0, 0.0);
             // exp(b (l - x_i)) from the far end (Re b <= 0: the recurrence only shrinks).
-            let mut eb_table = vec![C64::new(1.0, 0.0); count];
             let mut eb = C64::new(1.0, 0.0);
             for i in (0..count).rev() {
                 eb_table[i] = eb;
@@ -650,7 +650,7 @@ impl Wave {
                 ea *= step_a;
             }
         }
-        for (o, qi) in out.iter_mut().zip(&q) {
+        for (o, qi) in out.iter_mut().zip(q.iter()) {
             *o += self.fix(self.w0 * (self.head - self.delta_l * qi)) * weight;
         }
     }
@@ -1075,6 +1075,18 @@ impl MovingSolver {
         count: usize,
         quadrature: &Quadrature,
     ) -> (Vec<C64>, QuadratureReport) {
+        self.under_load_sums_with(load, count, quadrature, true)
+    }
+
+    /// [`MovingSolver::under_load_sums`]; `use_symmetry` false: a constant load's integrand
+    /// on the whole grid (for the test that the two agree).
+    fn under_load_sums_with(
+        &self,
+        load: &MovingLoad,
+        count: usize,
+        quadrature: &Quadrature,
+        use_symmetry: bool,
+    ) -> (Vec<C64>, QuadratureReport) {
         let dk = TWO_PI / quadrature.window_m;
         let half_points = (quadrature.max_wavenumber / dk).ceil() as usize; // points with k > 0
         let quarter = half_points.div_ceil(2);
@@ -1084,18 +1096,26 @@ impl MovingSolver {
         // k_j = (j - half_points + a) dk, j = 0 .. 2 half_points; the coarse sum keeps
         // j in [half_points - quarter, half_points + quarter).
         let total = 2 * half_points;
+        // A constant load: the integrand at -k is the conjugate of the one at k (the grid is
+        // symmetric for a = 1/2, and so is the coarse range): the sums are twice the real
+        // part of those over k < 0.
+        let symmetric = use_symmetry && omega == 0.0 && a == 0.5;
+        let evaluated = if symmetric { half_points } else { total };
         let chunk = 256;
-        let partial: Vec<(Vec<C64>, Vec<C64>)> = (0..total.div_ceil(chunk))
+        let partial: Vec<(Vec<C64>, Vec<C64>)> = (0..evaluated.div_ceil(chunk))
             .into_par_iter()
             .map(|c| {
-                let mut fine = vec![C64::new(0.0, 0.0); count];
-                let mut coarse = vec![C64::new(0.0, 0.0); count];
-                let mut row = vec![C64::new(0.0, 0.0); count];
-                for j in c * chunk..((c + 1) * chunk).min(total) {
+                let zero = C64::new(0.0, 0.0);
+                let mut fine = vec![zero; count];
+                let mut coarse = vec![zero; count];
+                let mut row = vec![zero; count];
+                let (mut q, mut eb) = (vec![zero; count], vec![zero; count]);
+                for j in c * chunk..((c + 1) * chunk).min(evaluated) {
                     let k = (j as f64 - half_points as f64 + a) * dk;
-                    row.iter_mut().for_each(|z| *z = C64::new(0.0, 0.0));
+                    row.iter_mut().for_each(|z| *z = zero);
                     for f in &self.families {
-                        f.wave(k, omega - k * v).add_under_row(f.weight, &mut row);
+                        f.wave(k, omega - k * v)
+                            .add_under_row(f.weight, &mut row, &mut q, &mut eb);
                     }
                     let in_coarse = j + quarter >= half_points && j < half_points + quarter;
                     for i in 0..count {
@@ -1114,6 +1134,11 @@ impl MovingSolver {
             for i in 0..count {
                 fine[i] += f[i];
                 coarse[i] += c[i];
+            }
+        }
+        if symmetric {
+            for z in fine.iter_mut().chain(coarse.iter_mut()) {
+                *z = C64::new(2.0 * z.re, 0.0);
             }
         }
         let order = self.richardson_order();
@@ -1617,6 +1642,29 @@ mod limits {
                     .zip(b)
                     .fold(0.0f64, |m, (p, q)| m.max((p - q).norm()));
                 assert!(worst < 1e-12 * peak, "v {v} x {x}: {:e}", worst / peak);
+            }
+        }
+    }
+
+    /// The deflection under a constant load over a bay from the half `k < 0` of the grid
+    /// equals the sum over the whole grid to 1e-12 of its largest value (Timoshenko at 80 and
+    /// 382 m/s, the critical speed; Euler-Bernoulli at 450 m/s).
+    #[test]
+    fn under_load_from_half_the_grid_equals_the_whole_grid() {
+        let cases = [
+            (Track::paper_table1_timoshenko(), 80.0),
+            (Track::paper_table1_timoshenko(), 382.0),
+            (Track::paper_table1(), 450.0),
+        ];
+        for (track, v) in cases {
+            let solver = MovingSolver::new(&track).unwrap();
+            let q = Quadrature::under_load(solver.is_timoshenko());
+            let load = MovingLoad::constant(1.0, v);
+            let (half, _) = solver.under_load_sums_with(&load, 25, &q, true);
+            let (whole, _) = solver.under_load_sums_with(&load, 25, &q, false);
+            let peak = whole.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+            for (a, b) in half.iter().zip(&whole) {
+                assert!((a - b).norm() < 1e-12 * peak, "v {v}: {a} vs {b}");
             }
         }
     }
