@@ -427,3 +427,32 @@ fn a_pad_that_would_open_is_a_clear_error() {
     assert!(stderr.contains("open"), "{stderr}");
     assert!(!out.exists());
 }
+
+/// `trackdyn static` (`static_state`) solves the same nonlinear curve: its rail deflection is the
+/// run's start, and its pad forces (beyond rest) sum to the load.
+#[test]
+fn static_command_gives_the_runs_nonlinear_start() {
+    let text = format!("{}\n{}", studded(), run_tables(0.01, STANDING));
+    let scenario = parse(&text);
+    let spec = scenario.run.as_ref().unwrap();
+    let state = trackdyn::timedomain::static_state::static_state(&scenario.track, spec).unwrap();
+    let sim = simulation(&text);
+    let mesh = sim.model().mesh;
+    let u = sim.displacement();
+    let worst = (0..mesh.node_count())
+        .map(|n| (state.rail_displacement[n] - u[mesh.deflection_dof(n)]).abs())
+        .fold(0.0, f64::max);
+    let peak = state
+        .rail_displacement
+        .iter()
+        .map(|x| x.abs())
+        .fold(0.0, f64::max);
+    println!("static command vs run start: {worst:.2e} m of {peak:.4e} m");
+    assert!(worst < 1e-12 * peak, "{worst:e}");
+    let carried: f64 = state.pad_force.iter().sum();
+    assert!((carried / 1.0e5 - 1.0).abs() < 1e-9, "{carried}");
+    assert!(
+        (state.pad_force[20] / (sim.pad_preload().unwrap().static_force[20] - AT_REST) - 1.0).abs()
+            < 1e-12
+    );
+}

@@ -6,6 +6,10 @@
 //! the static flexibility `N^T K^-1 N`, converged to the tolerance of
 //! [`crate::newmark::local`]).
 //!
+//! A pad with a static curve (`[pad.preload]`, its force at rest `value`) is solved on that
+//! nonlinear curve when no sleeper hangs ([`PadPreload::solve`], the state a run from the static
+//! state starts in); the pad forces are then forces beyond rest.
+//!
 //! A hanging sleeper's ballast is taken out of the linear track and becomes a unilateral
 //! contact ([`hanging_supports`]): compression `u_sleeper - gap`, force `k_b (u - gap)` when
 //! positive, never tension.
@@ -16,6 +20,7 @@ use crate::fe::assemble::TrackModel;
 use crate::fe::loads::consistent_load;
 use crate::linalg::ChainLayout;
 use crate::timedomain::interaction::{static_with_supports, StaticFailure, SupportSetup};
+use crate::timedomain::pad_preload::PadPreload;
 use crate::timedomain::scenario::RunSpec;
 use crate::track::Track;
 
@@ -30,7 +35,8 @@ pub struct StaticState {
     pub x_sleeper: Vec<f64>,
     /// Sleeper displacement [m], down positive.
     pub sleeper_displacement: Vec<f64>,
-    /// Rail-seat (pad) force of each sleeper [N], compression positive.
+    /// Rail-seat (pad) force of each sleeper [N], compression positive (beyond its force at
+    /// rest for a pad with a static curve).
     pub pad_force: Vec<f64>,
     /// Ballast force under each sleeper (per rail) [N], compression positive.
     pub ballast_force: Vec<f64>,
@@ -176,6 +182,31 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
             load[dofs[k]] += f * w[k];
         }
         total_load += f;
+    }
+    // Pads with a static curve and no hanging sleeper: the state on the nonlinear curve, as a
+    // run from the static state starts ([`crate::timedomain::pad_preload`]); pad forces are
+    // forces beyond rest.
+    if let (Some(preload), true) = (&track.pad.preload, supports.is_empty()) {
+        if let Some(at_rest) = preload.value {
+            let state = PadPreload::solve(&model, &preload.curve, at_rest, &load)?;
+            let u = &state.displacement;
+            let sleeper_displacement: Vec<f64> =
+                (0..mesh.sleepers).map(|s| u[mesh.sleeper_dof(s)]).collect();
+            return Ok(StaticState {
+                x_rail: mesh.node_positions(),
+                rail_displacement: (0..mesh.node_count())
+                    .map(|n| u[mesh.deflection_dof(n)])
+                    .collect(),
+                x_sleeper: mesh.sleeper_positions(),
+                ballast_force: (0..mesh.sleepers)
+                    .map(|s| model.sleeper_supports[s].ballast_stiffness * sleeper_displacement[s])
+                    .collect(),
+                sleeper_displacement,
+                pad_force: state.static_force.iter().map(|f| f - at_rest).collect(),
+                total_load,
+                hanging: Vec::new(),
+            });
+        }
     }
     let (u, forces) = static_with_supports(
         &model.stiffness,
