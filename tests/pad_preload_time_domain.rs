@@ -456,3 +456,35 @@ fn static_command_gives_the_runs_nonlinear_start() {
             < 1e-12
     );
 }
+
+/// Where the per-pad linearisation is not solved, the run says so and keeps every pad at
+/// `value` (as before this issue): a two-rail track, and a track with a hanging sleeper (whose
+/// unilateral contact the static solve on the curve does not resolve).
+#[test]
+fn two_rails_and_hanging_sleepers_keep_the_uniform_linearisation_with_a_warning() {
+    let two = format!("[track]\nrails = 2\n{}", studded());
+    let hanging = format!(
+        "{}\n[[hanging_sleeper]]\nsleeper = 3\ngap = 1.0e-4\n",
+        studded()
+    );
+    for (label, track, needle) in [
+        (
+            "two rails",
+            two,
+            "on two rails every pad is linearised about value",
+        ),
+        (
+            "hanging sleeper",
+            hanging,
+            "with hanging sleepers every pad is linearised about value",
+        ),
+    ] {
+        let sim = simulation(&format!("{track}\n{}", run_tables(0.01, STANDING)));
+        assert!(sim.pad_preload().is_none(), "{label}");
+        assert!(
+            sim.warnings().iter().any(|w| w.contains(needle)),
+            "{label}: {:?}",
+            sim.warnings()
+        );
+    }
+}
