@@ -13,6 +13,7 @@ pub mod pad_preload;
 pub mod scenario;
 pub mod simulation;
 pub mod static_state;
+pub mod static_two_rails;
 pub mod time_step;
 pub mod vehicle_record;
 pub mod vehicle_scenario;
