@@ -427,3 +427,64 @@ fn a_pad_that_would_open_is_a_clear_error() {
     assert!(stderr.contains("open"), "{stderr}");
     assert!(!out.exists());
 }
+
+/// `trackdyn static` (`static_state`) solves the same nonlinear curve: its rail deflection is the
+/// run's start, and its pad forces (beyond rest) sum to the load.
+#[test]
+fn static_command_gives_the_runs_nonlinear_start() {
+    let text = format!("{}\n{}", studded(), run_tables(0.01, STANDING));
+    let scenario = parse(&text);
+    let spec = scenario.run.as_ref().unwrap();
+    let state = trackdyn::timedomain::static_state::static_state(&scenario.track, spec).unwrap();
+    let sim = simulation(&text);
+    let mesh = sim.model().mesh;
+    let u = sim.displacement();
+    let worst = (0..mesh.node_count())
+        .map(|n| (state.rail_displacement[n] - u[mesh.deflection_dof(n)]).abs())
+        .fold(0.0, f64::max);
+    let peak = state
+        .rail_displacement
+        .iter()
+        .map(|x| x.abs())
+        .fold(0.0, f64::max);
+    println!("static command vs run start: {worst:.2e} m of {peak:.4e} m");
+    assert!(worst < 1e-12 * peak, "{worst:e}");
+    let carried: f64 = state.pad_force.iter().sum();
+    assert!((carried / 1.0e5 - 1.0).abs() < 1e-9, "{carried}");
+    assert!(
+        (state.pad_force[20] / (sim.pad_preload().unwrap().static_force[20] - AT_REST) - 1.0).abs()
+            < 1e-12
+    );
+}
+
+/// Where the per-pad linearisation is not solved, the run says so and keeps every pad at
+/// `value` (as before this issue): a two-rail track, and a track with a hanging sleeper (whose
+/// unilateral contact the static solve on the curve does not resolve).
+#[test]
+fn two_rails_and_hanging_sleepers_keep_the_uniform_linearisation_with_a_warning() {
+    let two = format!("[track]\nrails = 2\n{}", studded());
+    let hanging = format!(
+        "{}\n[[hanging_sleeper]]\nsleeper = 3\ngap = 1.0e-4\n",
+        studded()
+    );
+    for (label, track, needle) in [
+        (
+            "two rails",
+            two,
+            "on two rails every pad is linearised about value",
+        ),
+        (
+            "hanging sleeper",
+            hanging,
+            "with hanging sleepers every pad is linearised about value",
+        ),
+    ] {
+        let sim = simulation(&format!("{track}\n{}", run_tables(0.01, STANDING)));
+        assert!(sim.pad_preload().is_none(), "{label}");
+        assert!(
+            sim.warnings().iter().any(|w| w.contains(needle)),
+            "{label}: {:?}",
+            sim.warnings()
+        );
+    }
+}
