@@ -35,7 +35,7 @@ fn model(
     let s = Scenario::from_file(&path).unwrap();
     let spec = s.run.as_ref().unwrap();
     let mesh = spec.mesh(&s.track).unwrap();
-    let mut model = TrackModel::new(&s.track, mesh, spec.mesh.absorbing).unwrap();
+    let mut model = TrackModel::new(&s.track, mesh.clone(), spec.mesh.absorbing).unwrap();
     let supports = if hanging {
         let list: Vec<(usize, f64)> = HANGING.iter().copied().zip(GAPS).collect();
         hanging_supports(&mut model, &list).unwrap()

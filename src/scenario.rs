@@ -65,12 +65,54 @@ pub struct TrackTable {
     pub rails: Option<i64>,
 }
 
+/// `[sleeper] spacing`: one spacing [m], or (runs only) the length of every span [m], left to
+/// right (uneven spacing).
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpacingValue {
+    /// One spacing [m]: the period of the track.
+    One(f64),
+    /// One length per span [m] (`mesh.sleepers - 1` of them), the middle sleeper at x = 0.
+    Spans(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for SpacingValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = SpacingValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a spacing [m] or a list of span lengths [m]")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<Self::Value, E> {
+                Ok(SpacingValue::One(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<Self::Value, E> {
+                Ok(SpacingValue::One(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Self::Value, E> {
+                Ok(SpacingValue::One(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<Self::Value, A::Error> {
+                let mut spans = Vec::new();
+                while let Some(h) = seq.next_element::<f64>()? {
+                    spans.push(h);
+                }
+                Ok(SpacingValue::Spans(spans))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// The `[sleeper]` table: `spacing` and either `mass` or `mass_per_length` with `length`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SleeperTable {
-    /// Sleeper spacing [m].
-    pub spacing: f64,
+    /// Sleeper spacing [m], or a list of span lengths [m] (uneven spacing, runs only).
+    pub spacing: SpacingValue,
     /// Mass of the whole sleeper [kg].
     pub mass: Option<f64>,
     /// Sleeper mass per unit length [kg/m] (with `length`).
@@ -170,6 +212,20 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// Checks that the track is periodic, as the Floquet (frequency-domain) commands need: an
+    /// uneven `[sleeper] spacing` (a list of spans) is an error naming the key.
+    pub fn require_periodic(&self) -> Result<()> {
+        match self.run.as_ref().and_then(|r| r.spans.as_ref()) {
+            None => Ok(()),
+            Some(spans) => Err(Error::invalid(
+                "sleeper.spacing",
+                format!("(a list of {})", spans.len()),
+                "the Floquet (frequency-domain) commands need one periodic spacing [m]; a list \
+                 of spans is for the finite track of trackdyn run, static and fe-receptance",
+            )),
+        }
+    }
+
     /// Reads, parses and checks a scenario file.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
@@ -207,6 +263,15 @@ impl ScenarioTables {
     pub fn run_spec(&self, track: &Track, path: &Path, text: &str) -> Result<Option<RunSpec>> {
         match &self.time {
             None => {
+                if let Some(spans) = self.spans() {
+                    return Err(Error::invalid(
+                        "sleeper.spacing",
+                        format!("(a list of {})", spans.len()),
+                        "a list of spacings (uneven spacing) describes the finite track of a \
+                         time-domain run and needs [mesh], [time] and [[load]]; the Floquet \
+                         commands take one periodic spacing [m]",
+                    ));
+                }
                 if !self.zone.is_empty()
                     || self.variation.is_some()
                     || !self.hanging_sleeper.is_empty()
@@ -241,6 +306,7 @@ impl ScenarioTables {
                 self.output.as_ref(),
                 self.vehicle_tables(),
                 track,
+                self.spans(),
                 path,
                 text,
             )
@@ -261,6 +327,36 @@ impl ScenarioTables {
             contact: self.contact.as_ref(),
             irregularities: &self.irregularity,
             wheel_defects: &self.wheel_defect,
+        }
+    }
+
+    /// The spacing of the track [m]: `[sleeper] spacing`, or for a list of spans their mean
+    /// (the period the Floquet commands would take, which refuse a list). Errors name a
+    /// non-positive entry `sleeper.spacing[i]`, or an empty list.
+    fn mean_spacing(&self) -> Result<f64> {
+        match &self.sleeper.spacing {
+            SpacingValue::One(h) => Ok(*h),
+            SpacingValue::Spans(spans) => {
+                if spans.is_empty() {
+                    return Err(Error::invalid(
+                        "sleeper.spacing",
+                        "[]",
+                        "one spacing [m], or a list of mesh.sleepers - 1 span lengths [m]",
+                    ));
+                }
+                for (i, &h) in spans.iter().enumerate() {
+                    crate::error::require_positive(&format!("sleeper.spacing[{i}]"), h, "[m]")?;
+                }
+                Ok(spans.iter().sum::<f64>() / spans.len() as f64)
+            }
+        }
+    }
+
+    /// The span lengths of `[sleeper] spacing` given as a list [m]; `None` for one spacing.
+    pub fn spans(&self) -> Option<&[f64]> {
+        match &self.sleeper.spacing {
+            SpacingValue::One(_) => None,
+            SpacingValue::Spans(spans) => Some(spans),
         }
     }
 
@@ -355,7 +451,7 @@ impl ScenarioTables {
         };
         let bar = s.length.map(|len| len * len / 12.0);
         let sleeper = Sleeper {
-            spacing: s.spacing,
+            spacing: self.mean_spacing()?,
             mass,
             length: s.length,
             rail_seat_distance: s.rail_seat_distance.unwrap_or(DEFAULT_RAIL_SEAT_DISTANCE),

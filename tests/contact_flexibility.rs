@@ -25,7 +25,7 @@ fn cases() -> Vec<Case> {
             length: 6.0,
             ..AbsorbingZone::default()
         };
-        let model = TrackModel::new(&track, mesh, absorbing).unwrap();
+        let model = TrackModel::new(&track, mesh.clone(), absorbing).unwrap();
         for dt in [1.0e-5, 2.0e-5, 1.0e-4] {
             let [a0, a1, ..] = NewmarkParameters::average_acceleration(dt).coefficients();
             out.push(Case {
@@ -81,7 +81,7 @@ fn truncated_responses_equal_full_solves_to_round_off() {
         let layout = ChainLayout::of_mesh(&mesh);
         let mut inverse = ChainInverse::new(&case.matrix, &layout, 4).unwrap();
         let mut full = FaerCholesky::new(&case.matrix).unwrap();
-        let h = mesh.element_length();
+        let h = mesh.element_length(0);
         let mut couplings: Vec<(String, Coupling)> = Vec::new();
         for x in [
             0.0,
@@ -168,7 +168,7 @@ fn truncated_responses_equal_full_solves_to_round_off() {
 fn effective_stiffness_columns_reach_a_few_metres() {
     let track = Track::paper_table1_timoshenko();
     let mesh = Mesh::new(201, 4, track.sleeper_spacing()).unwrap();
-    let model = TrackModel::new(&track, mesh, AbsorbingZone::default()).unwrap();
+    let model = TrackModel::new(&track, mesh.clone(), AbsorbingZone::default()).unwrap();
     for (dt, reach) in [(1.0e-5, 6.0), (2.0e-5, 6.0), (1.0e-4, 10.0)] {
         let [a0, a1, ..] = NewmarkParameters::average_acceleration(dt).coefficients();
         let k = effective_stiffness(&model.mass, &model.damping, &model.stiffness, a0, a1);
@@ -177,7 +177,7 @@ fn effective_stiffness_columns_reach_a_few_metres() {
         let mut response = inverse.new_response();
         inverse.response(&Coupling::new(&dofs, &w), &mut response);
         let (first, last) = response.window();
-        let half = 0.5 * (last - first) as f64 * mesh.element_length();
+        let half = 0.5 * (last - first) as f64 * mesh.element_length(0);
         println!("dt {dt:e} s: the response reaches {half:.2} m on each side");
         assert!(half < reach, "{dt}: {half} m");
     }

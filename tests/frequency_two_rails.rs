@@ -26,13 +26,13 @@ fn direct_two_rail_fe_solve_equals_the_family_fe_solves() {
             length: 9.0,
             ..AbsorbingZone::default()
         };
-        let model = TrackModel::new(&track, mesh, absorbing).unwrap();
+        let model = TrackModel::new(&track, mesh.clone(), absorbing).unwrap();
         let two = model.two_rails.as_ref().unwrap();
         let a = two.half_seat_distance;
         let mut one_rail = track.clone();
         one_rail.rails = Rails::One;
         let family = |m: &trackdyn::fe::two_rails::Matrices| {
-            let mut f = TrackModel::new(&one_rail, mesh, absorbing).unwrap();
+            let mut f = TrackModel::new(&one_rail, mesh.clone(), absorbing).unwrap();
             f.mass = m.mass.clone().into();
             f.damping = m.damping.clone().into();
             f.stiffness = m.stiffness.clone().into();

@@ -41,7 +41,7 @@ fn load_vector(model: &TrackModel, x: f64, force: f64) -> Vec<f64> {
 fn moving_load_over_a_hanging_sleeper_closes_and_opens_its_contact_and_keeps_the_energy_balance() {
     let track = Track::paper_table1().undamped();
     let mesh = Mesh::new(41, 4, track.sleeper_spacing()).unwrap();
-    let mut model = TrackModel::new(&track, mesh, AbsorbingZone::none()).unwrap();
+    let mut model = TrackModel::new(&track, mesh.clone(), AbsorbingZone::none()).unwrap();
     let s = 20;
     let gap = 0.1e-3;
     let supports = hanging_supports(&mut model, &[(s, gap)]).unwrap();

@@ -143,7 +143,7 @@ at = 0.0
     );
     let spec = scenario.run.as_ref().unwrap();
     let mesh = spec.mesh(&scenario.track).unwrap();
-    let model = TrackModel::new(&scenario.track, mesh, spec.mesh.absorbing).unwrap();
+    let model = TrackModel::new(&scenario.track, mesh.clone(), spec.mesh.absorbing).unwrap();
     let floquet = Receptance::new(&scenario.track.periodic_rail());
     let grid: Vec<f64> = (0..=247).map(|k| 30.0 + 10.0 * k as f64).collect();
     for x in [0.0, 0.3] {
@@ -238,7 +238,8 @@ seed = 5
     }
     // the patch matters: the receptance differs from the uniform track's by more than the
     // tolerance somewhere in the band
-    let uniform_model = TrackModel::new(&scenario.track, model.mesh, spec.mesh.absorbing).unwrap();
+    let uniform_model =
+        TrackModel::new(&scenario.track, model.mesh.clone(), spec.mesh.absorbing).unwrap();
     let a = fe_receptance_sweep(model, &warped, 0.0, 0.0, 50).unwrap();
     let b = fe_receptance_sweep(&uniform_model, &warped, 0.0, 0.0, 50).unwrap();
     let most = a

@@ -30,7 +30,7 @@ fn released(
     solver: SolverKind,
 ) -> (TrackModel, Newmark) {
     let mesh = Mesh::new(sleepers, elements, track.sleeper_spacing()).unwrap();
-    let model = TrackModel::new(track, mesh, AbsorbingZone::none()).unwrap();
+    let model = TrackModel::new(track, mesh.clone(), AbsorbingZone::none()).unwrap();
     let mut newmark = Newmark::new(
         &model.mass,
         &model.damping,

@@ -17,7 +17,7 @@ fn zero_frequency_response_is_the_static_deflection() {
     let scenario = common::scenario_file("impulse_above_sleeper.toml");
     let spec = scenario.run.as_ref().unwrap();
     let mesh = spec.mesh(&scenario.track).unwrap();
-    let model = TrackModel::new(&scenario.track, mesh, spec.mesh.absorbing).unwrap();
+    let model = TrackModel::new(&scenario.track, mesh.clone(), spec.mesh.absorbing).unwrap();
     let mut frequency = FrequencyResponse::new(&model);
     for (force_x, response_x) in [(0.0, 0.0), (0.3, 0.3), (0.0, 1.5)] {
         let h = frequency.receptance(0.0, force_x, response_x).unwrap();
@@ -53,7 +53,7 @@ probes = [0.0, 0.3, 2.1]
     let rec = common::run(&scenario);
     let spec = scenario.run.as_ref().unwrap();
     let mesh = spec.mesh(&scenario.track).unwrap();
-    let model = TrackModel::new(&scenario.track, mesh, spec.mesh.absorbing).unwrap();
+    let model = TrackModel::new(&scenario.track, mesh.clone(), spec.mesh.absorbing).unwrap();
     let mut frequency = FrequencyResponse::new(&model);
     let omega = 2.0 * std::f64::consts::PI * f;
     let warped_hz = (2.0 / dt) * (omega * dt / 2.0).tan() / (2.0 * std::f64::consts::PI);

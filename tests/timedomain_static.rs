@@ -54,7 +54,7 @@ fn reference_static(track: &Track, sleepers: usize, load_x: f64, response_x: f64
 
 fn fe_static(track: &Track, load_x: f64, response_x: f64) -> f64 {
     let mesh = Mesh::new(101, 10, track.sleeper_spacing()).unwrap();
-    let model = TrackModel::new(track, mesh, AbsorbingZone::default()).unwrap();
+    let model = TrackModel::new(track, mesh.clone(), AbsorbingZone::default()).unwrap();
     static_deflection(&model, &[(load_x, 1.0)], response_x).unwrap()
 }
 

@@ -44,7 +44,7 @@ pub fn execute(a: FeReceptanceArgs) -> CliResult {
     let track = &scenario.track;
     let mesh = spec.mesh(track)?;
     let line = spec.support_line(track, &mesh)?;
-    let mut model = TrackModel::with_support_line(track, mesh, spec.mesh.absorbing, &line)?;
+    let mut model = TrackModel::with_support_line(track, mesh.clone(), spec.mesh.absorbing, &line)?;
     let hanging: Vec<(usize, f64)> = spec
         .hanging_sleeper_indices(&mesh)?
         .into_iter()

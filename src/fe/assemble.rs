@@ -87,11 +87,18 @@ pub(crate) fn add_rail_elements(
     absorbing: &AbsorbingZone,
     offset: usize,
 ) {
-    let h = mesh.element_length();
     let (start, end) = (mesh.start(), mesh.end());
-    let plain = weighted_element_matrices(section, h, 0.0, &|_| 1.0);
+    // One element length per span (all spans on one spacing): the plain matrices formed once
+    // per distinct length.
+    let mut plain_h = mesh.element_length(0);
+    let mut plain = weighted_element_matrices(section, plain_h, 0.0, &|_| 1.0);
     let profile = |x: f64| absorbing.profile(x, start, end);
     for e in 0..mesh.element_count() {
+        let h = mesh.element_length(e);
+        if h != plain_h {
+            plain_h = h;
+            plain = weighted_element_matrices(section, h, 0.0, &|_| 1.0);
+        }
         let dofs = [
             offset + mesh.deflection_dof(e),
             offset + mesh.rotation_dof(e),

@@ -264,7 +264,7 @@ pub fn consistent_load(
             mesh.end()
         ))
     })?;
-    let h = mesh.element_length();
+    let h = mesh.element_length(element);
     let shape = shape_values(h, section.shear_parameter(h), xi);
     let dofs = [
         mesh.deflection_dof(element),

@@ -1,23 +1,30 @@
-//! The finite mesh of the track: `sleepers` supports at the sleeper spacing, x = 0 at the middle
-//! sleeper, the rail running from the first sleeper to the last, `elements_per_span` equal rail
-//! elements between neighbouring sleepers, so that there is a rail node above every sleeper.
+//! The finite mesh of the track: `sleepers` supports at the sleeper spacing (one spacing, or
+//! one length per span: uneven spacing), x = 0 at the middle sleeper, the rail running from the
+//! first sleeper to the last, `elements_per_span` equal rail elements in each span between
+//! neighbouring sleepers, so that there is a rail node above every sleeper.
 //!
 //! Degrees of freedom (the order used by [`crate::fe::assemble`]): rail node `i` has its
 //! deflection at `2 i` and its rotation at `2 i + 1`; sleeper `s` has its vertical displacement
 //! at `2 n_nodes + s`. The rail part is thus contiguous and ordered along the track, which the
 //! block solver of [`crate::newmark`] relies on.
 
+use std::sync::Arc;
+
 use crate::error::{Error, Result};
 
-/// The finite mesh of a track.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The finite mesh of a track. Cheap to clone (an uneven mesh shares its span lengths).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     /// Number of sleepers (odd, >= 3).
     pub sleepers: usize,
     /// Rail elements per sleeper span (>= 1).
     pub elements_per_span: usize,
-    /// Sleeper spacing [m].
+    /// Sleeper spacing [m]; on an uneven mesh the mean span (the spans are in
+    /// [`Mesh::span_length`]).
     pub sleeper_spacing: f64,
+    /// Uneven spacing: the position of every sleeper [m] (x = 0 at the middle one); `None`
+    /// for one spacing.
+    uneven: Option<Arc<[f64]>>,
 }
 
 impl Mesh {
@@ -44,7 +51,53 @@ impl Mesh {
             sleepers,
             elements_per_span,
             sleeper_spacing,
+            uneven: None,
         })
+    }
+
+    /// A mesh with uneven spacing: `spans` [m] the distance of each sleeper to the next, left
+    /// to right (`sleepers - 1` of them, each > 0); the middle sleeper at x = 0. Errors name
+    /// `sleeper.spacing` (the list's length, or the entry `sleeper.spacing[i]`).
+    pub fn with_spans(sleepers: usize, elements_per_span: usize, spans: &[f64]) -> Result<Self> {
+        let mut mesh = Mesh::new(sleepers, elements_per_span, 1.0)?;
+        if spans.len() != sleepers - 1 {
+            return Err(Error::invalid(
+                "sleeper.spacing",
+                format!("(a list of {})", spans.len()),
+                &format!(
+                    "a list of spacings needs one span per pair of neighbouring sleepers: \
+                     mesh.sleepers - 1 = {} entries [m]",
+                    sleepers - 1
+                ),
+            ));
+        }
+        for (i, &h) in spans.iter().enumerate() {
+            crate::error::require_positive(&format!("sleeper.spacing[{i}]"), h, "[m]")?;
+        }
+        let middle = (sleepers - 1) / 2;
+        let mut x = vec![0.0; sleepers];
+        for s in (0..middle).rev() {
+            x[s] = x[s + 1] - spans[s];
+        }
+        for s in middle + 1..sleepers {
+            x[s] = x[s - 1] + spans[s - 1];
+        }
+        mesh.sleeper_spacing = (x[sleepers - 1] - x[0]) / (sleepers - 1) as f64;
+        mesh.uneven = Some(x.into());
+        Ok(mesh)
+    }
+
+    /// True when the spans differ (a mesh built by [`Mesh::with_spans`]).
+    pub fn is_uneven(&self) -> bool {
+        self.uneven.is_some()
+    }
+
+    /// Length of span `span` [m], from sleeper `span` to sleeper `span + 1`.
+    pub fn span_length(&self, span: usize) -> f64 {
+        match &self.uneven {
+            None => self.sleeper_spacing,
+            Some(x) => x[span + 1] - x[span],
+        }
     }
 
     /// Number of rail elements.
@@ -62,30 +115,75 @@ impl Mesh {
         2 * self.node_count() + self.sleepers
     }
 
-    /// Length of one rail element [m].
-    pub fn element_length(&self) -> f64 {
-        self.sleeper_spacing / self.elements_per_span as f64
+    /// Length of rail element `element` [m] (its span's length over `elements_per_span`).
+    pub fn element_length(&self, element: usize) -> f64 {
+        match &self.uneven {
+            None => self.sleeper_spacing / self.elements_per_span as f64,
+            Some(_) => {
+                self.span_length(element / self.elements_per_span) / self.elements_per_span as f64
+            }
+        }
+    }
+
+    /// Length of the shortest rail element [m] (every element on one spacing).
+    pub fn shortest_element(&self) -> f64 {
+        match &self.uneven {
+            None => self.element_length(0),
+            Some(_) => {
+                (0..self.sleepers - 1)
+                    .map(|s| self.span_length(s))
+                    .fold(f64::INFINITY, f64::min)
+                    / self.elements_per_span as f64
+            }
+        }
+    }
+
+    /// Length of the shortest span [m] (the spacing on one spacing).
+    pub fn shortest_span(&self) -> f64 {
+        self.shortest_element() * self.elements_per_span as f64
     }
 
     /// Position of the first sleeper and rail node, the left end of the meshed track [m].
     pub fn start(&self) -> f64 {
-        -(((self.sleepers - 1) / 2) as f64) * self.sleeper_spacing
+        match &self.uneven {
+            None => -(((self.sleepers - 1) / 2) as f64) * self.sleeper_spacing,
+            Some(x) => x[0],
+        }
     }
 
     /// Position of the last sleeper and rail node, the right end of the meshed track [m].
     pub fn end(&self) -> f64 {
-        -self.start()
+        match &self.uneven {
+            None => -self.start(),
+            Some(x) => x[self.sleepers - 1],
+        }
     }
 
     /// Length of the meshed rail [m].
     pub fn length(&self) -> f64 {
-        (self.sleepers - 1) as f64 * self.sleeper_spacing
+        match &self.uneven {
+            None => (self.sleepers - 1) as f64 * self.sleeper_spacing,
+            Some(x) => x[self.sleepers - 1] - x[0],
+        }
     }
 
     /// Position of rail node `node` [m].
     pub fn node_x(&self, node: usize) -> f64 {
-        let half = (self.element_count() / 2) as f64;
-        (node as f64 - half) * self.element_length()
+        match &self.uneven {
+            None => {
+                let half = (self.element_count() / 2) as f64;
+                (node as f64 - half) * self.element_length(0)
+            }
+            Some(x) => {
+                let n = self.elements_per_span;
+                let (span, k) = (node / n, node % n);
+                if k == 0 {
+                    x[span]
+                } else {
+                    x[span] + (x[span + 1] - x[span]) * k as f64 / n as f64
+                }
+            }
+        }
     }
 
     /// Positions of all rail nodes [m].
@@ -95,7 +193,10 @@ impl Mesh {
 
     /// Position of sleeper `sleeper` [m].
     pub fn sleeper_x(&self, sleeper: usize) -> f64 {
-        (sleeper as f64 - ((self.sleepers - 1) / 2) as f64) * self.sleeper_spacing
+        match &self.uneven {
+            None => (sleeper as f64 - ((self.sleepers - 1) / 2) as f64) * self.sleeper_spacing,
+            Some(x) => x[sleeper],
+        }
     }
 
     /// Positions of all sleepers [m].
@@ -126,7 +227,7 @@ impl Mesh {
     /// True when `x` [m] lies on the meshed rail (ends included, with a tolerance of 1e-9 of
     /// an element).
     pub fn contains(&self, x: f64) -> bool {
-        let tol = 1e-9 * self.element_length();
+        let tol = 1e-9 * self.shortest_element();
         x.is_finite() && x >= self.start() - tol && x <= self.end() + tol
     }
 
@@ -136,18 +237,53 @@ impl Mesh {
         if !self.contains(x) {
             return None;
         }
-        let h = self.element_length();
-        let s = (x - self.start()) / h;
         let n = self.element_count();
-        let element = (s.ceil() as isize - 1).clamp(0, n as isize - 1) as usize;
-        let xi = (s - element as f64).clamp(0.0, 1.0);
-        Some((element, xi))
+        let Some(positions) = &self.uneven else {
+            let h = self.element_length(0);
+            let s = (x - self.start()) / h;
+            let element = (s.ceil() as isize - 1).clamp(0, n as isize - 1) as usize;
+            let xi = (s - element as f64).clamp(0.0, 1.0);
+            return Some((element, xi));
+        };
+        // The span holding x (a point on a sleeper goes to the span on its left), then the
+        // element inside it as on one spacing.
+        let span = positions
+            .partition_point(|&p| p < x)
+            .saturating_sub(1)
+            .min(self.sleepers - 2);
+        let m = self.elements_per_span;
+        let s = (x - positions[span]) / (positions[span + 1] - positions[span]) * m as f64;
+        let local = (s.ceil() as isize - 1).clamp(0, m as isize - 1) as usize;
+        let xi = (s - local as f64).clamp(0.0, 1.0);
+        Some(((span * m + local).min(n - 1), xi))
     }
 
     /// Index of the sleeper nearest `x` [m] (clamped to the mesh). A point exactly half-way
     /// between two sleepers (to 1e-9 of a span) takes the one nearer the middle sleeper, so
     /// that the choice is mirror-symmetric about x = 0.
     pub fn nearest_sleeper(&self, x: f64) -> usize {
+        if let Some(positions) = &self.uneven {
+            let middle = (self.sleepers - 1) / 2;
+            let right = positions.partition_point(|&p| p < x).min(self.sleepers - 1);
+            if right == 0 {
+                return 0;
+            }
+            let left = right - 1;
+            let (dl, dr) = (x - positions[left], positions[right] - x);
+            let tol = 1e-9 * (positions[right] - positions[left]);
+            return if (dl - dr).abs() <= tol {
+                // Half-way: the one nearer the middle sleeper.
+                if right <= middle {
+                    right
+                } else {
+                    left
+                }
+            } else if dl < dr {
+                left
+            } else {
+                right
+            };
+        }
         let spans = x.abs() / self.sleeper_spacing;
         let offset = (spans - 0.5 - 1e-9).ceil().max(0.0);
         let middle = ((self.sleepers - 1) / 2) as f64;
@@ -184,6 +320,72 @@ mod tests {
         assert_eq!(mesh.nearest_sleeper(-0.9), 1);
         assert_eq!(mesh.nearest_sleeper(0.0), 2);
         assert_eq!(mesh.nearest_sleeper(-9.0), 0);
+    }
+
+    /// Spans 0.5, 0.7, 0.6, 0.8 m (5 sleepers): the middle sleeper at 0, the others where the
+    /// spans put them (hand-summed), nodes evenly inside each span, points located in their
+    /// span's elements, the nearest sleeper by distance (half-way: towards the middle).
+    #[test]
+    fn uneven_mesh_places_sleepers_by_its_spans_and_locates_points() {
+        let mesh = Mesh::with_spans(5, 2, &[0.5, 0.7, 0.6, 0.8]).unwrap();
+        assert!(mesh.is_uneven());
+        let expected = [-1.2, -0.7, 0.0, 0.6, 1.4];
+        for (s, x) in expected.iter().enumerate() {
+            assert!((mesh.sleeper_x(s) - x).abs() < 1e-15, "{s}");
+            assert_eq!(mesh.node_x(mesh.sleeper_node(s)), mesh.sleeper_x(s));
+        }
+        assert!((mesh.start() + 1.2).abs() < 1e-15 && (mesh.end() - 1.4).abs() < 1e-15);
+        assert!((mesh.length() - 2.6).abs() < 1e-15);
+        assert!((mesh.sleeper_spacing - 0.65).abs() < 1e-15, "the mean span");
+        assert!(
+            (mesh.node_x(3) + 0.35).abs() < 1e-15,
+            "mid-span of the 0.7 m span"
+        );
+        assert!((mesh.element_length(2) - 0.35).abs() < 1e-15);
+        assert!((mesh.element_length(7) - 0.4).abs() < 1e-15);
+        assert!((mesh.shortest_element() - 0.25).abs() < 1e-15);
+        assert!((mesh.shortest_span() - 0.5).abs() < 1e-15);
+        let (e, xi) = mesh.locate(0.0).unwrap();
+        assert_eq!(e, 3, "a point on a sleeper goes to the element on its left");
+        assert!((xi - 1.0).abs() < 1e-12);
+        let (e, xi) = mesh.locate(0.75).unwrap();
+        assert_eq!(e, 6);
+        assert!((xi - 0.375).abs() < 1e-12, "{xi}");
+        assert_eq!(mesh.locate(-1.2).unwrap(), (0, 0.0));
+        assert_eq!(mesh.locate(1.4).unwrap().0, 7);
+        assert!(mesh.locate(1.41).is_none() && mesh.locate(-1.21).is_none());
+        assert_eq!(mesh.nearest_sleeper(0.29), 2);
+        assert_eq!(mesh.nearest_sleeper(0.31), 3);
+        assert_eq!(mesh.nearest_sleeper(0.3), 2, "half-way: towards the middle");
+        assert_eq!(
+            mesh.nearest_sleeper(-0.35),
+            2,
+            "half-way: towards the middle"
+        );
+        assert_eq!(mesh.nearest_sleeper(-0.96), 0);
+        assert_eq!(mesh.nearest_sleeper(1.0), 3, "half-way: towards the middle");
+        assert_eq!(mesh.nearest_sleeper(1.05), 4);
+        assert_eq!(mesh.nearest_sleeper(9.0), 4);
+        assert_eq!(mesh.nearest_sleeper(-9.0), 0);
+        // one spacing as a list is the even mesh
+        let even = Mesh::with_spans(5, 2, &[0.6; 4]).unwrap();
+        let plain = Mesh::new(5, 2, 0.6).unwrap();
+        for n in 0..plain.node_count() {
+            assert!((even.node_x(n) - plain.node_x(n)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn bad_span_lists_name_the_key() {
+        let e = Mesh::with_spans(5, 2, &[0.6; 3]).unwrap_err().to_string();
+        assert!(
+            e.contains("sleeper.spacing") && e.contains("= 4 entries"),
+            "{e}"
+        );
+        let e = Mesh::with_spans(5, 2, &[0.6, 0.0, 0.6, 0.6])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sleeper.spacing[1]"), "{e}");
     }
 
     #[test]

@@ -953,12 +953,12 @@ mod tests {
             length: 12.0,
             ..AbsorbingZone::default()
         };
-        let model = TrackModel::new(&track, mesh, zone).unwrap();
+        let model = TrackModel::new(&track, mesh.clone(), zone).unwrap();
         let (m, c) = (model.mass.chain().unwrap(), model.damping.chain().unwrap());
         let mut product = ChainPairProduct::new(m, c);
         let interior = product.interior.as_ref().expect("an interior run");
         let nodes = m.diagonal.len();
-        let zone_nodes = (12.0 / mesh.element_length()) as usize;
+        let zone_nodes = (12.0 / model.mesh.element_length(0)) as usize;
         assert!(interior.start <= zone_nodes + 4, "{}", interior.start);
         assert!(interior.end + zone_nodes + 4 >= nodes, "{}", interior.end);
         assert!(

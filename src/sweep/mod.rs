@@ -212,6 +212,7 @@ fn check_command(spec: &SweepSpec, scenario: &Scenario) -> Result<()> {
         }
         Command::Receptance(options) => {
             // The options checked as the run will use them, at one frequency.
+            scenario.require_periodic()?;
             execute::receptance(&scenario.track, options, &options.frequencies_hz[..1])?;
             for m in &spec.metrics {
                 m.frequency_index(&options.frequencies_hz)?;

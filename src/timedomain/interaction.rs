@@ -265,7 +265,7 @@ impl Interaction {
         }
         Ok(Interaction {
             static_loads,
-            model_mesh: model.mesh,
+            model_mesh: model.mesh.clone(),
             section: model.section,
             layout,
             flexibility,

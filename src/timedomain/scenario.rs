@@ -5,6 +5,7 @@
 //! | --- | --- | --- | --- |
 //! | `mesh.sleepers` | - | required | number of sleepers, odd, >= 3; x = 0 at the middle one |
 //! | `mesh.elements_per_span` | - | required | rail elements between two sleepers, >= 1 |
+//! | `sleeper.spacing` (a list) | m | one spacing | uneven spacing: the length of every span, left to right, `mesh.sleepers - 1` entries > 0, the middle sleeper at x = 0 ([`RunSpec::spans`]); the Floquet commands refuse a list |
 //! | `mesh.absorbing_length` | m | 18 | length of each absorbing end zone (0: none) |
 //! | `mesh.absorbing_mass_damping` | 1/s | 2000 | peak mass-proportional damping in the zones |
 //! | `mesh.absorbing_stiffness_damping` | s | 2e-5 | peak stiffness-proportional damping |
@@ -250,6 +251,9 @@ pub struct RunSpec {
     pub supports: SupportSpec,
     /// Hanging sleepers (`[[hanging_sleeper]]`): their ballast a unilateral contact.
     pub hanging_sleepers: Vec<HangingSleeper>,
+    /// Uneven spacing (`[sleeper] spacing` as a list): the length of every span [m], left to
+    /// right; `None`: the track's one spacing.
+    pub spans: Option<Vec<f64>>,
     /// What is legal but unwise in this run, one sentence each that says what it costs (see
     /// [`RunSpec::validate`]); set by [`RunSpec::from_tables`], printed by the CLI on stderr and
     /// recorded in the result file. The library never prints them.
@@ -408,6 +412,18 @@ impl LoadTable {
     }
 }
 
+/// The mesh of `settings` on `track`'s spacing, or with the span lengths `spans` [m].
+fn mesh_of(settings: &MeshSettings, track: &Track, spans: Option<&[f64]>) -> Result<Mesh> {
+    match spans {
+        None => Mesh::new(
+            settings.sleepers,
+            settings.elements_per_span,
+            track.sleeper_spacing(),
+        ),
+        Some(spans) => Mesh::with_spans(settings.sleepers, settings.elements_per_span, spans),
+    }
+}
+
 impl RunSpec {
     /// Builds and checks a run from the parsed tables of a scenario whose track is `track`;
     /// `scenario_path` gives the default output file (and the folder of relative profile
@@ -420,6 +436,7 @@ impl RunSpec {
         output: Option<&OutputTable>,
         vehicles: VehicleTables<'_>,
         track: &Track,
+        spans: Option<&[f64]>,
         scenario_path: &Path,
         text: &str,
     ) -> Result<RunSpec> {
@@ -467,14 +484,8 @@ impl RunSpec {
             .enumerate()
             .map(|(i, l)| l.to_load(i))
             .collect::<Result<_>>()?;
-        let interaction = vehicles.to_spec(
-            &Mesh::new(
-                mesh_settings.sleepers,
-                mesh_settings.elements_per_span,
-                track.sleeper_spacing(),
-            )?,
-            scenario_path,
-        )?;
+        let interaction =
+            vehicles.to_spec(&mesh_of(&mesh_settings, track, spans)?, scenario_path)?;
         let start_from_static = time
             .start_from_static
             .unwrap_or_else(|| !interaction.is_empty() || loads.iter().any(Load::is_moving));
@@ -546,19 +557,16 @@ impl RunSpec {
             scenario_text: text.to_string(),
             supports: SupportSpec::default(),
             hanging_sleepers: Vec::new(),
+            spans: spans.map(<[f64]>::to_vec),
             warnings: Vec::new(),
         };
         spec.warnings = spec.validate(track)?;
         Ok(spec)
     }
 
-    /// The mesh of this run on `track`.
+    /// The mesh of this run on `track`: the track's spacing, or the run's `spans`.
     pub fn mesh(&self, track: &Track) -> Result<Mesh> {
-        Mesh::new(
-            self.mesh.sleepers,
-            self.mesh.elements_per_span,
-            track.sleeper_spacing(),
-        )
+        mesh_of(&self.mesh, track, self.spans.as_deref())
     }
 
     /// Number of time steps.
@@ -672,7 +680,7 @@ impl RunSpec {
         let inside = |x: f64| x >= inner_start - 1e-9 && x <= inner_end + 1e-9;
         let duration = time.step_count() as f64 * time.step;
         for (i, load) in self.loads.iter().enumerate() {
-            for scale in load.time_scales(track.sleeper_spacing()) {
+            for scale in load.time_scales(mesh.shortest_span()) {
                 if let Some(warning) = check_load_scale(i, &scale, &time.newmark())? {
                     warnings.push(warning);
                 }
@@ -695,7 +703,7 @@ impl RunSpec {
                             &format!("the load must start on the track: {track_range}"),
                         ));
                     }
-                    let h = mesh.element_length();
+                    let h = mesh.shortest_element();
                     let per_step = speed.abs() * time.step / h;
                     if per_step > 1.0 {
                         warnings.push(format!(
@@ -737,7 +745,7 @@ impl RunSpec {
             (inner_start, inner_end),
             duration,
             &time.newmark(),
-            track.sleeper_spacing(),
+            mesh.shortest_span(),
         )?);
         for s in &self.interaction.supports {
             if s.sleeper >= mesh.sleepers {
@@ -815,15 +823,15 @@ impl RunSpec {
         }
         let interval = self.output.every as f64 * self.time.step;
         let nyquist = 0.5 / interval;
+        // The sleeper-passing check on the shortest span (the track's spacing when even).
+        let spacing = self
+            .mesh(track)
+            .map_or(track.sleeper_spacing(), |m| m.shortest_span());
         let (i, scale) = self
             .loads
             .iter()
             .enumerate()
-            .flat_map(|(i, load)| {
-                load.time_scales(track.sleeper_spacing())
-                    .into_iter()
-                    .map(move |s| (i, s))
-            })
+            .flat_map(|(i, load)| load.time_scales(spacing).into_iter().map(move |s| (i, s)))
             .max_by(|a, b| a.1.highest_frequency.total_cmp(&b.1.highest_frequency))?;
         (scale.highest_frequency > nyquist).then(|| {
             format!(

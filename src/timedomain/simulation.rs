@@ -95,7 +95,8 @@ impl Simulation {
         let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;
         let band = run_band_hz(dt, spec.time.duration);
-        let mut model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        let mut model =
+            TrackModel::for_run(track, mesh.clone(), spec.mesh.absorbing, &line, band, dt)?;
         // Hanging sleepers: their ballast leaves K and C (before the factorisation) and
         // becomes a unilateral contact of the Interaction.
         let supports = run_supports(&mut model, spec)?;

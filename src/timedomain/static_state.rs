@@ -159,7 +159,7 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
     }
     let mesh = spec.mesh(track)?;
     let line = spec.support_line(track, &mesh)?;
-    let mut model = TrackModel::with_support_line(track, mesh, spec.mesh.absorbing, &line)?;
+    let mut model = TrackModel::with_support_line(track, mesh.clone(), spec.mesh.absorbing, &line)?;
     let hanging: Vec<(usize, f64)> = spec
         .hanging_sleeper_indices(&mesh)?
         .into_iter()

@@ -919,7 +919,7 @@ pub fn validate(
                 ),
             ));
         }
-        let h = mesh.element_length();
+        let h = mesh.shortest_element();
         let per_step = vehicle.speed * newmark.time_step / h;
         if per_step > 1.0 {
             warnings.push(format!(

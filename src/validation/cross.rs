@@ -97,6 +97,7 @@ pub(crate) fn spec(
         scenario_text: String::new(),
         supports: Default::default(),
         hanging_sleepers: Vec::new(),
+        spans: None,
         warnings: Vec::new(),
     }
 }

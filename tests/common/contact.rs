@@ -65,7 +65,7 @@ pub fn track_model(track: &Track, sleepers: usize, elements: usize, absorbing: f
     } else {
         AbsorbingZone::none()
     };
-    TrackModel::new(track, mesh, zone).unwrap()
+    TrackModel::new(track, mesh.clone(), zone).unwrap()
 }
 
 fn add_at(a: &mut CscMatrix<f64>, i: usize, j: usize, value: f64) {
