@@ -117,9 +117,72 @@ fn per_step(c: &mut Criterion) {
     group.finish();
 }
 
+/// The same track and load through the run path (`Simulation::advance`: a scenario with
+/// `[[hanging_sleeper]]` tables, the ballast taken out of K and C by `run_supports`, the
+/// Interaction inside the run's step), without and with the 5 hanging sleepers; the run is
+/// reset (outside the timing) every `RESET` steps, before the load leaves the hanging sleepers.
+fn run_path(hanging: bool) -> trackdyn::timedomain::Simulation {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/impulse_above_sleeper.toml");
+    let base = std::fs::read_to_string(&path).unwrap();
+    let track = &base[..base.find("[mesh]").unwrap()];
+    let mut text = format!(
+        "{track}\n[mesh]\nsleepers = 201\nelements_per_span = 10\n[time]\nstep = 2.0e-5\n\
+         duration = 0.2\nstart_from_static = true\n[[load]]\nkind = \"moving\"\nforce = 1.0e5\n\
+         speed = {SPEED:?}\nstart = -1.5\n[output]\nprobes = [0.0]\n"
+    );
+    if hanging {
+        for (s, gap) in HANGING.iter().zip(GAPS) {
+            text.push_str(&format!(
+                "[[hanging_sleeper]]\nsleeper = {}\ngap = {gap:e}\n",
+                *s as i64 - 100
+            ));
+        }
+    }
+    let s = Scenario::from_str(&text, &path).unwrap();
+    let mut simulation =
+        trackdyn::timedomain::Simulation::new(&s.track, s.run.as_ref().unwrap()).unwrap();
+    simulation.reset().unwrap();
+    simulation
+}
+
+fn per_run_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("nonuniform_run_step");
+    group.throughput(Throughput::Elements(1));
+    for (name, hanging) in [
+        ("linear/201_sleepers", false),
+        ("five_hanging_sleepers/201_sleepers", true),
+    ] {
+        let mut simulation = run_path(hanging);
+        group.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                let mut done = 0;
+                while done < iters {
+                    if simulation.step_index() >= RESET {
+                        simulation.reset().unwrap();
+                    }
+                    let chunk = (iters - done).min((RESET - simulation.step_index()) as u64);
+                    let started = std::time::Instant::now();
+                    for _ in 0..chunk {
+                        simulation.advance().unwrap();
+                    }
+                    total += started.elapsed();
+                    done += chunk;
+                }
+                total
+            })
+        });
+        if let Some(i) = simulation.interaction() {
+            let closed = i.compressions().iter().filter(|&&d| d > 0.0).count();
+            println!("run path: contacts closed at the end: {closed} of 5");
+        }
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = per_step
+    targets = per_step, per_run_step
 }
 criterion_main!(benches);
