@@ -44,6 +44,33 @@ impl AssembledMatrix {
     pub fn has_csc(&self) -> bool {
         self.csc.get().is_some()
     }
+
+    /// Adds `value` to the diagonal entry of DOF `dof`, the DOF of sleeper `sleeper` of a
+    /// one-rail model, in every form held (the chain form is kept, unlike an edit through
+    /// `DerefMut`; both forms get the same sum). Errors when the entry is not stored.
+    pub fn add_to_sleeper_diagonal(
+        &mut self,
+        sleeper: usize,
+        dof: usize,
+        value: f64,
+    ) -> Result<()> {
+        if let Some(chain) = self.chain.as_mut() {
+            let entry = chain.sleeper_diagonal.get_mut(sleeper).ok_or_else(|| {
+                crate::error::Error::Numerical(format!("no sleeper {sleeper} in the chain form"))
+            })?;
+            *entry += value;
+        }
+        if let Some(a) = self.csc.get_mut() {
+            let (offsets, indices) = (a.col_offsets(), a.row_indices());
+            let range = offsets[dof]..offsets[dof + 1];
+            let k = range.start
+                + indices[range].binary_search(&dof).map_err(|_| {
+                    crate::error::Error::Numerical(format!("entry ({dof}, {dof}) not stored"))
+                })?;
+            a.values_mut()[k] += value;
+        }
+        Ok(())
+    }
 }
 
 impl From<CscMatrix<f64>> for AssembledMatrix {

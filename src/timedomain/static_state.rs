@@ -40,18 +40,6 @@ pub struct StaticState {
     pub hanging: Vec<(usize, f64, f64)>,
 }
 
-/// Adds `value` to the stored entry `(i, j)` of `a` (which must be in its pattern).
-fn add_at(a: &mut nalgebra_sparse::CscMatrix<f64>, i: usize, j: usize, value: f64) -> Result<()> {
-    let (offsets, indices) = (a.col_offsets(), a.row_indices());
-    let range = offsets[j]..offsets[j + 1];
-    let k = range.start
-        + indices[range]
-            .binary_search(&i)
-            .map_err(|_| Error::Numerical(format!("entry ({i}, {j}) not in the pattern")))?;
-    a.values_mut()[k] += value;
-    Ok(())
-}
-
 /// Takes the ballast of each sleeper in `sleepers` (mesh indices, with their gaps [m]) out of
 /// `model`'s stiffness and damping and returns the unilateral contacts that replace it: the
 /// ballast's own stiffness and damping, no tension.
@@ -62,10 +50,23 @@ pub fn hanging_supports(
     sleepers
         .iter()
         .map(|&(s, gap)| {
+            if model.two_rails.is_some() {
+                return Err(Error::invalid(
+                    "track.rails",
+                    2,
+                    "a hanging sleeper ([[hanging_sleeper]]) needs the one-rail track in this \
+                     version: set track.rails = 1",
+                ));
+            }
             let dof = model.mesh.sleeper_dof(s);
             let e = model.sleeper_supports[s];
-            add_at(&mut model.stiffness, dof, dof, -e.ballast_stiffness)?;
-            add_at(&mut model.damping, dof, dof, -e.ballast_damping)?;
+            // In place, keeping the chain form (the fast step of the block integrator).
+            model
+                .stiffness
+                .add_to_sleeper_diagonal(s, dof, -e.ballast_stiffness)?;
+            model
+                .damping
+                .add_to_sleeper_diagonal(s, dof, -e.ballast_damping)?;
             Ok(SupportSetup {
                 dof,
                 gap,
