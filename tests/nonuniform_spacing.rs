@@ -365,3 +365,57 @@ fn bad_spacing_lists_are_clear_errors_with_exit_code_2() {
     let o = trackdyn(&text(&spans(40), run), &["run", "--quiet"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
 }
+
+/// Uneven spacing on two rails: with the same moving load on both rails (`load.rail =
+/// "both"`) the sleepers do not roll and each rail is the one-rail model (physics notes:
+/// the one-rail model is the symmetric family), so the two-rail run on the uneven mesh gives
+/// the one-rail run's rail displacement on both rails, to round-off (1e-12 of the peak).
+#[test]
+fn two_rails_on_an_uneven_mesh_under_equal_loads_equal_the_one_rail_model() {
+    let run = r#"
+[mesh]
+sleepers = 61
+elements_per_span = 4
+absorbing_length = 6.0
+[time]
+step = 1.0e-4
+duration = 0.2
+[[load]]
+kind = "moving"
+force = 8.0e4
+speed = 22.2222222
+start = -2.0
+[output]
+probes = [0.0, 0.9]
+"#;
+    let spans = spans(60);
+    let one = parse(&text(&spans, run)).unwrap();
+    let two_tables = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1_two_rails.toml"),
+    )
+    .unwrap();
+    assert!(two_tables.contains("spacing = 0.6 "));
+    let two_text = format!(
+        "{}\n{run}",
+        two_tables.replacen("spacing = 0.6 ", &format!("spacing = {spans:?} "), 1)
+    );
+    let two = parse(&two_text).unwrap();
+    let one_run = common::run(&one);
+    let two_run = common::run(&two);
+    assert_eq!(two_run.rails(), 2);
+    for probe in 0..2 {
+        let a = one_run.rail_history(probe);
+        let peak = a.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+        assert!(peak > 1e-4, "{peak}");
+        for rail in 0..2 {
+            let b = two_run.rail_history_on(probe, rail);
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            println!("probe {probe}, rail {rail}: two rails vs one rail {worst:e} of {peak:e} m");
+            assert!(worst < 1e-12 * peak, "{worst:e}");
+        }
+    }
+}
