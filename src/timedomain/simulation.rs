@@ -107,13 +107,9 @@ impl Simulation {
         let series = model.pad.series().clone();
         let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
         // Without branches K_eff is formed from the model's own stiffness (no copy of it).
-        let with_branches;
-        let stiffness = if pad_branches.is_empty() {
-            &model.stiffness
-        } else {
-            with_branches = pad_branches.instantaneous_stiffness(&model.stiffness);
-            &with_branches
-        };
+        let with_branches = (!pad_branches.is_empty())
+            .then(|| pad_branches.instantaneous_stiffness(&model.stiffness));
+        let stiffness = with_branches.as_ref().unwrap_or(&model.stiffness);
         let newmark = match (&model.two_rails, solver) {
             (Some(two), SolverKind::BlockChain) => Newmark::with_families(
                 &model.stiffness,
@@ -130,6 +126,29 @@ impl Simulation {
                 Some(&model.mesh),
             )?,
         };
+        // The contacts (vehicles' wheels, unilateral supports): their flexibility from the
+        // stiffness K_eff is formed from (with the branches' instantaneous stiffness), the
+        // branches' history in the loads of each step (`advance`).
+        let wheels = spec.interaction.wheel_count();
+        let hanging: Vec<(usize, usize)> = supports
+            .iter()
+            .enumerate()
+            .map(|(j, (s, _))| (*s, wheels + j))
+            .collect();
+        let interaction = if spec.interaction.vehicles.is_empty() && supports.is_empty() {
+            None
+        } else {
+            let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
+            Some(Interaction::with_stiffness(
+                &model,
+                stiffness,
+                spec.time.newmark(),
+                &spec.interaction.vehicles,
+                &setups,
+                spec.interaction.profile.clone(),
+            )?)
+        };
+        drop(with_branches);
         let rails = model.rail_count();
         let probes = spec
             .output
@@ -181,41 +200,16 @@ impl Simulation {
             vehicle_buffers: VehicleBuffers::default(),
             hanging: Vec::new(),
         };
-        if !spec.interaction.vehicles.is_empty() || !supports.is_empty() {
-            if !simulation.pad_branches.is_empty() {
-                // The contacts' condensed flexibility is formed from the model's own stiffness;
-                // with Maxwell branches K_eff also holds their instantaneous stiffness.
-                return Err(Error::invalid(
-                    "pad.model",
-                    "(a pad with Maxwell branches)",
-                    "vehicles and hanging sleepers run on a kelvin-voigt pad in this version: \
-                     the contacts' flexibility does not yet include the branches' \
-                     instantaneous stiffness",
-                ));
-            }
-            let wheels = spec.interaction.wheel_count();
-            simulation.hanging = supports
-                .iter()
-                .enumerate()
-                .map(|(j, (s, _))| (*s, wheels + j))
-                .collect();
+        if let Some(interaction) = interaction {
             for probe in simulation.probes.iter_mut() {
-                probe.contact = simulation
-                    .hanging
+                probe.contact = hanging
                     .iter()
                     .find(|(s, _)| *s == probe.sleeper)
                     .map(|(_, c)| *c);
             }
-            let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
-            simulation.interaction = Some(Interaction::new(
-                &simulation.model,
-                spec.time.newmark(),
-                &spec.interaction.vehicles,
-                &setups,
-                spec.interaction.profile.clone(),
-            )?);
-            simulation.vehicle_buffers =
-                VehicleBuffers::new(simulation.interaction.as_ref().expect("just set"));
+            simulation.hanging = hanging;
+            simulation.vehicle_buffers = VehicleBuffers::new(&interaction);
+            simulation.interaction = Some(interaction);
         } else if spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
