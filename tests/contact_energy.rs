@@ -60,7 +60,7 @@ fn energy(run: &MechanismRun, models: &[VehicleModel], laws: &[ContactLaw]) -> f
     }
     // The rail element's particular compliance in series with each wheel's contact stores
     // `c_p F^2 / 2` (no two wheels of these runs share an element).
-    let h = run.model.mesh.element_length();
+    let h = run.model.mesh.element_length(0);
     for (x, f) in run
         .interaction
         .wheel_positions()

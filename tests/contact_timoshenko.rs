@@ -260,7 +260,7 @@ fn rail_displacement_under_the_wheel_includes_the_particular_deflection() {
     let track = Track::paper_table1_timoshenko();
     let x = 0.225;
     let model = track_model(&track, 21, 4, 0.0);
-    let h = model.mesh.element_length();
+    let h = model.mesh.element_length(0);
     let (_, xi) = model.mesh.locate(x).unwrap();
     let section = model.section;
     let run = MechanismRun::new(

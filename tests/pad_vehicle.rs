@@ -226,8 +226,9 @@ impl Reference {
         let r_x = elevation(x_wheel);
         // The rail element's particular compliance at the contact point, in series with the
         // Hertz spring (as the run's contact: `src/fe/element.rs`).
-        let (_, xi) = self.mesh.locate(x_wheel).unwrap();
-        let series = particular_compliance(&self.section, self.mesh.element_length(), xi, xi);
+        let (element, xi) = self.mesh.locate(x_wheel).unwrap();
+        let series =
+            particular_compliance(&self.section, self.mesh.element_length(element), xi, xi);
         let mut u = self.track.displacement().to_vec();
         let mut z = self.wheel.displacement()[0];
         let residual = |u: &[f64], z: f64| -> (Vec<f64>, f64, f64, f64) {

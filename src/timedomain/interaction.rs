@@ -369,8 +369,12 @@ impl Interaction {
             w.coupling = coupling;
             w.element = element;
             w.xi = xi;
-            w.particular =
-                particular_compliance(&self.section, self.model_mesh.element_length(), xi, xi);
+            w.particular = particular_compliance(
+                &self.section,
+                self.model_mesh.element_length(element),
+                xi,
+                xi,
+            );
             w.position = x;
             let e = w.defect.map_or(0.0, |f| f.drop(vehicle.rolled(t)));
             w.irregularity = self.profile.elevation(x) - e;
@@ -385,7 +389,12 @@ impl Interaction {
         if j == k {
             a.particular
         } else if a.element == b.element {
-            particular_compliance(&self.section, self.model_mesh.element_length(), a.xi, b.xi)
+            particular_compliance(
+                &self.section,
+                self.model_mesh.element_length(a.element),
+                a.xi,
+                b.xi,
+            )
         } else {
             0.0
         }

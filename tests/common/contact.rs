@@ -306,8 +306,8 @@ impl Reference {
                     delta -= w[k] * u[dofs[k]];
                     c.push((dofs[k], -w[k]));
                 }
-                let (_, xi) = self.model.mesh.locate(x).unwrap();
-                let h = self.model.mesh.element_length();
+                let (element, xi) = self.model.mesh.locate(x).unwrap();
+                let h = self.model.mesh.element_length(element);
                 (
                     delta,
                     c,
