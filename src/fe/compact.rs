@@ -44,6 +44,33 @@ impl AssembledMatrix {
     pub fn has_csc(&self) -> bool {
         self.csc.get().is_some()
     }
+
+    /// Adds `value` to the diagonal entry of DOF `dof`, the DOF of sleeper `sleeper` of a
+    /// one-rail model, in every form held (the chain form is kept, unlike an edit through
+    /// `DerefMut`; both forms get the same sum). Errors when the entry is not stored.
+    pub fn add_to_sleeper_diagonal(
+        &mut self,
+        sleeper: usize,
+        dof: usize,
+        value: f64,
+    ) -> Result<()> {
+        if let Some(chain) = self.chain.as_mut() {
+            let entry = chain.sleeper_diagonal.get_mut(sleeper).ok_or_else(|| {
+                crate::error::Error::Numerical(format!("no sleeper {sleeper} in the chain form"))
+            })?;
+            *entry += value;
+        }
+        if let Some(a) = self.csc.get_mut() {
+            let (offsets, indices) = (a.col_offsets(), a.row_indices());
+            let range = offsets[dof]..offsets[dof + 1];
+            let k = range.start
+                + indices[range].binary_search(&dof).map_err(|_| {
+                    crate::error::Error::Numerical(format!("entry ({dof}, {dof}) not stored"))
+                })?;
+            a.values_mut()[k] += value;
+        }
+        Ok(())
+    }
 }
 
 impl From<CscMatrix<f64>> for AssembledMatrix {
@@ -249,12 +276,12 @@ mod tests {
             length: 12.0,
             ..AbsorbingZone::default()
         };
-        let model = TrackModel::new(&track, mesh, zone).unwrap();
+        let model = TrackModel::new(&track, mesh.clone(), zone).unwrap();
         let (m, c) = (model.mass.chain().unwrap(), model.damping.chain().unwrap());
         let mut product = ChainPairProduct::new(m, c);
         let (interior, corrections) = product.interior_run().expect("an interior run");
         let nodes = m.diagonal.len();
-        let zone_nodes = (12.0 / mesh.element_length()) as usize;
+        let zone_nodes = (12.0 / mesh.element_length(0)) as usize;
         assert!(interior.start <= zone_nodes + 4, "{}", interior.start);
         assert!(interior.end + zone_nodes + 4 >= nodes, "{}", interior.end);
         assert!(corrections > 0, "the sleeper nodes' pad damping");

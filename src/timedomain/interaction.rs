@@ -365,7 +365,7 @@ impl Interaction {
         }
         Ok(Interaction {
             static_loads,
-            model_mesh: model.mesh,
+            model_mesh: model.mesh.clone(),
             section: model.section,
             layout,
             flexibility,
@@ -430,8 +430,12 @@ impl Interaction {
             w.coupling = coupling;
             w.element = element;
             w.xi = xi;
-            w.particular =
-                particular_compliance(&self.section, self.model_mesh.element_length(), xi, xi);
+            w.particular = particular_compliance(
+                &self.section,
+                self.model_mesh.element_length(element),
+                xi,
+                xi,
+            );
             w.position = x;
             let e = w.defect.map_or(0.0, |f| f.drop(vehicle.rolled(t)));
             w.irregularity = self.profiles[w.rail].elevation(x) - e;
@@ -446,7 +450,12 @@ impl Interaction {
         if j == k {
             a.particular
         } else if a.element == b.element && a.rail == b.rail {
-            particular_compliance(&self.section, self.model_mesh.element_length(), a.xi, b.xi)
+            particular_compliance(
+                &self.section,
+                self.model_mesh.element_length(a.element),
+                a.xi,
+                b.xi,
+            )
         } else {
             0.0
         }

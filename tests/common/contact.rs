@@ -66,7 +66,7 @@ pub fn track_model(track: &Track, sleepers: usize, elements: usize, absorbing: f
     } else {
         AbsorbingZone::none()
     };
-    TrackModel::new(track, mesh, zone).unwrap()
+    TrackModel::new(track, mesh.clone(), zone).unwrap()
 }
 
 fn add_at(a: &mut CscMatrix<f64>, i: usize, j: usize, value: f64) {
@@ -306,8 +306,8 @@ impl Reference {
                     delta -= w[k] * u[dofs[k]];
                     c.push((dofs[k], -w[k]));
                 }
-                let (_, xi) = self.model.mesh.locate(x).unwrap();
-                let h = self.model.mesh.element_length();
+                let (element, xi) = self.model.mesh.locate(x).unwrap();
+                let h = self.model.mesh.element_length(element);
                 (
                     delta,
                     c,
