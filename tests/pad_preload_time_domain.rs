@@ -437,7 +437,7 @@ fn static_command_gives_the_runs_nonlinear_start() {
     let spec = scenario.run.as_ref().unwrap();
     let state = trackdyn::timedomain::static_state::static_state(&scenario.track, spec).unwrap();
     let sim = simulation(&text);
-    let mesh = sim.model().mesh;
+    let mesh = sim.model().mesh.clone();
     let u = sim.displacement();
     let worst = (0..mesh.node_count())
         .map(|n| (state.rail_displacement[n] - u[mesh.deflection_dof(n)]).abs())
