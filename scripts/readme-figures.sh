@@ -41,6 +41,7 @@ figure fig2_time_domain.png harmonic/snapshots.png "$bin" run "$scenarios/harmon
 figure fig4_pad_study.png pad/paper_table1_pad_study.png "$bin" pad-study "$scenarios/paper_table1.toml" --plot pad --force
 figure fft_vs_floquet.png validation/plots/cross_impulse_00.png "$bin" validate --quick --report validation
 figure moving_load_bowl.png moving/bowl.png "$bin" run "$scenarios/moving_load_80kmh.toml" --out moving.h5 --plot moving --force --quiet
+figure impulse_one_rail_probes.png impulse_one_rail/probes.png "$bin" run "$scenarios/impulse_one_rail.toml" --out impulse_one_rail.h5 --plot impulse_one_rail --force --quiet
 figure paper_table1_two_rails_receptance.png two_rails/paper_table1_two_rails_receptance.png "$bin" receptance "$scenarios/paper_table1_two_rails.toml" --from 1 --to 2500 --step 1 --plot two_rails --force
 figure paper_table1_two_rails_bands.png two_rails/paper_table1_two_rails_bands.png "$bin" bands "$scenarios/paper_table1_two_rails.toml" --plot two_rails --force
 figure twins_track_decay_rate_third_octave.png decay/twins_track_decay_rate_third_octave.png "$bin" decay-rate "$scenarios/twins_track.toml" --third-octave --plot decay --force
