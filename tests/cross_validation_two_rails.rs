@@ -12,13 +12,13 @@ use std::path::Path;
 
 use trackdyn::scenario::Scenario;
 use trackdyn::track::BeamTheory;
-use trackdyn::validation::cross::{RunSettings, Tolerances};
+use trackdyn::validation::cross::Tolerances;
 use trackdyn::validation::floquet_two_rails::table1_two_rails;
 use trackdyn::validation::two_rails_fe;
 
 #[test]
 fn hammer_on_the_left_rail_matches_the_floquet_two_rail_receptance() {
-    let comparisons = two_rails_fe::hammer_comparison(true, &RunSettings::default()).unwrap();
+    let comparisons = two_rails_fe::hammer_comparison(true).unwrap();
     for c in &comparisons {
         println!(
             "{}: worst {:+.3} dB (at {} Hz), {:+.2} deg (at {} Hz), {} frequencies",

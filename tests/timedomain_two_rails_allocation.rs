@@ -1,6 +1,7 @@
 //! Each two-rail time step allocates nothing: a counting global allocator sees no allocation
 //! during 2,000 steps of a moving-load run on two rails (family solver and faer reference),
-//! probe sampling included. (A file of its own: the counter is global, and a second test
+//! probe sampling included, nor with the Maxwell EVA pad (set A) whose branch forces the
+//! family coordinates carry. (A file of its own: the counter is global, and a second test
 //! running beside it would be counted.)
 
 mod common;
@@ -39,10 +40,21 @@ rail = "left"
 probes = [0.0, 0.3]
 "#
     );
-    let scenario =
-        trackdyn::scenario::Scenario::from_str(&text, std::path::Path::new("test.toml")).unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    for solver in [SolverKind::BlockChain, SolverKind::FaerCholesky] {
+    let eva = format!(
+        "[track]\nrails = 2\n{}\n{}",
+        include_str!("../scenarios/pads/paper_table1_eva_pad.toml"),
+        &text[text.find("[mesh]").unwrap()..]
+    );
+    let parse = |t: &str| {
+        trackdyn::scenario::Scenario::from_str(t, std::path::Path::new("test.toml")).unwrap()
+    };
+    let (scenario, eva) = (parse(&text), parse(&eva));
+    for (scenario, solver) in [
+        (&scenario, SolverKind::BlockChain),
+        (&scenario, SolverKind::FaerCholesky),
+        (&eva, SolverKind::BlockChain),
+    ] {
+        let spec = scenario.run.as_ref().unwrap();
         let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
         simulation.advance().unwrap();
         let allocations = counting_alloc::allocations_during(|| {

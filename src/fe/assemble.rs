@@ -128,24 +128,35 @@ impl TrackModel {
         };
         let support = elements(track, &pad)?;
         if track.rails == Rails::Two {
-            if !pad.series().branches.is_empty() {
-                return Err(Error::invalid(
-                    "track.rails",
-                    2,
-                    "a pad law with relaxation (maxwell, fractional-zener, table) has internal \
-                     branch forces per pad that the two-rail time domain does not carry in this \
-                     version: use a kelvin-voigt pad on two rails, or track.rails = 1",
-                ));
-            }
             let tracks: Vec<Track> = (0..mesh.sleepers)
                 .map(|s| line.track_of_sleeper(track, s))
                 .collect();
+            let series = pad.series();
+            if !series.branches.is_empty() && tracks.iter().any(|t| t.pad != track.pad) {
+                return Err(Error::invalid(
+                    "zone",
+                    "(a viscoelastic pad)",
+                    "a pad law with relaxation (maxwell, fractional-zener, table) cannot vary \
+                     along the track; zones and variations of the pad need a kelvin-voigt pad",
+                ));
+            }
+            let uniform = (series.long_term_stiffness, series.damping);
+            // Each sleeper's per-rail support; the uniform pad in its time-domain form (the
+            // Maxwell branches are carried apart, `crate::fe::pad_branches`).
             let sleeper_supports = tracks
                 .iter()
-                .map(|t| t.support().elements().ok_or_else(not_assemblable))
+                .map(|t| {
+                    if t.pad == track.pad {
+                        t.support().elements_with_pad(uniform.0, uniform.1)
+                    } else {
+                        t.support().elements()
+                    }
+                    .ok_or_else(not_assemblable)
+                })
                 .collect::<Result<Vec<_>>>()?;
-            let (matrices, two) =
-                crate::fe::two_rails::assemble(track, &tracks, &mesh, &section, &absorbing)?;
+            let (matrices, two) = crate::fe::two_rails::assemble(
+                track, &tracks, &mesh, &section, &absorbing, uniform,
+            )?;
             return Ok(TrackModel {
                 mesh,
                 section,
@@ -278,7 +289,38 @@ impl TrackModel {
         }
     }
 
-    /// The pads as (rail deflection DOF, sleeper DOF) pairs, one per sleeper.
+    /// Every pad's compression as a combination of DOFs, `d = sum c_j u_j`, as (DOF, `c_j`)
+    /// pairs: on one rail `w - z` of each sleeper (the pairs of [`TrackModel::pad_dofs`]); on
+    /// two rails one entry per pad, the left rail's pads of every sleeper, then the right
+    /// rail's, `w_rail - (z +- a theta)` (`- z` alone for sleepers that cannot roll).
+    pub fn pad_couplings(&self) -> Vec<Vec<(usize, f64)>> {
+        let mesh = &self.mesh;
+        let Some(two) = &self.two_rails else {
+            return self
+                .pad_dofs()
+                .into_iter()
+                .map(|(r, z)| vec![(r, 1.0), (z, -1.0)])
+                .collect();
+        };
+        let a = two.half_seat_distance;
+        [(0, 1.0), (1, -1.0)]
+            .into_iter()
+            .flat_map(|(rail, sign)| {
+                (0..mesh.sleepers).map(move |s| {
+                    let w = self.rail_offset(rail) + mesh.deflection_dof(mesh.sleeper_node(s));
+                    let mut g = vec![(w, 1.0), (self.bounce_dof(s), -1.0)];
+                    if let Some(t) = self.roll_dof(s) {
+                        g.push((t, -sign * a));
+                    }
+                    g
+                })
+            })
+            .collect()
+    }
+
+    /// The pads as (rail deflection DOF, sleeper DOF) pairs, one per sleeper, in the DOFs of
+    /// the one-rail mesh: the pads of a one-rail model, or of each wave family's one-rail model
+    /// of a two-rail track (whose physical pads are [`TrackModel::pad_couplings`]).
     pub fn pad_dofs(&self) -> Vec<(usize, usize)> {
         (0..self.mesh.sleepers)
             .map(|s| {

@@ -31,9 +31,9 @@ pub struct FrequencyResponse<'a> {
     stiffness: Vec<f64>,
     mass: Vec<f64>,
     damping: Vec<f64>,
-    /// Positions in `pattern` of each pad's (rail, rail), (sleeper, sleeper), (rail, sleeper)
-    /// and (sleeper, rail) entries, for the Maxwell branches.
-    pad_entries: Vec<[usize; 4]>,
+    /// For the Maxwell branches: each pad's entries `g g^T` of its compression `d = g . u`
+    /// ([`TrackModel::pad_couplings`]) as (position in `pattern`, `g_i g_j`).
+    pad_entries: Vec<Vec<(usize, f64)>>,
     symbolic: Option<SymbolicLu<usize>>,
 }
 
@@ -66,15 +66,14 @@ impl<'a> FrequencyResponse<'a> {
             Vec::new()
         } else {
             model
-                .pad_dofs()
+                .pad_couplings()
                 .iter()
-                .map(|&(r, s)| {
-                    [
-                        position(r, r),
-                        position(s, s),
-                        position(r, s),
-                        position(s, r),
-                    ]
+                .map(|g| {
+                    g.iter()
+                        .flat_map(|&(i, gi)| {
+                            g.iter().map(move |&(j, gj)| (position(i, j), gi * gj))
+                        })
+                        .collect()
                 })
                 .collect()
         };
@@ -109,11 +108,10 @@ impl<'a> FrequencyResponse<'a> {
                 b.stiffness * x / (1.0 + x)
             })
             .sum();
-        for [rr, ss, rs, sr] in &self.pad_entries {
-            values[*rr] += branches;
-            values[*ss] += branches;
-            values[*rs] -= branches;
-            values[*sr] -= branches;
+        for entries in &self.pad_entries {
+            for &(k, g) in entries {
+                values[k] += branches * g;
+            }
         }
         let triplets: Vec<Triplet<usize, usize, C64>> = self
             .pattern

@@ -118,12 +118,15 @@ fn csc(coo: &CooMatrix<f64>) -> CscMatrix<f64> {
 
 /// A one-rail model on `mesh` with sleeper `s` on `supports[s]`: the sprung seat as in the
 /// one-rail assembly, a fixed seat as the pad to the ground with an inert placeholder sleeper
-/// DOF (unit stiffness, no mass, no damping, no coupling).
+/// DOF (unit stiffness, no mass, no damping, no coupling). A sleeper with `pads[s] = Some((k,
+/// c))` has that pad spring [N/m] and dashpot [N s/m] (a viscoelastic pad's long-term spring
+/// and parallel dashpot, its Maxwell branches apart); `None`: its support's spring-dashpot pad.
 fn family_model(
     mesh: &Mesh,
     section: &BeamSection,
     absorbing: &AbsorbingZone,
     supports: &[Support],
+    pads: &[Option<(f64, f64)>],
 ) -> Result<Matrices> {
     let n = mesh.dof_count();
     let (mut m, mut c, mut k) = (
@@ -133,13 +136,15 @@ fn family_model(
     );
     add_rail_elements(&mut k, &mut m, &mut c, mesh, section, absorbing, 0);
     for (s, support) in supports.iter().enumerate() {
-        let (pad_stiffness, pad_damping) = support.pad.spring_dashpot().ok_or_else(|| {
-            Error::invalid(
+        let (pad_stiffness, pad_damping) = pads[s]
+            .or_else(|| support.pad.spring_dashpot())
+            .ok_or_else(|| {
+                Error::invalid(
                 "pad",
                 "(this pad)",
                 "the time domain assembles a spring-dashpot pad without hysteretic loss factors",
             )
-        })?;
+            })?;
         let rail = mesh.deflection_dof(mesh.sleeper_node(s));
         let sleeper = mesh.sleeper_dof(s);
         match support.seat {
@@ -175,13 +180,17 @@ fn family_model(
 /// The physical two-rail matrices on `mesh` and the two-rail description, for
 /// [`crate::fe::assemble::TrackModel::with_support_line`] (module docs): sleeper `s` (its pads,
 /// mass, roll inertia and ballast) as the uniform tables of `sleeper_tracks[s]` say, `track`
-/// giving the rail and the uniform values of the description.
+/// giving the rail and the uniform values of the description. A sleeper whose pad is the
+/// track's (`track.pad`) has the spring `uniform_pad.0` [N/m] and dashpot `uniform_pad.1`
+/// [N s/m] (the time-domain form of the pad: its long-term spring and parallel dashpot, its
+/// Maxwell branches carried apart); another pad must be a spring-dashpot.
 pub(crate) fn assemble(
     track: &Track,
     sleeper_tracks: &[Track],
     mesh: &Mesh,
     section: &BeamSection,
     absorbing: &AbsorbingZone,
+    uniform_pad: (f64, f64),
 ) -> Result<(Matrices, TwoRails)> {
     if sleeper_tracks.len() != mesh.sleepers {
         return Err(Error::Numerical(format!(
@@ -233,11 +242,16 @@ pub(crate) fn assemble(
         let offset = rail_offset(mesh, rail);
         add_rail_elements(&mut k, &mut m, &mut c, mesh, section, absorbing, offset);
     }
+    let pads: Vec<Option<(f64, f64)>> = sleeper_tracks
+        .iter()
+        .map(|t| (t.pad == track.pad).then_some(uniform_pad))
+        .collect();
     for (s, sleeper_track) in sleeper_tracks.iter().enumerate() {
-        let support: SupportElements = sleeper_track
-            .support()
-            .elements()
-            .ok_or_else(not_assemblable)?;
+        let support: SupportElements = match pads[s] {
+            Some((k, c)) => sleeper_track.support().elements_with_pad(k, c),
+            None => sleeper_track.support().elements(),
+        }
+        .ok_or_else(not_assemblable)?;
         let (mass, ballast_k, ballast_c) = (
             sleeper_track.sleeper.mass,
             sleeper_track.ballast.stiffness,
@@ -294,8 +308,8 @@ pub(crate) fn assemble(
         })
         .collect::<Result<Vec<_>>>()?;
     let families = FamilyModels {
-        symmetric: family_model(mesh, section, absorbing, &symmetric)?,
-        antisymmetric: family_model(mesh, section, absorbing, &antisymmetric)?,
+        symmetric: family_model(mesh, section, absorbing, &symmetric, &pads)?,
+        antisymmetric: family_model(mesh, section, absorbing, &antisymmetric, &pads)?,
         nodes: mesh.node_count(),
         sleepers: mesh.sleepers,
         half_seat_distance: a,

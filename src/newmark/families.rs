@@ -26,14 +26,23 @@ use crate::mesh::Mesh;
 /// `1 / sqrt 2`.
 const H: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
+/// The map between the physical DOFs of a two-rail model and the family vectors (module
+/// docs): `x' = T x`, `T^-T`, `T^T`, `T^-1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FamilyTransform {
+    /// Rail nodes `N`.
+    nodes: usize,
+    /// Sleepers `S`.
+    sleepers: usize,
+    /// `sqrt 2 a` [m], the scale of the roll coordinate; 0 without roll.
+    roll_scale: f64,
+}
+
 /// The two family chains of a two-rail track, factored for one time step, with the scratch
 /// vectors of the transforms.
 #[derive(Debug, Clone)]
 pub struct FamilySolver {
-    nodes: usize,
-    sleepers: usize,
-    /// `sqrt 2 a` [m], the scale of the roll coordinate; 0 without roll.
-    roll_scale: f64,
+    transform: FamilyTransform,
     solvers: [ChainSolver; 2],
     products: [ChainPairProduct; 2],
     /// Family vectors (`2 N + S` each): `[p_s, p_a, q_s, q_a]`, then the results `[y_s, y_a]`.
@@ -74,13 +83,7 @@ impl FamilySolver {
         let (solver_a, product_a) = chain(&families.antisymmetric)?;
         let n = mesh.dof_count();
         Ok(FamilySolver {
-            nodes: families.nodes,
-            sleepers: families.sleepers,
-            roll_scale: if families.roll {
-                std::f64::consts::SQRT_2 * families.half_seat_distance
-            } else {
-                0.0
-            },
+            transform: FamilyTransform::of(families),
             solvers: [solver_s, solver_a],
             products: [product_s, product_a],
             scratch: std::array::from_fn(|_| vec![0.0; n]),
@@ -89,14 +92,66 @@ impl FamilySolver {
 
     /// Number of physical DOFs.
     pub fn dof_count(&self) -> usize {
+        self.transform.dof_count()
+    }
+
+    /// `y = M p + C q` of the physical model (overwrites `y`). Allocation-free.
+    pub fn apply(&mut self, p: &[f64], q: &[f64], y: &mut [f64]) {
+        let t = self.transform;
+        let [ps, pa, qs, qa, ys, ya] = &mut self.scratch;
+        t.forward(p, ps, pa, false);
+        t.forward(q, qs, qa, false);
+        self.products[0].apply(ps, qs, ys);
+        self.products[1].apply(pa, qa, ya);
+        t.backward(ys, ya, y, false);
+    }
+
+    /// Solves `K_eff x = rhs` of the physical model in place. Allocation-free.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        let t = self.transform;
+        let [_, _, _, _, ys, ya] = &mut self.scratch;
+        t.forward(rhs, ys, ya, true);
+        self.solvers[0].solve_in_place(ys);
+        self.solvers[1].solve_in_place(ya);
+        t.backward(ys, ya, rhs, true);
+    }
+}
+
+impl FamilyTransform {
+    /// The transform of the two-rail model whose families are `families`.
+    pub fn of(families: &FamilyModels) -> Self {
+        FamilyTransform {
+            nodes: families.nodes,
+            sleepers: families.sleepers,
+            roll_scale: if families.roll {
+                std::f64::consts::SQRT_2 * families.half_seat_distance
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Number of physical DOFs.
+    pub fn dof_count(&self) -> usize {
         4 * self.nodes + self.sleepers * if self.roll_scale > 0.0 { 2 } else { 1 }
+    }
+
+    /// `sqrt 2 a` [m], the scale of the roll coordinate (`theta' = sqrt 2 a theta`); 0 without
+    /// roll.
+    pub fn roll_scale(&self) -> f64 {
+        self.roll_scale
+    }
+
+    /// Length of each family vector (`2 N + S`, the one-rail model's DOFs).
+    pub fn family_dof_count(&self) -> usize {
+        2 * self.nodes + self.sleepers
     }
 
     /// `x' = T x` into the family vectors `s`, `a` (`sleeper_scale` = `sqrt 2` for `T`,
     /// `1 / sqrt 2` for `T^-T`; the roll's factor is `sleeper_scale` times `roll_scale` for `T`
     /// and divided by it for `T^-T`).
     #[inline(always)]
-    fn forward(&self, x: &[f64], s: &mut [f64], a: &mut [f64], inverse_transpose: bool) {
+    pub fn forward(&self, x: &[f64], s: &mut [f64], a: &mut [f64], inverse_transpose: bool) {
         let rail = 2 * self.nodes;
         let (left, rest) = x.split_at(rail);
         let (right, sleepers) = rest.split_at(rail);
@@ -137,7 +192,7 @@ impl FamilySolver {
     /// `x = T^T x'` (`inverse = false`) or `x = T^-1 x'` (`inverse = true`) from the family
     /// vectors `s`, `a`.
     #[inline(always)]
-    fn backward(&self, s: &[f64], a: &[f64], x: &mut [f64], inverse: bool) {
+    pub fn backward(&self, s: &[f64], a: &[f64], x: &mut [f64], inverse: bool) {
         let rail = 2 * self.nodes;
         let (left, rest) = x.split_at_mut(rail);
         let (right, sleepers) = rest.split_at_mut(rail);
@@ -164,32 +219,5 @@ impl FamilySolver {
         for (t, a) in roll.iter_mut().zip(&a[rail..]) {
             *t = roll_factor * a;
         }
-    }
-
-    /// `y = M p + C q` of the physical model (overwrites `y`). Allocation-free.
-    pub fn apply(&mut self, p: &[f64], q: &[f64], y: &mut [f64]) {
-        let mut scratch = std::mem::take(&mut self.scratch);
-        {
-            let [ps, pa, qs, qa, ys, ya] = &mut scratch;
-            self.forward(p, ps, pa, false);
-            self.forward(q, qs, qa, false);
-            self.products[0].apply(ps, qs, ys);
-            self.products[1].apply(pa, qa, ya);
-            self.backward(ys, ya, y, false);
-        }
-        self.scratch = scratch;
-    }
-
-    /// Solves `K_eff x = rhs` of the physical model in place. Allocation-free.
-    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
-        let mut scratch = std::mem::take(&mut self.scratch);
-        {
-            let [_, _, _, _, ys, ya] = &mut scratch;
-            self.forward(rhs, ys, ya, true);
-            self.solvers[0].solve_in_place(ys);
-            self.solvers[1].solve_in_place(ya);
-            self.backward(ys, ya, rhs, true);
-        }
-        self.scratch = scratch;
     }
 }

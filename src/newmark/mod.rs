@@ -55,7 +55,7 @@ pub use crate::linalg::{
     csc_mul_add, ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver, FaerCholesky,
     SystemMatrix,
 };
-pub use families::FamilySolver;
+pub use families::{FamilySolver, FamilyTransform};
 
 /// Newmark parameters and time step.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -110,9 +110,11 @@ impl EnvelopeTracker {
         self.update_with_pad_branches(u, v, contact_forces, &[]);
     }
 
-    /// As [`EnvelopeTracker::update`] with the sum of each sleeper's pad Maxwell-branch forces
-    /// [N] (a viscoelastic pad, [`crate::fe::pad_branches::PadBranches::forces`]; empty: none)
-    /// added to its spring and dashpot.
+    /// As [`EnvelopeTracker::update`] with the sum of each pad's Maxwell-branch forces [N] (a
+    /// viscoelastic pad, [`crate::fe::pad_branches::PadBranches::forces`]; on two rails the left
+    /// rail's pads then the right rail's,
+    /// [`crate::timedomain::two_rail_branches::FamilyPadBranches::forces`]; empty: none) added
+    /// to its spring and dashpot.
     pub fn update_with_pad_branches(
         &mut self,
         u: &[f64],
@@ -132,10 +134,15 @@ impl EnvelopeTracker {
                     (pad, pad)
                 }
                 Some((right, a, roll)) => {
+                    // Branch forces: the left rail's pads, then the right rail's.
+                    let n = self.sleeper_dof.len();
+                    let branch = |p: usize| pad_branch_forces.get(p).copied().unwrap_or(0.0);
                     let (t, tv) = roll[s].map_or((0.0, 0.0), |t| (u[t], v[t]));
-                    let left = kp * (u[r] - u[d] - a * t) + cp * (v[r] - v[d] - a * tv);
+                    let left = kp * (u[r] - u[d] - a * t) + cp * (v[r] - v[d] - a * tv) + branch(s);
                     let (rr, rs) = (r + right, d);
-                    let right_pad = kp * (u[rr] - u[rs] + a * t) + cp * (v[rr] - v[rs] + a * tv);
+                    let right_pad = kp * (u[rr] - u[rs] + a * t)
+                        + cp * (v[rr] - v[rs] + a * tv)
+                        + branch(n + s);
                     (left.max(right_pad), left.min(right_pad))
                 }
             };

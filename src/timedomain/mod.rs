@@ -14,6 +14,7 @@ pub mod simulation;
 pub mod static_state;
 pub mod static_two_rails;
 pub mod time_step;
+pub mod two_rail_branches;
 pub mod vehicle_record;
 pub mod vehicle_scenario;
 

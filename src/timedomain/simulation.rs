@@ -11,6 +11,7 @@ use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::two_rail_branches::FamilyPadBranches;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -51,6 +52,9 @@ pub struct Simulation {
     spec: RunSpec,
     newmark: Newmark,
     pad_branches: PadBranches,
+    /// The pads' Maxwell branches on two rails (in the family coordinates), `None` on one rail
+    /// or without branches.
+    family_branches: Option<FamilyPadBranches>,
     initial_displacement: Vec<f64>,
     probes: Vec<Probe>,
     nodal_loads: Vec<NodalLoad>,
@@ -99,10 +103,19 @@ impl Simulation {
         let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
         warnings.extend(model.pad.warnings.iter().cloned());
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
-        // once), their history the right-hand side of each step. (None on two rails: the
-        // assembly refuses a pad law with relaxation there.)
+        // once), their history the right-hand side of each step. On two rails they are
+        // carried in the family coordinates (`two_rail_branches`), the one-rail set is empty.
         let series = model.pad.series().clone();
-        let pad_branches = PadBranches::new(&model.pad_dofs(), |_| &series, dt);
+        let family_branches = match &model.two_rails {
+            Some(_) => FamilyPadBranches::new(&model, &series, dt)?,
+            None => None,
+        };
+        let one_rail_pads = if model.two_rails.is_some() {
+            Vec::new()
+        } else {
+            model.pad_dofs()
+        };
+        let pad_branches = PadBranches::new(&one_rail_pads, |_| &series, dt);
         // Without branches K_eff is formed from the model's own stiffness (no copy of it).
         let with_branches;
         let stiffness = if pad_branches.is_empty() {
@@ -111,13 +124,26 @@ impl Simulation {
             with_branches = pad_branches.instantaneous_stiffness(&model.stiffness);
             &with_branches
         };
+        if family_branches.is_some() && solver != SolverKind::BlockChain {
+            return Err(Error::invalid(
+                "solver",
+                "faer",
+                "a two-rail track with a pad law with relaxation runs on the family solver \
+                 (its branches' instantaneous stiffness is formed in the family chains)",
+            ));
+        }
         let newmark = match (&model.two_rails, solver) {
-            (Some(two), SolverKind::BlockChain) => Newmark::with_families(
-                &model.stiffness,
-                &two.families,
-                &model.mesh,
-                spec.time.newmark(),
-            )?,
+            (Some(two), SolverKind::BlockChain) => {
+                let with_branches = family_branches
+                    .as_ref()
+                    .map(|b| b.instantaneous_families(&two.families));
+                Newmark::with_families(
+                    &model.stiffness,
+                    with_branches.as_ref().unwrap_or(&two.families),
+                    &model.mesh,
+                    spec.time.newmark(),
+                )?
+            }
             _ => Newmark::new(
                 &model.mass,
                 &model.damping,
@@ -162,6 +188,7 @@ impl Simulation {
             spec: spec.clone(),
             newmark,
             pad_branches,
+            family_branches,
             probes,
             nodal_loads: vec![NodalLoad::default(); n_loads],
             load_force: vec![0.0; n_loads],
@@ -177,7 +204,7 @@ impl Simulation {
             vehicle_buffers: VehicleBuffers::default(),
         };
         if !spec.interaction.is_empty() {
-            if !simulation.pad_branches.is_empty() {
+            if !simulation.pad_branches.is_empty() || simulation.family_branches.is_some() {
                 // The contacts' condensed flexibility is formed from the model's own stiffness;
                 // with Maxwell branches K_eff also holds their instantaneous stiffness.
                 return Err(Error::invalid(
@@ -241,6 +268,9 @@ impl Simulation {
             &force,
         )?;
         self.pad_branches.reset(&self.initial_displacement);
+        if let Some(b) = self.family_branches.as_mut() {
+            b.reset(&self.initial_displacement);
+        }
         self.step = 0;
         Ok(())
     }
@@ -375,6 +405,7 @@ impl Simulation {
         self.update_loads(t)?;
         let loads = &self.nodal_loads;
         let branches = &self.pad_branches;
+        let family_branches = self.family_branches.as_mut();
         let add_loads = |f: &mut [f64]| {
             for load in loads {
                 for k in 0..8 {
@@ -382,12 +413,18 @@ impl Simulation {
                 }
             }
             branches.add_history(f);
+            if let Some(b) = family_branches {
+                b.add_history(f);
+            }
         };
         match self.interaction.as_mut() {
             Some(interaction) => interaction.step(&mut self.newmark, t, add_loads)?,
             None => self.newmark.step(add_loads),
         }
         self.pad_branches.update(self.newmark.displacement());
+        if let Some(b) = self.family_branches.as_mut() {
+            b.update(self.newmark.displacement());
+        }
         self.step += 1;
         let u = self.newmark.displacement();
         let full_check = self.step % 64 == 0;
@@ -403,6 +440,15 @@ impl Simulation {
             )));
         }
         Ok(())
+    }
+
+    /// The pads' branch forces [N] for the envelopes: one per pad, on two rails the left rail's
+    /// pads then the right rail's (empty without branches).
+    fn branch_forces(&self) -> &[f64] {
+        match &self.family_branches {
+            Some(b) => b.forces(),
+            None => self.pad_branches.forces(),
+        }
     }
 
     /// Fills the probe buffers from the current state.
@@ -429,9 +475,13 @@ impl Simulation {
                 let (seat, seat_v) = (us + sign * a * ut, vs + sign * a * vt);
                 self.rail_displacement[i * rails + rail] = w;
                 self.rail_velocity[i * rails + rail] = wv;
+                let branch = match &self.family_branches {
+                    Some(b) => b.force(rail, probe.sleeper),
+                    None => self.pad_branches.force(probe.sleeper),
+                };
                 self.pad_force[i * rails + rail] = support.pad_stiffness * (u[r] - seat)
                     + support.pad_damping * (v[r] - seat_v)
-                    + self.pad_branches.force(probe.sleeper);
+                    + branch;
                 if !(w.is_finite() && wv.is_finite()) {
                     return Err(Error::Numerical(format!(
                         "the solution blew up (non-finite probe value) at step {} (t = {} s)",
@@ -590,7 +640,7 @@ impl Simulation {
             self.newmark.displacement(),
             self.newmark.velocity(),
             &[],
-            self.pad_branches.forces(),
+            self.branch_forces(),
         );
         progress(0, total);
         for k in 1..=total {
@@ -605,7 +655,7 @@ impl Simulation {
                 self.newmark.displacement(),
                 self.newmark.velocity(),
                 &[],
-                self.pad_branches.forces(),
+                self.branch_forces(),
             );
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;

@@ -223,20 +223,65 @@ pub const HAMMER_PEAK: f64 = 1.0e4;
 /// Duration of the half-sine blow [s]: first spectral zero at 1.5 / 0.4 ms = 3.75 kHz.
 pub const HAMMER_PULSE: f64 = 4.0e-4;
 
+/// Time step of the hammer blow on Euler-Bernoulli rails [s]. The other rail's receptance is
+/// half the difference of the two families' (`(H_s - H_a) / 2`), some 30 dB below either, so
+/// it amplifies their errors; near the pinned-pinned resonance (1422 Hz), which an
+/// Euler-Bernoulli rail has sharp (no shear), the trapezoidal rule's frequency warp (the
+/// relative shift `(w dt)^2 / 12` of `w_d`, 0.3 % at 1.5 kHz with 2e-5 s) puts the other rail
+/// 11.5 degrees off at 1439 Hz (measured; the loaded rail 0.7 degrees). The error scales as
+/// `dt^2`: at 1e-5 s it is 2.9 degrees (measured), within the one-rail tolerance. Timoshenko
+/// rails keep the cross-check's 2e-5 s (other rail 0.17 degrees).
+pub const EULER_BERNOULLI_HAMMER_STEP: f64 = 1.0e-5;
+
+/// The run of the hammer blow on `timoshenko` (or Euler-Bernoulli) rails: the one-rail
+/// cross-check's ([`RunSettings::default`]), with [`EULER_BERNOULLI_HAMMER_STEP`] on
+/// Euler-Bernoulli rails.
+pub fn hammer_settings(timoshenko: bool) -> RunSettings {
+    let settings = RunSettings::default();
+    if timoshenko {
+        settings
+    } else {
+        RunSettings {
+            time_step: EULER_BERNOULLI_HAMMER_STEP,
+            ..settings
+        }
+    }
+}
+
 /// A hammer blow on the left rail at x = 0 (above the middle sleeper) of the two-rail
-/// Table 1 track ([`table1_two_rails`], `timoshenko` rails) run with `settings`; the FFT
-/// receptance of the loaded (left) and of the other (right) rail at x = 0 against the
-/// Floquet two-rail receptance of the same load, over [`Tolerances::IMPULSE_BAND_HZ`].
-pub fn hammer_comparison(
-    timoshenko: bool,
-    settings: &RunSettings,
-) -> Result<[ReceptanceComparison; 2]> {
-    let track = table1_two_rails(timoshenko);
+/// Table 1 track ([`table1_two_rails`], `timoshenko` rails) run with
+/// [`hammer_settings`]; the FFT receptance of the loaded (left) and of the other (right) rail
+/// at x = 0 against the Floquet two-rail receptance of the same load, over
+/// [`Tolerances::IMPULSE_BAND_HZ`].
+pub fn hammer_comparison(timoshenko: bool) -> Result<[ReceptanceComparison; 2]> {
     let beam = if timoshenko {
         "Timoshenko"
     } else {
         "Euler-Bernoulli"
     };
+    let settings = hammer_settings(timoshenko);
+    hammer_comparison_of(
+        &table1_two_rails(timoshenko),
+        &format!("two rails, {beam}, dt = {:.0e} s", settings.time_step),
+        &settings,
+    )
+}
+
+/// As [`hammer_comparison`] on any two-rail `track` (e.g. with a viscoelastic pad: the run
+/// integrates its Maxwell branches, the Floquet receptance uses its law), comparisons labelled
+/// `label, hammer on the left rail, ...`.
+pub fn hammer_comparison_of(
+    track: &Track,
+    label: &str,
+    settings: &RunSettings,
+) -> Result<[ReceptanceComparison; 2]> {
+    if track.rails != Rails::Two {
+        return Err(Error::invalid(
+            "track.rails",
+            1,
+            "a hammer blow on one rail needs a two-rail track",
+        ));
+    }
     let pulse = Load {
         kind: LoadKind::Impulse {
             shape: PulseShape::HalfSine,
@@ -247,7 +292,7 @@ pub fn hammer_comparison(
     };
     let mut run_spec = spec(settings, HAMMER_DURATION, vec![pulse], vec![0.0], 1);
     run_spec.load_rails = vec![LoadRail::Left];
-    let run = simulate(&track, &run_spec)?;
+    let run = simulate(track, &run_spec)?;
     let fft = fft_receptance(
         settings.time_step,
         &run.total_force_history(),
@@ -265,7 +310,7 @@ pub fn hammer_comparison(
         .filter(|&k| (lo..=hi).contains(&fft.frequency_hz[k]))
         .collect();
     let frequency_hz: Vec<f64> = picks.iter().map(|&k| fft.frequency_hz[k]).collect();
-    let floquet = TrackReceptance::new(&track)?;
+    let floquet = TrackReceptance::new(track)?;
     let reference: Vec<(C64, C64)> = frequency_hz
         .par_iter()
         .map(|&f| {
@@ -276,10 +321,9 @@ pub fn hammer_comparison(
             Ok((r.rail, other))
         })
         .collect::<Result<_>>()?;
-    let label = |name: &str| format!("two rails, {beam}, hammer on the left rail, {name}");
     let build = |which: usize, name: &str| {
         ReceptanceComparison::new(
-            label(name),
+            format!("{label}, hammer on the left rail, {name}"),
             frequency_hz.clone(),
             picks.iter().map(|&k| fft.receptance[which][k]).collect(),
             reference
@@ -293,4 +337,27 @@ pub fn hammer_comparison(
         build(0, "loaded rail"),
         build(1, "other rail (~30 dB lower)"),
     ])
+}
+
+/// The hammer blow of [`hammer_comparison`] with the EVA pad of set A
+/// ([`crate::validation::pads::EVA_SCENARIO`], four Maxwell branches) under both rails of the
+/// Table 1 track (Euler-Bernoulli rails, [`hammer_settings`]): the run carries each pad's
+/// branch forces ([`crate::timedomain::two_rail_branches`]), the Floquet receptance uses the
+/// pad's law.
+pub fn eva_pad_hammer_comparison() -> Result<[ReceptanceComparison; 2]> {
+    let mut track = crate::scenario::Scenario::from_str(
+        crate::validation::pads::EVA_SCENARIO,
+        std::path::Path::new("scenarios/pads/paper_table1_eva_pad.toml"),
+    )?
+    .track;
+    track.rails = Rails::Two;
+    let settings = hammer_settings(false);
+    hammer_comparison_of(
+        &track,
+        &format!(
+            "two rails, EVA pad (set A), dt = {:.0e} s",
+            settings.time_step
+        ),
+        &settings,
+    )
 }

@@ -18,14 +18,18 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
              combined as in `two_rails.md` ({} sleepers, {} elements per span; the same \
              discretisation, so round-off only); and a hammer blow on the left rail in the time \
              domain ({} sleepers, {} elements per span, time step {:.0e} s, as the one-rail \
-             cross-checks), the FFT receptance of the loaded and of the other rail against the \
-             Floquet two-rail receptance with the one-rail tolerances. Source: \
+             cross-checks; Euler-Bernoulli rails at {:.0e} s, whose sharp pinned-pinned \
+             resonance makes the other rail sensitive to the time step's frequency warp), the FFT \
+             receptance of the loaded and of the other rail against the Floquet two-rail \
+             receptance with the one-rail tolerances; in the full set also with the Maxwell EVA \
+             pad (set A) under both rails, its branch forces carried per pad. Source: \
              `src/validation/two_rails_fe.rs`.",
             checks::DIRECT_SLEEPERS,
             checks::DIRECT_ELEMENTS_PER_SPAN,
             settings.sleepers,
             settings.elements_per_span,
-            settings.time_step
+            settings.time_step,
+            checks::EULER_BERNOULLI_HAMMER_STEP
         ),
         ..Default::default()
     };
@@ -44,7 +48,7 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
         &[true, false]
     };
     for (i, &timoshenko) in beams.iter().enumerate() {
-        let comparisons = checks::hammer_comparison(timoshenko, &settings)?;
+        let comparisons = checks::hammer_comparison(timoshenko)?;
         for c in &comparisons {
             section.rows.extend(cross::impulse_rows(c));
         }
@@ -62,6 +66,20 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
                     "Euler-Bernoulli rails"
                 }
             ),
+        )?;
+    }
+    if !context.quick {
+        let comparisons = checks::eva_pad_hammer_comparison()?;
+        for c in &comparisons {
+            section.rows.extend(cross::impulse_rows(c));
+        }
+        context.figure(
+            &mut section,
+            &overlay_figure(&comparisons),
+            "two_rails_hammer_eva_pad",
+            "Hammer blow on the left rail of the two-rail track with the EVA pad (set A, \
+             Maxwell branches) under both rails: FFT receptance of both rails over the Floquet \
+             two-rail receptance with the same pad law",
         )?;
     }
     Ok(section)
