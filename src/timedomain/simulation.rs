@@ -11,6 +11,7 @@ use crate::newmark::{Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::static_state::run_supports;
 use crate::timedomain::two_rail_branches::FamilyPadBranches;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
@@ -27,6 +28,9 @@ struct Probe {
     /// Roll DOF of the sleeper (two rails with rolling sleepers).
     roll_dof: Option<usize>,
     sleeper: usize,
+    /// The contact (index in [`Interaction::forces`]) that is this sleeper's ballast, when it
+    /// hangs.
+    contact: Option<usize>,
 }
 
 /// One load's consistent nodal load at the current step: DOFs and values [N, N m] (four per
@@ -75,6 +79,9 @@ pub struct Simulation {
     /// each step; `None` in a linear run.
     interaction: Option<Interaction>,
     vehicle_buffers: VehicleBuffers,
+    /// The sleepers whose ballast is a unilateral contact: (mesh index, contact index in
+    /// [`Interaction::forces`]).
+    hanging: Vec<(usize, usize)>,
 }
 
 impl Simulation {
@@ -89,18 +96,13 @@ impl Simulation {
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
         let mut warnings = spec.validate(track)?;
         let mesh = spec.mesh(track)?;
-        if !spec.hanging_sleepers.is_empty() {
-            return Err(Error::invalid(
-                "hanging_sleeper",
-                "(given)",
-                "hanging sleepers are resolved by `trackdyn static`; time-domain runs with \
-                 hanging sleepers are not in this version",
-            ));
-        }
         let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;
         let band = run_band_hz(dt, spec.time.duration);
-        let model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        let mut model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        // Hanging sleepers: their ballast leaves K and C (before the factorisation) and
+        // becomes a unilateral contact of the Interaction.
+        let supports = run_supports(&mut model, spec)?;
         warnings.extend(model.pad.warnings.iter().cloned());
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
         // once), their history the right-hand side of each step. On two rails they are
@@ -117,13 +119,9 @@ impl Simulation {
         };
         let pad_branches = PadBranches::new(&one_rail_pads, |_| &series, dt);
         // Without branches K_eff is formed from the model's own stiffness (no copy of it).
-        let with_branches;
-        let stiffness = if pad_branches.is_empty() {
-            &model.stiffness
-        } else {
-            with_branches = pad_branches.instantaneous_stiffness(&model.stiffness);
-            &with_branches
-        };
+        let with_branches = (!pad_branches.is_empty())
+            .then(|| pad_branches.instantaneous_stiffness(&model.stiffness));
+        let stiffness = with_branches.as_ref().unwrap_or(&model.stiffness);
         if family_branches.is_some() && solver != SolverKind::BlockChain {
             return Err(Error::invalid(
                 "solver",
@@ -153,6 +151,38 @@ impl Simulation {
                 Some(&model.mesh),
             )?,
         };
+        // The contacts (vehicles' wheels, unilateral supports): their flexibility from the
+        // stiffness K_eff is formed from (with the branches' instantaneous stiffness), the
+        // branches' history in the loads of each step (`advance`).
+        let wheels = spec.interaction.wheel_count();
+        let hanging: Vec<(usize, usize)> = supports
+            .iter()
+            .enumerate()
+            .map(|(j, (s, _))| (*s, wheels + j))
+            .collect();
+        let interaction = if spec.interaction.vehicles.is_empty() && supports.is_empty() {
+            None
+        } else if family_branches.is_some() {
+            // The contacts' flexibility would need the family chains' K_eff with the branches.
+            return Err(Error::invalid(
+                "pad.model",
+                "(a pad with Maxwell branches on two rails)",
+                "vehicles and hanging sleepers on a two-rail track run on a kelvin-voigt pad in \
+                 this version: the contacts' flexibility does not include the two-rail \
+                 branches' instantaneous stiffness",
+            ));
+        } else {
+            let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
+            Some(Interaction::with_stiffness(
+                &model,
+                stiffness,
+                spec.time.newmark(),
+                &spec.interaction.vehicles,
+                &setups,
+                spec.interaction.profile.clone(),
+            )?)
+        };
+        drop(with_branches);
         let rails = model.rail_count();
         let probes = spec
             .output
@@ -168,6 +198,7 @@ impl Simulation {
                     sleeper_dof: model.bounce_dof(sleeper),
                     roll_dof: model.roll_dof(sleeper),
                     sleeper,
+                    contact: None,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -202,40 +233,18 @@ impl Simulation {
             warnings,
             interaction: None,
             vehicle_buffers: VehicleBuffers::default(),
+            hanging: Vec::new(),
         };
-        if !spec.interaction.is_empty() {
-            if !simulation.pad_branches.is_empty() || simulation.family_branches.is_some() {
-                // The contacts' condensed flexibility is formed from the model's own stiffness;
-                // with Maxwell branches K_eff also holds their instantaneous stiffness.
-                return Err(Error::invalid(
-                    "pad.model",
-                    "(a pad with Maxwell branches)",
-                    "vehicles and hanging sleepers run on a kelvin-voigt pad in this version: \
-                     the contacts' flexibility does not yet include the branches' \
-                     instantaneous stiffness",
-                ));
+        if let Some(interaction) = interaction {
+            for probe in simulation.probes.iter_mut() {
+                probe.contact = hanging
+                    .iter()
+                    .find(|(s, _)| *s == probe.sleeper)
+                    .map(|(_, c)| *c);
             }
-            let mesh = &simulation.model.mesh;
-            let supports: Vec<SupportSetup> = spec
-                .interaction
-                .supports
-                .iter()
-                .map(|s| SupportSetup {
-                    dof: mesh.sleeper_dof(s.sleeper),
-                    gap: s.gap,
-                    law: s.law,
-                    label: s.label.clone(),
-                })
-                .collect();
-            simulation.interaction = Some(Interaction::new(
-                &simulation.model,
-                spec.time.newmark(),
-                &spec.interaction.vehicles,
-                &supports,
-                spec.interaction.profile.clone(),
-            )?);
-            simulation.vehicle_buffers =
-                VehicleBuffers::new(simulation.interaction.as_ref().expect("just set"));
+            simulation.hanging = hanging;
+            simulation.vehicle_buffers = VehicleBuffers::new(&interaction);
+            simulation.interaction = Some(interaction);
         } else if spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
@@ -455,6 +464,7 @@ impl Simulation {
     fn sample_probes(&mut self) -> Result<()> {
         let u = self.newmark.displacement();
         let v = self.newmark.velocity();
+        let contact_forces = self.interaction.as_ref().map_or(&[][..], |i| i.forces());
         for (i, probe) in self.probes.iter().enumerate() {
             let support = self.model.sleeper_supports[probe.sleeper];
             let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
@@ -491,12 +501,14 @@ impl Simulation {
                 }
             }
             self.sleeper_displacement[i] = us;
-            match self.two_rails {
-                None => {
+            match (self.two_rails, probe.contact) {
+                // A hanging sleeper: its ballast force is the contact's.
+                (None, Some(c)) => self.ballast_force[i] = contact_forces[c],
+                (None, None) => {
                     self.ballast_force[i] =
                         support.ballast_stiffness * us + support.ballast_damping * vs;
                 }
-                Some(_) => {
+                (Some(_), _) => {
                     // The whole sleeper's ballast: twice the per-rail (half) share.
                     self.ballast_force[i] =
                         2.0 * (support.ballast_stiffness * us + support.ballast_damping * vs);
@@ -635,11 +647,11 @@ impl Simulation {
             next_snapshot += 1;
         }
         let report_every = (total / 500).max(1);
-        let mut envelopes = EnvelopeTracker::new(&self.model, &[]);
+        let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
         envelopes.update_with_pad_branches(
             self.newmark.displacement(),
             self.newmark.velocity(),
-            &[],
+            self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
             self.branch_forces(),
         );
         progress(0, total);
@@ -654,7 +666,7 @@ impl Simulation {
             envelopes.update_with_pad_branches(
                 self.newmark.displacement(),
                 self.newmark.velocity(),
-                &[],
+                self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
                 self.branch_forces(),
             );
             if k % every == 0 {
