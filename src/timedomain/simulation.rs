@@ -13,6 +13,7 @@ use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::pad_preload::PadPreload;
 use crate::timedomain::scenario::RunSpec;
 use crate::timedomain::static_state::run_supports;
+use crate::timedomain::two_rail_branches::FamilyPadBranches;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{PadPreloadRecord, ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
@@ -56,6 +57,9 @@ pub struct Simulation {
     spec: RunSpec,
     newmark: Newmark,
     pad_branches: PadBranches,
+    /// The pads' Maxwell branches on two rails (in the family coordinates), `None` on one rail
+    /// or without branches.
+    family_branches: Option<FamilyPadBranches>,
     /// The pads linearised about their static state at t = 0 (`None`: as assembled).
     pad_preload: Option<PadPreload>,
     initial_displacement: Vec<f64>,
@@ -109,14 +113,25 @@ impl Simulation {
         let pad_preload =
             PadPreload::for_run(track, spec, &mut model, !supports.is_empty(), &mut warnings)?;
         // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
-        // once), their history the right-hand side of each step. (None on two rails: the
-        // assembly refuses a pad law with relaxation there.)
+        // once), their history the right-hand side of each step. On two rails they are
+        // carried in the family coordinates (`two_rail_branches`), the one-rail set is empty.
         let series = model.pad.series().clone();
+        let family_branches = match &model.two_rails {
+            Some(_) => FamilyPadBranches::new(&model, &series, dt)?,
+            None => None,
+        };
+        // On two rails the one-rail set is empty (and the pads are not linearised per pad:
+        // `PadPreload::for_run` is `None` there).
+        let one_rail_pads = if model.two_rails.is_some() {
+            Vec::new()
+        } else {
+            model.pad_dofs()
+        };
         let per_pad = pad_preload
             .as_ref()
             .map_or(Vec::new(), |p| p.series(&series));
         let mut pad_branches =
-            PadBranches::new(&model.pad_dofs(), |p| per_pad.get(p).unwrap_or(&series), dt);
+            PadBranches::new(&one_rail_pads, |p| per_pad.get(p).unwrap_or(&series), dt);
         if let Some(p) = &pad_preload {
             pad_branches.set_static_offset(&p.offset);
         }
@@ -124,13 +139,26 @@ impl Simulation {
         let with_branches = (!pad_branches.is_empty())
             .then(|| pad_branches.instantaneous_stiffness(&model.stiffness));
         let stiffness = with_branches.as_ref().unwrap_or(&model.stiffness);
+        if family_branches.is_some() && solver != SolverKind::BlockChain {
+            return Err(Error::invalid(
+                "solver",
+                "faer",
+                "a two-rail track with a pad law with relaxation runs on the family solver \
+                 (its branches' instantaneous stiffness is formed in the family chains)",
+            ));
+        }
         let newmark = match (&model.two_rails, solver) {
-            (Some(two), SolverKind::BlockChain) => Newmark::with_families(
-                &model.stiffness,
-                &two.families,
-                &model.mesh,
-                spec.time.newmark(),
-            )?,
+            (Some(two), SolverKind::BlockChain) => {
+                let with_branches = family_branches
+                    .as_ref()
+                    .map(|b| b.instantaneous_families(&two.families));
+                Newmark::with_families(
+                    &model.stiffness,
+                    with_branches.as_ref().unwrap_or(&two.families),
+                    &model.mesh,
+                    spec.time.newmark(),
+                )?
+            }
             _ => Newmark::new(
                 &model.mass,
                 &model.damping,
@@ -152,6 +180,15 @@ impl Simulation {
             .collect();
         let interaction = if spec.interaction.vehicles.is_empty() && supports.is_empty() {
             None
+        } else if family_branches.is_some() {
+            // The contacts' flexibility would need the family chains' K_eff with the branches.
+            return Err(Error::invalid(
+                "pad.model",
+                "(a pad with Maxwell branches on two rails)",
+                "vehicles and hanging sleepers on a two-rail track run on a kelvin-voigt pad in \
+                 this version: the contacts' flexibility does not include the two-rail \
+                 branches' instantaneous stiffness",
+            ));
         } else {
             let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
             // A surface per rail: the right rail's own when an irregularity names a rail.
@@ -209,6 +246,7 @@ impl Simulation {
             spec: spec.clone(),
             newmark,
             pad_branches,
+            family_branches,
             pad_preload,
             probes,
             nodal_loads: vec![NodalLoad::default(); n_loads],
@@ -267,6 +305,9 @@ impl Simulation {
             &force,
         )?;
         self.pad_branches.reset(&self.initial_displacement);
+        if let Some(b) = self.family_branches.as_mut() {
+            b.reset(&self.initial_displacement);
+        }
         self.step = 0;
         Ok(())
     }
@@ -417,6 +458,7 @@ impl Simulation {
         self.update_loads(t)?;
         let loads = &self.nodal_loads;
         let branches = &self.pad_branches;
+        let family_branches = self.family_branches.as_mut();
         let add_loads = |f: &mut [f64]| {
             for load in loads {
                 for k in 0..8 {
@@ -424,12 +466,18 @@ impl Simulation {
                 }
             }
             branches.add_history(f);
+            if let Some(b) = family_branches {
+                b.add_history(f);
+            }
         };
         match self.interaction.as_mut() {
             Some(interaction) => interaction.step(&mut self.newmark, t, add_loads)?,
             None => self.newmark.step(add_loads),
         }
         self.pad_branches.update(self.newmark.displacement());
+        if let Some(b) = self.family_branches.as_mut() {
+            b.update(self.newmark.displacement());
+        }
         self.step += 1;
         let u = self.newmark.displacement();
         let full_check = self.step % 64 == 0;
@@ -445,6 +493,15 @@ impl Simulation {
             )));
         }
         Ok(())
+    }
+
+    /// The pads' branch forces [N] for the envelopes: one per pad, on two rails the left rail's
+    /// pads then the right rail's (empty without branches).
+    fn branch_forces(&self) -> &[f64] {
+        match &self.family_branches {
+            Some(b) => b.forces(),
+            None => self.pad_branches.forces(),
+        }
     }
 
     /// Fills the probe buffers from the current state.
@@ -472,9 +529,13 @@ impl Simulation {
                 let (seat, seat_v) = (us + sign * a * ut, vs + sign * a * vt);
                 self.rail_displacement[i * rails + rail] = w;
                 self.rail_velocity[i * rails + rail] = wv;
+                let branch = match &self.family_branches {
+                    Some(b) => b.force(rail, probe.sleeper),
+                    None => self.pad_branches.force(probe.sleeper),
+                };
                 self.pad_force[i * rails + rail] = support.pad_stiffness * (u[r] - seat)
                     + support.pad_damping * (v[r] - seat_v)
-                    + self.pad_branches.force(probe.sleeper);
+                    + branch;
                 if !(w.is_finite() && wv.is_finite()) {
                     return Err(Error::Numerical(format!(
                         "the solution blew up (non-finite probe value) at step {} (t = {} s)",
@@ -641,7 +702,7 @@ impl Simulation {
             self.newmark.displacement(),
             self.newmark.velocity(),
             self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
-            self.pad_branches.forces(),
+            self.branch_forces(),
         );
         progress(0, total);
         for k in 1..=total {
@@ -656,7 +717,7 @@ impl Simulation {
                 self.newmark.displacement(),
                 self.newmark.velocity(),
                 self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
-                self.pad_branches.forces(),
+                self.branch_forces(),
             );
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;
