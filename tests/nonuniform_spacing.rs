@@ -14,7 +14,6 @@ use nalgebra::{DMatrix, DVector};
 use trackdyn::fe::fe_receptance_sweep;
 use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
-use trackdyn::signal::{fft_receptance, FftOptions};
 use trackdyn::timedomain::static_state::static_state;
 use trackdyn::timedomain::{MemoryRecorder, Simulation};
 
@@ -225,33 +224,11 @@ probes = [0.0, 1.5]
     simulation
         .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
         .unwrap();
-    let force = rec.total_force_history();
-    let r0 = rec.rail_history(0);
-    let r1 = rec.rail_history(1);
-    let fft = fft_receptance(dt, &force, &[&r0, &r1], &FftOptions::default()).unwrap();
     let model = simulation.model();
-    let warp = |f: f64| {
-        let w = 2.0 * std::f64::consts::PI * f;
-        (2.0 / dt) * (w * dt / 2.0).tan() / (2.0 * std::f64::consts::PI)
-    };
-    let freqs: Vec<(usize, f64)> = fft
-        .frequency_hz
-        .iter()
-        .enumerate()
-        .filter(|(_, &f)| (30.0..=2500.0).contains(&f))
-        .map(|(k, &f)| (k, f))
-        .step_by(4)
-        .collect();
-    let warped: Vec<f64> = freqs.iter().map(|&(_, f)| warp(f)).collect();
-    for (probe, x) in [(0usize, 0.0), (1, 1.5)] {
-        let fe = fe_receptance_sweep(model, &warped, 0.0, x, 50).unwrap();
-        let mut worst_db = 0.0f64;
-        let mut worst_deg = 0.0f64;
-        for (j, &(k, _)) in freqs.iter().enumerate() {
-            let h = fft.receptance[probe][k];
-            worst_db = worst_db.max((20.0 * (h.norm() / fe.rail[j].norm()).log10()).abs());
-            worst_deg = worst_deg.max((h / fe.rail[j]).arg().to_degrees().abs());
-        }
+    let probes = [(0usize, 0.0), (1, 1.5)];
+    let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
+    let warped = check.warped_hz;
+    for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&check.worst) {
         println!("uneven mesh, probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
         assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
         assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");

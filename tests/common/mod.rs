@@ -53,3 +53,57 @@ pub fn run(scenario: &Scenario) -> MemoryRecorder {
 }
 
 pub mod sweeps;
+
+/// The FFT receptance of a hammer run against the direct frequency solve of the same meshed
+/// model ([`trackdyn::fe::fe_receptance_sweep`]) at the trapezoidal rule's warped frequency:
+/// the FE frequencies used (every fourth FFT line in 30-2500 Hz, warped) and, per probe, the
+/// largest level [dB] and phase [deg] differences. The identity is exact for the semi-discrete
+/// model up to the record's truncation (independent: a direct complex solve, no time stepping).
+pub struct FftAgainstFe {
+    /// The warped frequencies of the FE solves [Hz].
+    pub warped_hz: Vec<f64>,
+    /// Per probe: (largest |level difference| [dB], largest |phase difference| [deg]).
+    pub worst: Vec<(f64, f64)>,
+}
+
+/// [`FftAgainstFe`] of the run recorded in `rec` (force on the rail at x = 0, step `dt` [s]) for
+/// the probes `(probe index in the record, x [m])`.
+pub fn fft_against_fe_receptance(
+    model: &trackdyn::fe::TrackModel,
+    rec: &trackdyn::timedomain::MemoryRecorder,
+    dt: f64,
+    probes: &[(usize, f64)],
+) -> FftAgainstFe {
+    use trackdyn::signal::{fft_receptance, trapezoidal_warped_frequency, FftOptions};
+    let force = rec.total_force_history();
+    let histories: Vec<Vec<f64>> = probes.iter().map(|&(p, _)| rec.rail_history(p)).collect();
+    let refs: Vec<&[f64]> = histories.iter().map(|h| h.as_slice()).collect();
+    let fft = fft_receptance(dt, &force, &refs, &FftOptions::default()).unwrap();
+    let lines: Vec<(usize, f64)> = fft
+        .frequency_hz
+        .iter()
+        .enumerate()
+        .filter(|(_, &f)| (30.0..=2500.0).contains(&f))
+        .map(|(k, &f)| (k, f))
+        .step_by(4)
+        .collect();
+    let warped_hz: Vec<f64> = lines
+        .iter()
+        .map(|&(_, f)| trapezoidal_warped_frequency(f, dt))
+        .collect();
+    let worst = probes
+        .iter()
+        .enumerate()
+        .map(|(i, &(_, x))| {
+            let fe = trackdyn::fe::fe_receptance_sweep(model, &warped_hz, 0.0, x, 50).unwrap();
+            let (mut db, mut deg) = (0.0f64, 0.0f64);
+            for (j, &(k, _)) in lines.iter().enumerate() {
+                let h = fft.receptance[i][k];
+                db = db.max((20.0 * (h.norm() / fe.rail[j].norm()).log10()).abs());
+                deg = deg.max((h / fe.rail[j]).arg().to_degrees().abs());
+            }
+            (db, deg)
+        })
+        .collect();
+    FftAgainstFe { warped_hz, worst }
+}
