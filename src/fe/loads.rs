@@ -6,6 +6,8 @@
 //! functions are exact static solutions, this makes the nodal displacements under a point load
 //! between nodes exact statically). Force and displacement are positive downward.
 
+use serde::Deserialize;
+
 use crate::error::{Error, Result};
 use crate::fe::element::{shape_values, BeamSection};
 use crate::mesh::Mesh;
@@ -285,6 +287,28 @@ pub fn interpolate_deflection(
 ) -> Result<f64> {
     let (dofs, weights) = consistent_load(mesh, section, x)?;
     Ok((0..4).map(|i| weights[i] * dofs_values[dofs[i]]).sum())
+}
+
+/// Rail names as scenario files write them (`[[load]] rail`, `[[irregularity]] rail`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadRailName {
+    /// The left rail.
+    Left,
+    /// The right rail.
+    Right,
+    /// The same force on each rail.
+    Both,
+}
+
+impl From<LoadRailName> for LoadRail {
+    fn from(name: LoadRailName) -> Self {
+        match name {
+            LoadRailName::Left => LoadRail::Left,
+            LoadRailName::Right => LoadRail::Right,
+            LoadRailName::Both => LoadRail::Both,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -13,7 +13,6 @@ pub mod pad_preload;
 pub mod scenario;
 pub mod simulation;
 pub mod static_state;
-pub mod static_two_rails;
 pub mod time_step;
 pub mod two_rail_branches;
 pub mod vehicle_record;

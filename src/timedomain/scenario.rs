@@ -34,6 +34,7 @@ use serde::Deserialize;
 
 use crate::error::{require_positive, Error, Result};
 use crate::fe::absorb::AbsorbingZone;
+pub use crate::fe::loads::LoadRailName;
 use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale, PulseShape};
 use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
@@ -130,28 +131,6 @@ pub struct LoadTable {
     pub start: Option<f64>,
     /// The rail it acts on, two-rail track only: `"left"`, `"right"` or `"both"` (default).
     pub rail: Option<LoadRailName>,
-}
-
-/// Rail names of `[[load]] rail`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LoadRailName {
-    /// The left rail.
-    Left,
-    /// The right rail.
-    Right,
-    /// The same force on each rail.
-    Both,
-}
-
-impl From<LoadRailName> for LoadRail {
-    fn from(name: LoadRailName) -> Self {
-        match name {
-            LoadRailName::Left => LoadRail::Left,
-            LoadRailName::Right => LoadRail::Right,
-            LoadRailName::Both => LoadRail::Both,
-        }
-    }
 }
 
 /// `[output]` as written in the file.

@@ -55,6 +55,7 @@ use serde::Deserialize;
 
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
+use crate::fe::loads::LoadRailName;
 use crate::irregularity::{
     DipShape, DippedJoint, FlatShape, MeasuredProfile, RailIrregularity, RailProfile, Sinusoid,
     Spectrum, WheelFlat,
@@ -62,7 +63,6 @@ use crate::irregularity::{
 use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::timedomain::interaction::VehicleSetup;
-use crate::timedomain::scenario::LoadRailName;
 use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 use crate::vehicle::{Car, QuarterCar, Vehicle, VehicleKind, STANDARD_GRAVITY};
 
