@@ -12,7 +12,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use trackdyn::fe::assemble::TrackModel;
 use trackdyn::fe::loads::consistent_load;
 use trackdyn::irregularity::RailProfile;
-use trackdyn::newmark::{Newmark, SolverKind};
+use trackdyn::newmark::{LoadVector, Newmark, SolverKind};
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::interaction::Interaction;
 use trackdyn::timedomain::static_state::hanging_supports;
@@ -45,11 +45,11 @@ fn model(
     (model, spec.time.newmark(), supports)
 }
 
-fn add_load(model: &TrackModel, t: f64, f: &mut [f64]) {
+fn add_load(model: &TrackModel, t: f64, f: &mut LoadVector<'_>) {
     let x = -1.5 + SPEED * (t % (RESET as f64 * 2e-5));
     let (dofs, w) = consistent_load(&model.mesh, &model.section, x).unwrap();
     for k in 0..4 {
-        f[dofs[k]] += 1.0e5 * w[k];
+        f.add(dofs[k], 1.0e5 * w[k]);
     }
 }
 

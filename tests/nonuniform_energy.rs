@@ -93,11 +93,7 @@ fn moving_load_over_a_hanging_sleeper_closes_and_opens_its_contact_and_keeps_the
         let t = step as f64 * dt;
         let f_next = load_vector(&model, start + speed * t, force);
         interaction
-            .step(&mut newmark, t, |f| {
-                for (fi, li) in f.iter_mut().zip(&f_next) {
-                    *fi += li;
-                }
-            })
+            .step(&mut newmark, t, |f| f.add_vector(&f_next))
             .unwrap();
         let u = newmark.displacement();
         work += 0.5

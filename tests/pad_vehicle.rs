@@ -219,7 +219,7 @@ impl Reference {
         let mut b_u = vec![0.0; n];
         csc_mul_add(&self.track_effective, self.track.displacement(), &mut b_u);
         let load = self.load[0];
-        self.wheel.predict(|f| f[0] += load);
+        self.wheel.predict(|f| f.add(0, load));
         let b_z = self.wheel_effective * self.wheel.displacement()[0];
         let x_wheel = wheel().wheel_position(0.0, t);
         let (dofs, w) = consistent_load(&self.mesh, &self.section, x_wheel).unwrap();

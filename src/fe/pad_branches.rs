@@ -39,6 +39,7 @@ use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use crate::error::{Error, Result};
 use crate::fe::compact::AssembledMatrix;
+use crate::linalg::LoadSink;
 use crate::pad::{FitOptions, Pad, PadLaw, Prony, PronyFit};
 
 /// The band [Hz] a run with time step `time_step` [s] and duration `duration` [s] needs a fitted
@@ -289,10 +290,10 @@ impl PadBranches {
 
     /// Adds the pads' static offsets to the load vector `rhs` [N] of a static solve at t = 0
     /// (`-F_o` on the rail DOF, `+F_o` on the sleeper DOF); nothing without offsets.
-    pub fn add_static(&self, rhs: &mut [f64]) {
+    pub fn add_static<S: LoadSink + ?Sized>(&self, rhs: &mut S) {
         for (p, o) in self.offset.iter().enumerate() {
-            rhs[self.rail[p]] -= o;
-            rhs[self.sleeper[p]] += o;
+            rhs.add(self.rail[p], -o);
+            rhs.add(self.sleeper[p], *o);
         }
     }
 
@@ -339,7 +340,7 @@ impl PadBranches {
     /// docs), with the pad's static offset in `h` ([`PadBranches::set_static_offset`]): `-h`
     /// on the rail DOF, `+h` on the sleeper DOF. Allocation-free.
     #[inline]
-    pub fn add_history(&self, rhs: &mut [f64]) {
+    pub fn add_history<S: LoadSink + ?Sized>(&self, rhs: &mut S) {
         let nb = self.branches;
         if nb == 0 {
             self.add_static(rhs);
@@ -355,8 +356,8 @@ impl PadBranches {
             for (a, f) in decay.iter().zip(force) {
                 h += a * f;
             }
-            rhs[self.rail[p]] -= h;
-            rhs[self.sleeper[p]] += h;
+            rhs.add(self.rail[p], -h);
+            rhs.add(self.sleeper[p], h);
         }
     }
 
@@ -500,7 +501,7 @@ mod tests {
         let history = [1.0e-4, 3.0e-5, -2.0e-5, 5.0e-5, 0.0];
         for (n, &d) in history.iter().enumerate() {
             let mut rhs = [0.0, 0.0];
-            b.add_history(&mut rhs);
+            b.add_history(&mut rhs[..]);
             let h = -rhs[0];
             assert_eq!(rhs[1], h);
             b.update(&[d, 0.0]);

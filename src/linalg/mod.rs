@@ -40,6 +40,21 @@ impl MatrixSink for ChainAssembly {
     }
 }
 
+/// Where loads are added by DOF [N, N m]: a right-hand side. A plain vector of physical DOFs,
+/// or the integrator's [`crate::newmark::LoadVector`], which may hold the right-hand side in
+/// other coordinates (the families of a two-rail track) and maps each physical DOF's load there.
+pub trait LoadSink {
+    /// Adds `value` [N, N m] to the load of physical DOF `dof`.
+    fn add(&mut self, dof: usize, value: f64);
+}
+
+impl LoadSink for [f64] {
+    #[inline(always)]
+    fn add(&mut self, dof: usize, value: f64) {
+        self[dof] += value;
+    }
+}
+
 /// A symmetric matrix of a semi-discrete model as the integrator reads it: products, a
 /// positive definite solve, and its chain form when it has one (the block solver then uses it
 /// without a sparse column copy). Implemented by [`CscMatrix`] and by the model's

@@ -12,14 +12,20 @@
 //! ```
 //!
 //! each bracket a one-rail chain product ([`ChainPairProduct`]) or twisted block solve
-//! ([`ChainSolver`]). The Newmark state stays physical, so probes, loads and the local
-//! nonlinearities of [`crate::newmark::local`] (through [`crate::newmark::Newmark::solve_effective`])
-//! see the full two-rail DOF vector. Exact: the tests compare the history with faer's Cholesky
-//! of the full physical effective stiffness to 1e-10. Both steps are allocation-free.
+//! ([`ChainSolver`]). Since `T^-T T^T = I`, the right-hand side of a step never needs to be
+//! physical: the integrator keeps the combined vectors `p' = T p`, `q' = T q` in family
+//! coordinates, the products' output is the families' right-hand side directly, the loads are
+//! added to it through `T^-T` DOF by DOF ([`FamilyTransform::add_load`], behind
+//! [`crate::newmark::LoadVector`]), and one transform `u = T^-1 u'` per step gives the physical
+//! displacement, which the state update (fused with the transforms of `p`, `q`) and every
+//! reader (probes, envelopes, the local nonlinearities of [`crate::newmark::local`]) use. Exact:
+//! the tests compare the history with faer's Cholesky of the full physical effective stiffness
+//! to 1e-10. Allocation-free steps.
 
-use super::effective_stiffness;
+use super::{advance_dof, effective_stiffness};
 use crate::error::{Error, Result};
 use crate::fe::two_rails::FamilyModels;
+use crate::linalg::kernels::MultiplyAdd;
 use crate::linalg::{ChainMatrix, ChainPairProduct, ChainSolver};
 use crate::mesh::Mesh;
 
@@ -39,14 +45,14 @@ pub struct FamilyTransform {
 }
 
 /// The two family chains of a two-rail track, factored for one time step, with the scratch
-/// vectors of the transforms.
+/// vectors of the physical solve.
 #[derive(Debug, Clone)]
 pub struct FamilySolver {
     transform: FamilyTransform,
     solvers: [ChainSolver; 2],
     products: [ChainPairProduct; 2],
-    /// Family vectors (`2 N + S` each): `[p_s, p_a, q_s, q_a]`, then the results `[y_s, y_a]`.
-    scratch: [Vec<f64>; 6],
+    /// Family vector `[y_s, y_a]` of [`FamilySolver::solve_in_place`].
+    scratch: Vec<f64>,
 }
 
 impl FamilySolver {
@@ -81,12 +87,12 @@ impl FamilySolver {
         };
         let (solver_s, product_s) = chain(&families.symmetric)?;
         let (solver_a, product_a) = chain(&families.antisymmetric)?;
-        let n = mesh.dof_count();
+        let transform = FamilyTransform::of(families);
         Ok(FamilySolver {
-            transform: FamilyTransform::of(families),
+            transform,
             solvers: [solver_s, solver_a],
             products: [product_s, product_a],
-            scratch: std::array::from_fn(|_| vec![0.0; n]),
+            scratch: vec![0.0; 2 * transform.family_dof_count()],
         })
     }
 
@@ -95,25 +101,57 @@ impl FamilySolver {
         self.transform.dof_count()
     }
 
-    /// `y = M p + C q` of the physical model (overwrites `y`). Allocation-free.
-    pub fn apply(&mut self, p: &[f64], q: &[f64], y: &mut [f64]) {
-        let t = self.transform;
-        let [ps, pa, qs, qa, ys, ya] = &mut self.scratch;
-        t.forward(p, ps, pa, false);
-        t.forward(q, qs, qa, false);
-        self.products[0].apply(ps, qs, ys);
-        self.products[1].apply(pa, qa, ya);
-        t.backward(ys, ya, y, false);
+    /// The map between the physical DOFs and the family vectors.
+    pub fn transform(&self) -> FamilyTransform {
+        self.transform
     }
 
-    /// Solves `K_eff x = rhs` of the physical model in place. Allocation-free.
+    /// `y' = M' p' + C' q'` of both families (overwrites `y'`), all three family vectors
+    /// `[x_s, x_a]` (`2 (2 N + S)` long): with `p' = T p`, `q' = T q` this is `T^-T (M p + C q)`
+    /// of the physical model (module docs). Allocation-free.
+    pub fn family_product(&self, p: &[f64], q: &[f64], y: &mut [f64]) {
+        let n = self.transform.family_dof_count();
+        let (ys, ya) = y.split_at_mut(n);
+        self.products[0].apply(&p[..n], &q[..n], ys);
+        self.products[1].apply(&p[n..], &q[n..], ya);
+    }
+
+    /// Solves `K_eff' x' = rhs'` of both families in place on the family vector `[x_s, x_a]`
+    /// (`2 (2 N + S)` long). Without roll the antisymmetric family's sleeper entries are set
+    /// to 0 first (its seats are held; the physical model has no such DOF). Allocation-free.
+    pub fn solve_family_in_place(&self, rhs: &mut [f64]) {
+        let n = self.transform.family_dof_count();
+        let (s, a) = rhs.split_at_mut(n);
+        if !self.transform.rolls() {
+            a[2 * self.transform.nodes..].fill(0.0);
+        }
+        self.solvers[0].solve_in_place(s);
+        self.solvers[1].solve_in_place(a);
+    }
+
+    /// Solves `K_eff x = rhs` of the physical model in place (set-up: the responses of the
+    /// contacts). Allocation-free.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
         let t = self.transform;
-        let [_, _, _, _, ys, ya] = &mut self.scratch;
-        t.forward(rhs, ys, ya, true);
-        self.solvers[0].solve_in_place(ys);
-        self.solvers[1].solve_in_place(ya);
+        let mut y = std::mem::take(&mut self.scratch);
+        {
+            let (ys, ya) = y.split_at_mut(t.family_dof_count());
+            t.forward(rhs, ys, ya, true);
+        }
+        self.solve_family_in_place(&mut y);
+        let (ys, ya) = y.split_at(t.family_dof_count());
         t.backward(ys, ya, rhs, true);
+        self.scratch = y;
+    }
+
+    /// Chooses the kernels of both chains ([`ChainSolver::set_fma`]).
+    pub fn set_fma(&mut self, fma: bool) {
+        for s in &mut self.solvers {
+            s.set_fma(fma);
+        }
+        for p in &mut self.products {
+            p.set_fma(fma);
+        }
     }
 }
 
@@ -140,6 +178,66 @@ impl FamilyTransform {
     /// roll.
     pub fn roll_scale(&self) -> f64 {
         self.roll_scale
+    }
+
+    /// True when the sleepers roll (the physical model has roll DOFs).
+    pub fn rolls(&self) -> bool {
+        self.roll_scale > 0.0
+    }
+
+    /// Adds the load `value` [N, N m] of physical DOF `dof` to the family vectors `s`, `a` as
+    /// `T^-T` maps it: a rail DOF's `value / sqrt 2` to both families (with the sign of the
+    /// right rail in the antisymmetric one), a bounce's `value / sqrt 2` to the symmetric
+    /// family, a roll moment's `value / (sqrt 2 a)` to the antisymmetric one.
+    #[inline(always)]
+    pub fn add_load(&self, dof: usize, value: f64, s: &mut [f64], a: &mut [f64]) {
+        let rail = 2 * self.nodes;
+        if dof < rail {
+            s[dof] += H * value;
+            a[dof] += H * value;
+        } else if dof < 2 * rail {
+            s[dof - rail] += H * value;
+            a[dof - rail] -= H * value;
+        } else if dof < 2 * rail + self.sleepers {
+            s[dof - rail] += H * value;
+        } else {
+            a[dof - rail - self.sleepers] += (1.0 / self.roll_scale) * value;
+        }
+    }
+
+    /// Physical component `dof` of `x = T^-1 x'` from the family vectors `s`, `a` (one entry of
+    /// [`FamilyTransform::backward`] with `inverse`).
+    #[inline(always)]
+    pub fn physical_component(&self, s: &[f64], a: &[f64], dof: usize) -> f64 {
+        let rail = 2 * self.nodes;
+        if dof < rail {
+            H * (s[dof] + a[dof])
+        } else if dof < 2 * rail {
+            H * (s[dof - rail] - a[dof - rail])
+        } else if dof < 2 * rail + self.sleepers {
+            H * s[dof - rail]
+        } else {
+            (1.0 / self.roll_scale) * a[dof - rail - self.sleepers]
+        }
+    }
+
+    /// Entry `family_dof` of both family vectors of `x' = T x` (one entry of
+    /// [`FamilyTransform::forward`] without `inverse_transpose`): `(symmetric, antisymmetric)`.
+    #[inline(always)]
+    pub fn family_components(&self, x: &[f64], family_dof: usize) -> (f64, f64) {
+        let rail = 2 * self.nodes;
+        if family_dof < rail {
+            let (l, r) = (x[family_dof], x[rail + family_dof]);
+            (H * (l + r), H * (l - r))
+        } else {
+            let bounce = std::f64::consts::SQRT_2 * x[rail + family_dof];
+            let roll = if self.rolls() {
+                self.roll_scale * x[rail + self.sleepers + family_dof]
+            } else {
+                0.0
+            };
+            (bounce, roll)
+        }
     }
 
     /// Length of each family vector (`2 N + S`, the one-rail model's DOFs).
@@ -218,6 +316,107 @@ impl FamilyTransform {
         }
         for (t, a) in roll.iter_mut().zip(&a[rail..]) {
             *t = roll_factor * a;
+        }
+    }
+}
+
+/// The state of a Newmark step on a two-rail track solved by its families: the physical
+/// displacement, velocity and acceleration, and the combined vectors in family coordinates.
+pub(super) struct FamilyState<'a> {
+    pub displacement: &'a [f64],
+    pub velocity: &'a mut [f64],
+    pub acceleration: &'a mut [f64],
+    /// `p' = T p`, `[p_s, p_a]`.
+    pub combined_mass: &'a mut [f64],
+    /// `q' = T q`, `[q_s, q_a]`.
+    pub combined_damping: &'a mut [f64],
+}
+
+/// The Newmark state update ([`advance_dof`], DOF by DOF) of a two-rail track whose combined
+/// vectors are kept in family coordinates: each pair of rail DOFs (left, right) and each
+/// sleeper reads its physical `p_n` from `p'` (`T^-1`), updates its physical velocity and
+/// acceleration, and writes the new `p`, `q` back as `T p`, `T q`. One pass, with the
+/// transforms in registers.
+#[inline(always)]
+pub(super) fn update_families<A: MultiplyAdd>(
+    transform: &FamilyTransform,
+    state: FamilyState<'_>,
+    coefficients: [f64; 6],
+    dt: f64,
+    gamma: f64,
+) {
+    let rail = 2 * transform.nodes;
+    let sleepers = transform.sleepers;
+    let n = transform.family_dof_count();
+    let (u, v, acc) = (state.displacement, state.velocity, state.acceleration);
+    let (ps, pa) = state.combined_mass.split_at_mut(n);
+    let (qs, qa) = state.combined_damping.split_at_mut(n);
+    let (ul, rest) = u.split_at(rail);
+    let (ur, u_sleeper) = rest.split_at(rail);
+    let (vl, rest) = v.split_at_mut(rail);
+    let (vr, v_sleeper) = rest.split_at_mut(rail);
+    let (al, rest) = acc.split_at_mut(rail);
+    let (ar, a_sleeper) = rest.split_at_mut(rail);
+    let (ps_rail, ps_sleeper) = ps.split_at_mut(rail);
+    let (pa_rail, pa_sleeper) = pa.split_at_mut(rail);
+    let (qs_rail, qs_sleeper) = qs.split_at_mut(rail);
+    let (qa_rail, qa_sleeper) = qa.split_at_mut(rail);
+    let (ur, vr, ar) = (&ur[..rail], &mut vr[..rail], &mut ar[..rail]);
+    let (pa_rail, qs_rail, qa_rail) = (
+        &mut pa_rail[..rail],
+        &mut qs_rail[..rail],
+        &mut qa_rail[..rail],
+    );
+    for i in 0..rail {
+        let (s, d) = (ps_rail[i], pa_rail[i]);
+        let (vl1, al1, pl1, ql1) =
+            advance_dof::<A>(ul[i], vl[i], al[i], H * (s + d), coefficients, dt, gamma);
+        let (vr1, ar1, pr1, qr1) =
+            advance_dof::<A>(ur[i], vr[i], ar[i], H * (s - d), coefficients, dt, gamma);
+        vl[i] = vl1;
+        al[i] = al1;
+        vr[i] = vr1;
+        ar[i] = ar1;
+        ps_rail[i] = H * (pl1 + pr1);
+        pa_rail[i] = H * (pl1 - pr1);
+        qs_rail[i] = H * (ql1 + qr1);
+        qa_rail[i] = H * (ql1 - qr1);
+    }
+    let (u_bounce, u_roll) = u_sleeper.split_at(sleepers);
+    let (v_bounce, v_roll) = v_sleeper.split_at_mut(sleepers);
+    let (a_bounce, a_roll) = a_sleeper.split_at_mut(sleepers);
+    let root2 = std::f64::consts::SQRT_2;
+    for j in 0..sleepers {
+        let (v1, a1, p1, q1) = advance_dof::<A>(
+            u_bounce[j],
+            v_bounce[j],
+            a_bounce[j],
+            H * ps_sleeper[j],
+            coefficients,
+            dt,
+            gamma,
+        );
+        v_bounce[j] = v1;
+        a_bounce[j] = a1;
+        ps_sleeper[j] = root2 * p1;
+        qs_sleeper[j] = root2 * q1;
+    }
+    if transform.rolls() {
+        let (scale, inverse) = (transform.roll_scale, 1.0 / transform.roll_scale);
+        for j in 0..sleepers {
+            let (v1, a1, p1, q1) = advance_dof::<A>(
+                u_roll[j],
+                v_roll[j],
+                a_roll[j],
+                inverse * pa_sleeper[j],
+                coefficients,
+                dt,
+                gamma,
+            );
+            v_roll[j] = v1;
+            a_roll[j] = a1;
+            pa_sleeper[j] = scale * p1;
+            qa_sleeper[j] = scale * q1;
         }
     }
 }

@@ -32,8 +32,11 @@
 //!
 //! - the families of a two-rail track with equal rails ([`families::FamilySolver`]): in
 //!   symmetric/antisymmetric coordinates `K_eff`, `M`, `C` are block-diagonal, each block a
-//!   one-rail chain with its own support; the step transforms, multiplies and solves the two
-//!   chains, and transforms back (exact, compared with faer on the full two-rail model).
+//!   one-rail chain with its own support. The combined vectors `p`, `q` are kept in family
+//!   coordinates, so a step multiplies and solves the two chains with the loads added through
+//!   `T^-T` ([`LoadVector`]), transforms the solution once to the physical displacement and
+//!   updates the state with the transforms fused into that pass (exact, compared with faer on
+//!   the full two-rail model).
 //!
 //! Files: this one holds the parameters and the integrator; [`reference`] the faer Cholesky
 //! solver, [`chain`] the block-chain matrix, product and twisted factorisation, [`kernels`] the
@@ -41,6 +44,7 @@
 
 pub mod families;
 pub mod flexibility;
+mod load_vector;
 pub mod local;
 
 use nalgebra_sparse::CscMatrix;
@@ -56,6 +60,7 @@ pub use crate::linalg::{
     SystemMatrix,
 };
 pub use families::{FamilySolver, FamilyTransform};
+pub use load_vector::LoadVector;
 
 /// Newmark parameters and time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,12 +217,44 @@ unsafe fn update_fma(state: State<'_>, coefficients: [f64; 6], dt: f64, gamma: f
     update_generic::<Fused>(state, coefficients, dt, gamma);
 }
 
-/// `a_{n+1} = a0 u_{n+1} - p_n`, `v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1})`, then the
-/// combined vectors `p`, `q` of the new state (module docs).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn update_families_fma(
+    transform: &FamilyTransform,
+    state: families::FamilyState<'_>,
+    coefficients: [f64; 6],
+    dt: f64,
+    gamma: f64,
+) {
+    families::update_families::<Fused>(transform, state, coefficients, dt, gamma);
+}
+
+/// One DOF of the state update (module docs): from `u_{n+1}`, `v_n`, `a_n` and `p_n`,
+/// `a_{n+1} = a0 u_{n+1} - p_n`, `v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1})` and the
+/// combined `p_{n+1}`, `q_{n+1}` of the new state; returns `(v_{n+1}, a_{n+1}, p_{n+1},
+/// q_{n+1})`. The one formula of the update, for every solver.
 #[inline(always)]
-fn update_generic<A: MultiplyAdd>(state: State<'_>, coefficients: [f64; 6], dt: f64, gamma: f64) {
+pub(crate) fn advance_dof<A: MultiplyAdd>(
+    u: f64,
+    v: f64,
+    a: f64,
+    p: f64,
+    coefficients: [f64; 6],
+    dt: f64,
+    gamma: f64,
+) -> (f64, f64, f64, f64) {
     let [a0, a1, a2, a3, a4, a5] = coefficients;
     let (g0, g1) = (dt * (1.0 - gamma), dt * gamma);
+    let a_new = A::madd(a0, u, -p);
+    let v_new = A::madd(g1, a_new, A::madd(g0, a, v));
+    let p_new = A::madd(a3, a_new, A::madd(a2, v_new, a0 * u));
+    let q_new = A::madd(a5, a_new, A::madd(a4, v_new, a1 * u));
+    (v_new, a_new, p_new, q_new)
+}
+
+/// The state update of every DOF ([`advance_dof`]).
+#[inline(always)]
+fn update_generic<A: MultiplyAdd>(state: State<'_>, coefficients: [f64; 6], dt: f64, gamma: f64) {
     for ((((u, v), a), p), q) in state
         .displacement
         .iter()
@@ -226,13 +263,7 @@ fn update_generic<A: MultiplyAdd>(state: State<'_>, coefficients: [f64; 6], dt: 
         .zip(state.combined_mass.iter_mut())
         .zip(state.combined_damping.iter_mut())
     {
-        let u = *u;
-        let a_new = A::madd(a0, u, -*p);
-        let v_new = A::madd(g1, a_new, A::madd(g0, *a, *v));
-        *v = v_new;
-        *a = a_new;
-        *p = A::madd(a3, a_new, A::madd(a2, v_new, a0 * u));
-        *q = A::madd(a5, a_new, A::madd(a4, v_new, a1 * u));
+        (*v, *a, *p, *q) = advance_dof::<A>(*u, *v, *a, *p, coefficients, dt, gamma);
     }
 }
 
@@ -248,7 +279,8 @@ enum RightHandSide {
         damping: CscMatrix<f64>,
     },
     Chain(ChainPairProduct),
-    /// The product is the family solver's ([`FamilySolver::apply`]).
+    /// The product is the family solver's ([`FamilySolver::family_product`]), in family
+    /// coordinates.
     Families,
 }
 
@@ -261,8 +293,12 @@ pub struct Newmark {
     displacement: Vec<f64>,
     velocity: Vec<f64>,
     acceleration: Vec<f64>,
+    /// `p` (module docs): physical, or `T p` for families.
     combined_mass: Vec<f64>,
+    /// `q` (module docs): physical, or `T q` for families.
     combined_damping: Vec<f64>,
+    /// The right-hand side and solution of a step: physical (swapped with the displacement),
+    /// or the family vector for families.
     work: Vec<f64>,
     steps: usize,
     fma: bool,
@@ -354,13 +390,22 @@ impl Newmark {
                 solver.dof_count()
             )));
         }
-        Ok(Self::from_parts(
+        let family_length = 2 * solver.transform().family_dof_count();
+        let mut newmark = Self::from_parts(
             parameters,
             coefficients,
             Solver::Families(Box::new(solver)),
             RightHandSide::Families,
             n,
-        ))
+        );
+        for v in [
+            &mut newmark.combined_mass,
+            &mut newmark.combined_damping,
+            &mut newmark.work,
+        ] {
+            *v = vec![0.0; family_length];
+        }
+        Ok(newmark)
     }
 
     fn from_parts(
@@ -417,19 +462,46 @@ impl Newmark {
         Ok(())
     }
 
+    /// The combined vectors `p`, `q` of the state (module docs), in the solver's coordinates.
     fn update_combined(&mut self) {
         let [a0, a1, a2, a3, a4, a5] = self.coefficients;
-        for i in 0..self.displacement.len() {
+        let n = self.displacement.len();
+        let (mut p, mut q) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
             let (u, v, a) = (self.displacement[i], self.velocity[i], self.acceleration[i]);
-            self.combined_mass[i] = a0 * u + a2 * v + a3 * a;
-            self.combined_damping[i] = a1 * u + a4 * v + a5 * a;
+            p[i] = a0 * u + a2 * v + a3 * a;
+            q[i] = a1 * u + a4 * v + a5 * a;
+        }
+        match self.family_transform() {
+            Some(t) => {
+                let m = t.family_dof_count();
+                for (physical, family) in [
+                    (&p, &mut self.combined_mass),
+                    (&q, &mut self.combined_damping),
+                ] {
+                    let (s, a) = family.split_at_mut(m);
+                    t.forward(physical, s, a, false);
+                }
+            }
+            None => {
+                self.combined_mass = p;
+                self.combined_damping = q;
+            }
+        }
+    }
+
+    /// The map to the family coordinates when the step is solved by families.
+    fn family_transform(&self) -> Option<FamilyTransform> {
+        match &self.solver {
+            Solver::Families(solver) => Some(solver.transform()),
+            _ => None,
         }
     }
 
     /// Advances one step. `add_force` must add the load vector at the new time `f_{n+1}` [N, N m]
-    /// into the slice it is given (which already holds the rest of the right-hand side).
+    /// into the right-hand side it is given, by physical DOF ([`LoadVector::add`]).
     /// Allocation-free. Equal to [`Newmark::predict`] followed by [`Newmark::commit`].
-    pub fn step(&mut self, add_force: impl FnOnce(&mut [f64])) {
+    pub fn step(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
         self.predict(add_force);
         self.commit();
     }
@@ -439,27 +511,37 @@ impl Newmark {
     /// model, which [`Newmark::trial_displacement_mut`] then exposes. The caller adds the
     /// response to its local forces (`u_{n+1} = u* + K_eff^-1 N F`, exact because the step is
     /// linear in the load) and calls [`Newmark::commit`]. Allocation-free.
-    pub fn predict(&mut self, add_force: impl FnOnce(&mut [f64])) {
+    pub fn predict(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
+        if let Solver::Families(solver) = &mut self.solver {
+            // Family coordinates throughout (`families` module docs): the products' output is
+            // the families' right-hand side, the loads enter through `T^-T`, one `T^-1` at the end.
+            solver.family_product(&self.combined_mass, &self.combined_damping, &mut self.work);
+            let transform = solver.transform();
+            {
+                let (s, a) = self.work.split_at_mut(transform.family_dof_count());
+                add_force(&mut LoadVector::families(transform, s, a));
+            }
+            solver.solve_family_in_place(&mut self.work);
+            let (s, a) = self.work.split_at(transform.family_dof_count());
+            transform.backward(s, a, &mut self.displacement, true);
+            return;
+        }
         match &self.right_hand_side {
             RightHandSide::Chain(product) => {
                 product.apply(&self.combined_mass, &self.combined_damping, &mut self.work)
-            }
-            RightHandSide::Families => {
-                if let Solver::Families(solver) = &mut self.solver {
-                    solver.apply(&self.combined_mass, &self.combined_damping, &mut self.work)
-                }
             }
             RightHandSide::General { mass, damping } => {
                 self.work.fill(0.0);
                 csc_mul_add(mass, &self.combined_mass, &mut self.work);
                 csc_mul_add(damping, &self.combined_damping, &mut self.work);
             }
+            RightHandSide::Families => unreachable!("families are solved above"),
         }
-        add_force(&mut self.work);
+        add_force(&mut LoadVector::physical(&mut self.work));
         match &mut self.solver {
             Solver::Chain(solver) => solver.solve_in_place(&mut self.work),
             Solver::Faer(solver) => solver.solve_in_place(&mut self.work),
-            Solver::Families(solver) => solver.solve_in_place(&mut self.work),
+            Solver::Families(_) => unreachable!("families are solved above"),
         }
         // The solution is the new displacement: swap it in (the old one is not needed).
         std::mem::swap(&mut self.displacement, &mut self.work);
@@ -484,6 +566,24 @@ impl Newmark {
             combined_damping: &mut self.combined_damping,
         };
         self.steps += 1;
+        if let Solver::Families(solver) = &self.solver {
+            let transform = solver.transform();
+            let state = families::FamilyState {
+                displacement: state.displacement,
+                velocity: state.velocity,
+                acceleration: state.acceleration,
+                combined_mass: state.combined_mass,
+                combined_damping: state.combined_damping,
+            };
+            #[cfg(target_arch = "x86_64")]
+            if self.fma {
+                // SAFETY: the CPU has AVX2 and FMA (checked at construction).
+                unsafe { update_families_fma(&transform, state, coefficients, dt, gamma) };
+                return;
+            }
+            families::update_families::<Plain>(&transform, state, coefficients, dt, gamma);
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if self.fma {
             // SAFETY: the CPU has AVX2 and FMA (checked at construction).
@@ -499,8 +599,10 @@ impl Newmark {
     /// comparisons.
     pub fn set_fma(&mut self, fma: bool) {
         self.fma = fma && has_fma();
-        if let Solver::Chain(solver) = &mut self.solver {
-            solver.set_fma(fma);
+        match &mut self.solver {
+            Solver::Chain(solver) => solver.set_fma(fma),
+            Solver::Families(solver) => solver.set_fma(fma),
+            Solver::Faer(_) => {}
         }
         if let RightHandSide::Chain(product) = &mut self.right_hand_side {
             product.set_fma(fma);
@@ -549,8 +651,16 @@ impl Newmark {
     /// [`Newmark::predict`] and [`Newmark::commit`], and before `predict`).
     pub fn velocity_offset(&self, dof: usize) -> f64 {
         let (dt, gamma) = (self.parameters.time_step, self.parameters.gamma);
+        let combined_mass = match &self.solver {
+            Solver::Families(solver) => {
+                let t = solver.transform();
+                let (s, a) = self.combined_mass.split_at(t.family_dof_count());
+                t.physical_component(s, a, dof)
+            }
+            _ => self.combined_mass[dof],
+        };
         self.velocity[dof] + dt * (1.0 - gamma) * self.acceleration[dof]
-            - dt * gamma * self.combined_mass[dof]
+            - dt * gamma * combined_mass
     }
 
     /// Steps taken since the state was set.

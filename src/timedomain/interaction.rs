@@ -34,7 +34,9 @@ use crate::fe::loads::consistent_load;
 use crate::irregularity::{RailProfile, WheelFlat};
 use crate::newmark::flexibility::{ChainInverse, ChainLayout, Coupling, Response};
 use crate::newmark::local::{LocalFailure, LocalSolver};
-use crate::newmark::{effective_stiffness, FaerCholesky, Newmark, NewmarkParameters, SolverKind};
+use crate::newmark::{
+    effective_stiffness, FaerCholesky, LoadVector, Newmark, NewmarkParameters, SolverKind,
+};
 use crate::vehicle::{Vehicle, VehicleModel};
 
 /// Most fixed-point iterations of the static wheel loads ([`Interaction::start`]).
@@ -685,17 +687,13 @@ impl Interaction {
         &mut self,
         track: &mut Newmark,
         t_next: f64,
-        add_loads: impl FnOnce(&mut [f64]),
+        add_loads: impl FnOnce(&mut LoadVector<'_>),
     ) -> Result<()> {
         self.place_wheels(t_next)?;
         track.predict(add_loads);
         for run in self.vehicles.iter_mut() {
             let load = &run.model.load;
-            run.newmark.predict(|f| {
-                for (fi, li) in f.iter_mut().zip(load) {
-                    *fi += li;
-                }
-            });
+            run.newmark.predict(|f| f.add_vector(load));
         }
         let nwheels = self.wheels.len();
         let n = self.contact_count();

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::loads::{consistent_load, interpolate_deflection};
 use crate::fe::pad_branches::{run_band_hz, PadBranches};
-use crate::newmark::{Newmark, SolverKind, SystemMatrix};
+use crate::newmark::{LoadVector, Newmark, SolverKind, SystemMatrix};
 use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::pad_preload::PadPreload;
@@ -408,7 +408,7 @@ impl Simulation {
             }
         }
         // The pads' static offsets of a linearisation about the static state at t = 0.
-        self.pad_branches.add_static(&mut f);
+        self.pad_branches.add_static(&mut f[..]);
         Ok(f)
     }
 
@@ -459,10 +459,10 @@ impl Simulation {
         let loads = &self.nodal_loads;
         let branches = &self.pad_branches;
         let family_branches = self.family_branches.as_mut();
-        let add_loads = |f: &mut [f64]| {
+        let add_loads = |f: &mut LoadVector<'_>| {
             for load in loads {
                 for k in 0..8 {
-                    f[load.dofs[k]] += load.values[k];
+                    f.add(load.dofs[k], load.values[k]);
                 }
             }
             branches.add_history(f);

@@ -20,7 +20,7 @@ use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
 use crate::fe::pad_branches::PadBranches;
 use crate::fe::two_rails::{FamilyModels, Matrices};
-use crate::newmark::FamilyTransform;
+use crate::newmark::{FamilyTransform, LoadVector};
 use crate::pad::Prony;
 
 /// `1 / sqrt 2`.
@@ -109,12 +109,21 @@ impl FamilyPadBranches {
         self.forces.fill(0.0);
     }
 
-    /// Adds the branches' history `-h` to the physical right-hand side `rhs` [N, N m] of the
-    /// next step (`T^T` of the families'). Allocation-free.
-    pub fn add_history(&mut self, rhs: &mut [f64]) {
+    /// Adds the branches' history `-h` to the right-hand side `rhs` [N, N m] of the next step:
+    /// straight into the family vectors when the step is solved by families, else as `T^T` of
+    /// the families' to the physical vector. Allocation-free.
+    pub fn add_history(&mut self, rhs: &mut LoadVector<'_>) {
+        if let Some((s, a)) = rhs.families_mut() {
+            self.branches[0].add_history(s);
+            self.branches[1].add_history(a);
+            return;
+        }
+        let Some(rhs) = rhs.physical_mut() else {
+            return;
+        };
         for (b, x) in self.branches.iter().zip(&mut self.family) {
             x.fill(0.0);
-            b.add_history(x);
+            b.add_history(&mut x[..]);
         }
         let [s, a] = &self.family;
         // `T^T h'` is added to rhs: rhs holds the loads already.
@@ -139,7 +148,12 @@ impl FamilyPadBranches {
     /// (the step just solved). Allocation-free.
     pub fn update(&mut self, displacement: &[f64]) {
         let [s, a] = &mut self.family;
-        self.transform.forward(displacement, s, a, false);
+        // Only the pads' DOFs of the family vectors are read.
+        for &(r, z) in &self.pads {
+            for dof in [r, z] {
+                (s[dof], a[dof]) = self.transform.family_components(displacement, dof);
+            }
+        }
         for (b, x) in self.branches.iter_mut().zip(&self.family) {
             b.update(x);
         }

@@ -336,11 +336,7 @@ impl Reference {
         let mut x: Vec<f64> = Vec::with_capacity(n + nv);
         if let Some((_, vm, nm)) = self.vehicle.as_mut() {
             let load = vm.load.clone();
-            nm.predict(|f| {
-                for (a, b) in f.iter_mut().zip(&load) {
-                    *a += b;
-                }
-            });
+            nm.predict(|f| f.add_vector(&load));
             csc_mul_add(
                 self.vehicle_effective.as_ref().unwrap(),
                 nm.displacement(),
