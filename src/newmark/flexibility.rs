@@ -729,12 +729,13 @@ impl ChainInverse {
                 u[self.layout.node_dofs[i]] += factor * response.values[i];
             }
         }
-        for node in response.first..=response.last {
-            for &leaf in &self.leaves[self.leaf_offsets[node]..self.leaf_offsets[node + 1]] {
-                for r in 0..l {
-                    u[self.layout.leaf_dofs[leaf * l + r]] +=
-                        factor * self.leaf_value(response, leaf, r);
-                }
+        // The leaves of the window's nodes, node by node (one slice of `leaves`).
+        let window_leaves =
+            self.leaf_offsets[response.first]..self.leaf_offsets[response.last + 1];
+        for &leaf in &self.leaves[window_leaves] {
+            for r in 0..l {
+                u[self.layout.leaf_dofs[leaf * l + r]] +=
+                    factor * self.leaf_value(response, leaf, r);
             }
         }
     }
