@@ -44,9 +44,9 @@ probes = [0.0]
 /// contact force stays at the static load (the wheel follows the rail's deflection under it,
 /// which varies by about 50 µm over half a bay: `m v^2 w''` is of order 1 N) and its
 /// compression at the Hertz deflection `(P0 / C_H)^(2/3)` = 89.8 µm (vehicle.md: 91 µm at
-/// 100 kN). (On the Timoshenko rail the element's interpolation puts a kink in the rail's
-/// deflection under a moving point at every node, which rings the wheel on the track at about
-/// 65 Hz with some 200 N at this speed: see `/work/signals/vehicle.md`.)
+/// 100 kN). (On the Timoshenko rail the point compliance has a slope kink over every sleeper,
+/// a property of a shear-deformable beam on point supports, which rings the wheel with some
+/// 200 N at this speed: `tests/contact_timoshenko.rs`.)
 #[test]
 fn slow_wheel_keeps_its_static_load_and_the_hertz_deflection() {
     let text = format!(

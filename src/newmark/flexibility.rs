@@ -730,8 +730,7 @@ impl ChainInverse {
             }
         }
         // The leaves of the window's nodes, node by node (one slice of `leaves`).
-        let window_leaves =
-            self.leaf_offsets[response.first]..self.leaf_offsets[response.last + 1];
+        let window_leaves = self.leaf_offsets[response.first]..self.leaf_offsets[response.last + 1];
         for &leaf in &self.leaves[window_leaves] {
             for r in 0..l {
                 u[self.layout.leaf_dofs[leaf * l + r]] +=
