@@ -4,7 +4,7 @@
 //! carry. Without it the point compliance of the mesh has a slope kink at every node (the
 //! element's shear strain is constant), and a rolling wheel rings at every element boundary
 //! (before this term: 230 / 250 / 330 N at 1 m/s with 4 / 10 / 20 elements per span, growing
-//! under refinement; ±6 kN at 100 km/h; `signals/vehicle.md`).
+//! under refinement; ±6 kN at 100 km/h, measured before the fix).
 //!
 //! - Static: a wheel standing between two nodes deflects the rail under it as the Floquet
 //!   solver's static (0 Hz) point receptance of the infinite periodic track says (an

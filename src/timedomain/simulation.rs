@@ -180,16 +180,13 @@ impl Simulation {
             .collect();
         let interaction = if spec.interaction.vehicles.is_empty() && supports.is_empty() {
             None
-        } else if family_branches.is_some() {
-            // The contacts' flexibility would need the family chains' K_eff with the branches.
-            return Err(Error::invalid(
-                "pad.model",
-                "(a pad with Maxwell branches on two rails)",
-                "vehicles and hanging sleepers on a two-rail track run on a kelvin-voigt pad in \
-                 this version: the contacts' flexibility does not include the two-rail \
-                 branches' instantaneous stiffness",
-            ));
         } else {
+            // On two rails with branches: the physical stiffness with the physical pads'
+            // instantaneous branch stiffness (the family chains' K_eff, transformed back).
+            let physical_with_branches = family_branches
+                .as_ref()
+                .map(|b| b.instantaneous_physical(&model));
+            let stiffness = physical_with_branches.as_ref().unwrap_or(stiffness);
             let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
             // A surface per rail: the right rail's own when an irregularity names a rail.
             let left = spec.interaction.profile.clone();

@@ -18,6 +18,7 @@ use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
+use crate::fe::compact::AssembledMatrix;
 use crate::fe::pad_branches::PadBranches;
 use crate::fe::two_rails::{FamilyModels, Matrices};
 use crate::newmark::{FamilyTransform, LoadVector};
@@ -97,6 +98,33 @@ impl FamilyPadBranches {
             antisymmetric: add(&families.antisymmetric, 1, self.fixed_antisymmetric_seat),
             ..families.clone()
         }
+    }
+
+    /// The physical two-rail stiffness of `model` plus every physical pad's instantaneous
+    /// branch stiffness `k_b g g^T` [N/m, N/rad, N m/rad] (`g` the pad's compression `w - (z +- a
+    /// theta)`, [`TrackModel::pad_couplings`]). Its effective stiffness is `T^T` of the family
+    /// chains' with [`FamilyPadBranches::instantaneous_families`] (the pad energy
+    /// `k (d_left^2 + d_right^2) / 2 = k (d_s^2 + d_a^2) / 2`), equal to round-off: the matrix the
+    /// contacts' flexibility is formed from, so that the wheels see the pads as the integrator
+    /// does.
+    pub fn instantaneous_physical(&self, model: &TrackModel) -> AssembledMatrix {
+        let csc: &CscMatrix<f64> = &model.stiffness;
+        let n = csc.nrows();
+        let mut coo = CooMatrix::new(n, n);
+        for (i, j, &v) in csc.triplet_iter() {
+            coo.push(i, j, v);
+        }
+        let sleepers = self.pads.len();
+        for (p, g) in model.pad_couplings().iter().enumerate() {
+            // The same law under every pad, so each physical pad's branches are the families'.
+            let k = self.branches[0].instantaneous(p % sleepers);
+            for &(i, ci) in g {
+                for &(j, cj) in g {
+                    coo.push(i, j, k * ci * cj);
+                }
+            }
+        }
+        AssembledMatrix::from(crate::linalg::symmetrized(&CscMatrix::from(&coo)))
     }
 
     /// Relaxed branches (`f_i = 0`) at the physical displacement `displacement` [m, rad].
