@@ -1,38 +1,18 @@
 //! Every kind of bad input gets one clear message naming the key, the value and what is
 //! allowed (with the line where TOML gives one), exit code 2, and no output file.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
+
+use common::cli::{self, Outcome};
 
 const PAPER: &str = include_str!("../scenarios/paper_table1.toml");
 const PAPER_TIMOSHENKO: &str = include_str!("../scenarios/paper_table1_timoshenko.toml");
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    out_file_exists: bool,
-}
-
-fn run_with(scenario_text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(&scenario, scenario_text).unwrap();
-    let out: PathBuf = dir.path().join("result.json");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_trackdyn"));
-    let command = args[0];
-    cmd.arg(command).arg(&scenario);
-    cmd.args(&args[1..]);
-    cmd.arg("--out").arg(&out);
-    let o = cmd.output().unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_file_exists: out.exists(),
-    }
-}
-
 fn receptance(scenario_text: &str) -> Outcome {
-    run_with(
+    cli::run(
         scenario_text,
         &["receptance", "--from", "1", "--to", "100", "--step", "1"],
     )
@@ -40,7 +20,7 @@ fn receptance(scenario_text: &str) -> Outcome {
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
     assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.out_file_exists, "an output file was written");
+    assert!(!o.out_exists(), "an output file was written");
     assert_eq!(
         o.stderr
             .trim()
@@ -65,7 +45,7 @@ fn replace(text: &str, from: &str, to: &str) -> String {
 fn good_scenario_writes_its_output() {
     let o = receptance(PAPER);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    assert!(o.out_file_exists);
+    assert!(o.out_exists());
 }
 
 #[test]
@@ -142,29 +122,29 @@ fn nan_and_infinity_are_rejected() {
 
 #[test]
 fn empty_or_reversed_frequency_range_is_rejected() {
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["receptance", "--from", "100", "--to", "100", "--step", "1"],
     );
     assert_rejected(&o, &["`--to`", "100", "empty or reversed"]);
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["dispersion", "--from", "200", "--to", "10", "--step", "1"],
     );
     assert_rejected(&o, &["`--to`", "10", "empty or reversed"]);
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["dispersion", "--from", "0", "--to", "10", "--step", "0"],
     );
     assert_rejected(&o, &["`--step`", "> 0"]);
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["receptance", "--from", "-5", "--to", "10", "--step", "1"],
     );
     assert_rejected(&o, &["`--from`", "-5", ">= 0"]);
-    let o = run_with(PAPER, &["bands", "--to", "-1"]);
+    let o = cli::run(PAPER, &["bands", "--to", "-1"]);
     assert_rejected(&o, &["`--to`", "-1"]);
-    let o = run_with(PAPER, &["wave", "--frequency", "nan"]);
+    let o = cli::run(PAPER, &["wave", "--frequency", "nan"]);
     assert_rejected(&o, &["`--frequency`", "NaN"]);
 }
 
@@ -192,7 +172,7 @@ fn timoshenko_rail_without_shear_data_is_rejected() {
 #[test]
 fn position_outside_the_track_is_rejected() {
     let receptance_with = |option: &str, value: &str| {
-        run_with(
+        cli::run(
             PAPER,
             &[
                 "receptance",

@@ -3,45 +3,21 @@
 //! frequency < 0, an observation point outside a bay, too many points) refused with one clear
 //! message, exit code 2 and nothing written.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+
+use common::cli::{self, Outcome};
 
 const PAPER: &str = include_str!("../scenarios/paper_table1.toml");
 
-struct Outcome {
-    code: i32,
-    stdout: String,
-    stderr: String,
-    out: Option<serde_json::Value>,
-}
-
+/// `trackdyn ARGS[0] s.toml ARGS[1..] --out result.json` on the Table 1 track.
 fn run(args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(&scenario, PAPER).unwrap();
-    let out: PathBuf = dir.path().join("result.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&scenario)
-        .args(&args[1..])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out: std::fs::read_to_string(&out)
-            .ok()
-            .map(|t| serde_json::from_str(&t).unwrap()),
-    }
+    cli::run(PAPER, args)
 }
 
 fn assert_rejected(args: &[&str], needles: &[&str]) {
     let o = run(args);
     assert_eq!(o.code, 2, "{args:?}: exit code; stderr: {}", o.stderr);
-    assert!(o.out.is_none(), "{args:?}: an output file was written");
+    assert!(!o.out_exists(), "{args:?}: an output file was written");
     let errors = o.stderr.lines().filter(|l| l.starts_with("error")).count();
     assert_eq!(errors, 1, "{args:?}: {}", o.stderr);
     for n in needles {
@@ -61,7 +37,7 @@ fn moving_writes_the_keys_of_the_issue() {
     ]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     assert!(o.stdout.contains("largest rail deflection"), "{}", o.stdout);
-    let j = o.out.unwrap();
+    let j = o.out_json().unwrap();
     for key in [
         "speed_m_s",
         "force_n",
@@ -107,7 +83,7 @@ fn critical_speed_writes_the_keys_of_the_issue_and_plots() {
         plots.to_str().unwrap(),
     ]);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    let j = o.out.unwrap();
+    let j = o.out_json().unwrap();
     assert_eq!(j["speeds_m_s"].as_array().unwrap().len(), 11);
     assert_eq!(j["max_rail_displacement_m"].as_array().unwrap().len(), 11);
     let v = j["critical_speed_m_s"].as_f64().unwrap();

@@ -3,9 +3,12 @@
 //! from `trackdyn bands scenarios/paper_table1_two_rails.toml`, one-rail output unchanged,
 //! and the bad inputs of the two-rail keys (exit code 2, the key named, nothing written).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use common::cli::{self, Outcome};
 use serde_json::Value;
 
 const TWO_RAILS: &str = include_str!("../scenarios/paper_table1_two_rails.toml");
@@ -229,35 +232,9 @@ fn dispersion_wave_and_pad_study_work_on_two_rails() {
     assert_eq!(p["curves"].as_array().unwrap().len(), 4);
 }
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    out_file_exists: bool,
-}
-
-fn run_with(text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("s.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.path().join("result.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&file)
-        .args(&args[1..])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_file_exists: out.exists(),
-    }
-}
-
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
     assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.out_file_exists, "an output file was written");
+    assert!(!o.out_exists(), "an output file was written");
     for n in needles {
         assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
     }
@@ -283,7 +260,7 @@ fn bad_two_rail_inputs_are_refused_naming_the_key() {
     let by_mass = by_mass.replace("stiffness_per_length = 1.525e8", "stiffness = 3.599e8");
     let by_mass = by_mass.replace("damping_per_length = 6.95e4", "damping = 1.64e5");
     assert_rejected(
-        &run_with(&by_mass, &RECEPTANCE),
+        &cli::run(&by_mass, &RECEPTANCE),
         &["sleeper.rotational_inertia", "sleeper.length"],
     );
     // ... and with the inertia given, the ballast's rotational values are asked for
@@ -293,12 +270,12 @@ fn bad_two_rail_inputs_are_refused_naming_the_key() {
         "rotational_inertia = 134.6\n\n[ballast]",
     );
     assert_rejected(
-        &run_with(&with_inertia, &RECEPTANCE),
+        &cli::run(&with_inertia, &RECEPTANCE),
         &["ballast.rotational_stiffness"],
     );
     // without roll the sleeper needs no rotational data
     let no_roll = replace(&by_mass, "roll = true", "roll = false");
-    let o = run_with(&no_roll, &RECEPTANCE);
+    let o = cli::run(&no_roll, &RECEPTANCE);
     assert_eq!(o.code, 0, "{}", o.stderr);
     for (key, table) in [
         ("rotational_inertia", "[ballast]"),
@@ -312,13 +289,13 @@ fn bad_two_rail_inputs_are_refused_naming_the_key() {
             "ballast"
         };
         assert_rejected(
-            &run_with(&text, &["bands"]),
+            &cli::run(&text, &["bands"]),
             &[&format!("`{prefix}.{key}`"), "-1", "line"],
         );
     }
     let three = replace(TWO_RAILS, "rails = 2", "rails = 3");
     assert_rejected(
-        &run_with(&three, &["bands"]),
+        &cli::run(&three, &["bands"]),
         &["`track.rails`", "3", "1", "2"],
     );
     // a force on one rail of a one-rail track
@@ -326,10 +303,10 @@ fn bad_two_rail_inputs_are_refused_naming_the_key() {
     let mut args = RECEPTANCE.to_vec();
     args.extend(["--rail", "left"]);
     assert_rejected(
-        &run_with(&one_rail, &args),
+        &cli::run(&one_rail, &args),
         &["`--rail`", "left", "rails = 2"],
     );
     let mut args = RECEPTANCE.to_vec();
     args.extend(["--rail", "right"]);
-    assert_rejected(&run_with(TWO_RAILS, &args), &["--rail", "right"]);
+    assert_rejected(&cli::run(TWO_RAILS, &args), &["--rail", "right"]);
 }

@@ -2,9 +2,9 @@
 //! bad input of the support tables: a clear error naming the key, exit code 2, nothing
 //! written.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
+use common::cli;
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 
@@ -33,36 +33,8 @@ start = 0.0
     )
 }
 
-struct Outcome {
-    code: i32,
-    stdout: String,
-    stderr: String,
-    out_exists: bool,
-}
-
-fn trackdyn(text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.toml");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.path().join("out.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&path)
-        .args(&args[1..])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_exists: out.exists(),
-    }
-}
-
 fn static_json(text: &str) -> Value {
-    let o = trackdyn(text, &["static", "--json"]);
+    let o = cli::run(text, &["static", "--json"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     serde_json::from_str(&o.stdout).unwrap()
 }
@@ -234,7 +206,7 @@ fn a_soft_zone_redistributes_the_static_load() {
 /// `fe-receptance` runs on a scenario with zones and writes the receptance JSON.
 #[test]
 fn fe_receptance_writes_the_receptance() {
-    let o = trackdyn(
+    let o = cli::run(
         &scenario("[[zone]]\nfrom = -3.0\nto = 3.0\nballast.stiffness = 9.0e7\n"),
         &[
             "fe-receptance",
@@ -253,7 +225,7 @@ fn fe_receptance_writes_the_receptance() {
     let v: Value = serde_json::from_str(&o.stdout).unwrap();
     assert_eq!(v["frequency_hz"].as_array().unwrap().len(), 4);
     assert_eq!(v["rail"]["re"].as_array().unwrap().len(), 4);
-    assert!(o.out_exists);
+    assert!(o.out_exists());
 }
 
 fn assert_rejected(text: &str, needles: &[&str]) {
@@ -271,9 +243,9 @@ fn assert_rejected(text: &str, needles: &[&str]) {
             "10",
         ],
     ] {
-        let o = trackdyn(text, &command);
+        let o = cli::run(text, &command);
         assert_eq!(o.code, 2, "{command:?}: {}", o.stderr);
-        assert!(!o.out_exists, "an output file was written");
+        assert!(!o.out_exists(), "an output file was written");
         for n in needles {
             assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
         }
@@ -336,5 +308,4 @@ fn bad_support_inputs_are_clear_errors_with_exit_code_2() {
     let frequency_only =
         format!("{PAPER}\n[[zone]]\nfrom = 0.0\nto = 1.0\nballast.stiffness = 9.0e7\n");
     assert_rejected(&frequency_only, &["time", "[[zone]]"]);
-    let _ = Path::new("");
 }

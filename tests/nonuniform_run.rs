@@ -3,9 +3,9 @@
 //! contact state (`/vehicle/support_*`), the probes and envelopes of that sleeper read their
 //! ballast force from the contact, and the contact closes and opens as a load passes.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
+use common::cli;
 use trackdyn::output::envelope_plot::read_envelopes;
 use trackdyn::output::hdf5::read_run;
 use trackdyn::output::hdf5_vehicle::read_vehicles;
@@ -44,28 +44,6 @@ every = 2
     )
 }
 
-struct Outcome {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn trackdyn(dir: &Path, text: &str, args: &[&str]) -> Outcome {
-    let path = dir.join("s.toml");
-    std::fs::write(&path, text).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&path)
-        .args(&args[1..])
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
-}
-
 /// Issue 11, "done when": a hanging sleeper's contact closes and opens during a moving-load
 /// run (here through `trackdyn run`, read back from the result file). The middle sleeper
 /// hangs by 0.3 mm; hanging freely under the load it would move down 0.5 mm (`trackdyn
@@ -82,10 +60,11 @@ fn hanging_sleeper_contact_closes_and_opens_as_a_load_passes_in_a_run() {
     let gap = 3.0e-4;
     // Static references: the sleeper hanging freely (gap 5 mm, open), and with the 0.3 mm
     // gap (closed), the load standing above the sleeper.
-    let free = trackdyn(
+    let free = cli::run_in(
         dir.path(),
         &scenario(5.0e-3, (0.0, 0.0), ""),
         &["static", "--json"],
+        None,
     );
     assert_eq!(free.code, 0, "{}", free.stderr);
     let free: serde_json::Value = serde_json::from_str(&free.stdout).unwrap();
@@ -94,10 +73,11 @@ fn hanging_sleeper_contact_closes_and_opens_as_a_load_passes_in_a_run() {
         free_displacement > 1.5 * gap,
         "hanging freely the sleeper moves {free_displacement:e} m, more than the gap"
     );
-    let closed = trackdyn(
+    let closed = cli::run_in(
         dir.path(),
         &scenario(gap, (0.0, 0.0), ""),
         &["static", "--json"],
+        None,
     );
     assert_eq!(closed.code, 0, "{}", closed.stderr);
     let closed: serde_json::Value = serde_json::from_str(&closed.stdout).unwrap();
@@ -106,17 +86,11 @@ fn hanging_sleeper_contact_closes_and_opens_as_a_load_passes_in_a_run() {
 
     let out = dir.path().join("run.h5");
     let plots = dir.path().join("plots");
-    let o = trackdyn(
+    let o = cli::run_in(
         dir.path(),
         &scenario(gap, (22.2222222, -4.0), ""),
-        &[
-            "run",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-            "--plot",
-            plots.to_str().unwrap(),
-        ],
+        &["run", "--quiet", "--plot", plots.to_str().unwrap()],
+        Some("run.h5"),
     );
     assert_eq!(o.code, 0, "{}", o.stderr);
     let run = read_run(&out).unwrap();
@@ -192,11 +166,7 @@ fn hanging_sleeper_on_two_rails_is_refused_naming_track_rails() {
     let out = dir.path().join("run.h5");
     let text = scenario(3.0e-4, (22.2222222, -4.0), "")
         .replace("[rail]\n", "[track]\nrails = 2\n\n[rail]\n");
-    let o = trackdyn(
-        dir.path(),
-        &text,
-        &["run", "--quiet", "--out", out.to_str().unwrap()],
-    );
+    let o = cli::run_in(dir.path(), &text, &["run", "--quiet"], Some("run.h5"));
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(o.stderr.contains("track.rails"), "{}", o.stderr);
     assert!(o.stderr.contains("[[hanging_sleeper]]"), "{}", o.stderr);

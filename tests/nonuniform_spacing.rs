@@ -7,9 +7,9 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
+use common::cli;
 use nalgebra::{DMatrix, DVector};
 use trackdyn::fe::fe_receptance_sweep;
 use trackdyn::newmark::SolverKind;
@@ -248,37 +248,10 @@ probes = [0.0, 1.5]
     assert!(most > 0.1, "{most} dB");
 }
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    written: bool,
-}
-
-fn trackdyn(text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.toml");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.path().join("out.file");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&path)
-        .args(&args[1..])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let written = std::fs::read_dir(dir.path()).unwrap().count() > 1;
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        written,
-    }
-}
-
 fn assert_rejected(text: &str, args: &[&str], needles: &[&str]) {
-    let o = trackdyn(text, args);
+    let o = cli::run_out(text, args, "out.file");
     assert_eq!(o.code, 2, "{args:?}: {}", o.stderr);
-    assert!(!o.written, "{args:?}: a file was written");
+    assert!(o.new_files.is_empty(), "{args:?}: a file was written");
     for n in needles {
         assert!(
             o.stderr.contains(n),
@@ -339,7 +312,7 @@ fn bad_spacing_lists_are_clear_errors_with_exit_code_2() {
         &["sleeper.spacing", "one periodic spacing"],
     );
     // a valid list runs
-    let o = trackdyn(&text(&spans(40), run), &["run", "--quiet"]);
+    let o = cli::run_out(&text(&spans(40), run), &["run", "--quiet"], "out.file");
     assert_eq!(o.code, 0, "{}", o.stderr);
 }
 

@@ -2,44 +2,17 @@
 //! and preload studies, `--preload`, the bands note, and every bad pad input (exit code 2, the
 //! key named, no output file).
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+
+use common::cli::{self, Outcome};
 
 const EVA: &str = include_str!("../scenarios/pads/paper_table1_eva_pad.toml");
 const FRACTIONAL: &str = include_str!("../scenarios/pads/paper_table1_eva_fractional_zener.toml");
 const TABLE: &str = include_str!("../scenarios/pads/eva_measured_table.toml");
 const STUDDED: &str = include_str!("../scenarios/pads/paper_table1_studded_pad_preload.toml");
 
-struct Outcome {
-    code: i32,
-    stdout: String,
-    stderr: String,
-    out_file_exists: bool,
-}
-
-fn run_with(scenario_text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(&scenario, scenario_text).unwrap();
-    let out: PathBuf = dir.path().join("result.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&scenario)
-        .args(&args[1..])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_file_exists: out.exists(),
-    }
-}
-
 fn receptance(text: &str) -> Outcome {
-    run_with(
+    cli::run(
         text,
         &["receptance", "--from", "10", "--to", "100", "--step", "10"],
     )
@@ -47,7 +20,7 @@ fn receptance(text: &str) -> Outcome {
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
     assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.out_file_exists, "an output file was written");
+    assert!(!o.out_exists(), "an output file was written");
     assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
     for n in needles {
         assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
@@ -65,25 +38,25 @@ fn shipped_pad_scenarios_run() {
     for text in [EVA, FRACTIONAL, STUDDED] {
         let o = receptance(text);
         assert_eq!(o.code, 0, "{}", o.stderr);
-        let o = run_with(text, &["bands", "--to", "2000"]);
+        let o = cli::run(text, &["bands", "--to", "2000"]);
         assert_eq!(o.code, 0, "{}", o.stderr);
     }
     let o = receptance(TABLE);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    let o = run_with(TABLE, &["bands", "--from", "10", "--to", "2000"]);
+    let o = cli::run(TABLE, &["bands", "--from", "10", "--to", "2000"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
 }
 
 /// The bands of a viscoelastic pad say that the storage stiffness is used at each frequency.
 #[test]
 fn bands_of_a_viscoelastic_pad_say_storage_stiffness() {
-    let o = run_with(EVA, &["bands", "--to", "2000"]);
+    let o = cli::run(EVA, &["bands", "--to", "2000"]);
     assert!(
         o.stdout.contains("storage stiffness Re k*(w)"),
         "{}",
         o.stdout
     );
-    let o = run_with(EVA, &["bands", "--to", "2000", "--json"]);
+    let o = cli::run(EVA, &["bands", "--to", "2000", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
     assert!(v["pad"].as_str().unwrap().contains("storage stiffness"));
 }
@@ -92,12 +65,12 @@ fn bands_of_a_viscoelastic_pad_say_storage_stiffness() {
 /// bands from 0 Hz).
 #[test]
 fn table_pad_outside_its_band_is_a_clear_error() {
-    let o = run_with(
+    let o = cli::run(
         TABLE,
         &["receptance", "--from", "1", "--to", "100", "--step", "1"],
     );
     assert_rejected(&o, &["`pad.frequency`", "10 to 2982 Hz"]);
-    let o = run_with(TABLE, &["bands", "--to", "2000"]);
+    let o = cli::run(TABLE, &["bands", "--to", "2000"]);
     assert_rejected(&o, &["`pad.frequency`"]);
 }
 
@@ -105,7 +78,7 @@ fn table_pad_outside_its_band_is_a_clear_error() {
 /// and a warning for the temperatures where set A saturates.
 #[test]
 fn temperature_study_of_the_eva_scenario() {
-    let o = run_with(
+    let o = cli::run(
         EVA,
         &[
             "pad-study",
@@ -138,7 +111,7 @@ fn temperature_study_of_the_eva_scenario() {
 /// `pad-study --preload` and `--preload` of the other commands.
 #[test]
 fn preload_study_and_preload_option() {
-    let o = run_with(
+    let o = cli::run(
         STUDDED,
         &[
             "pad-study",
@@ -157,7 +130,7 @@ fn preload_study_and_preload_option() {
     let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
     assert_eq!(v["curves"].as_array().unwrap().len(), 3);
     assert_eq!(v["curves"][2]["preload"], 80e3);
-    let o = run_with(
+    let o = cli::run(
         STUDDED,
         &["bands", "--to", "1000", "--preload", "8e4", "--json"],
     );
@@ -166,7 +139,7 @@ fn preload_study_and_preload_option() {
     let third = v["band_edges"][2]["frequency_hz"].as_f64().unwrap();
     assert!((third - 814.7).abs() < 0.5, "{third}");
     // A pad without a static curve takes no preload.
-    let o = run_with(EVA, &["bands", "--to", "1000", "--preload", "8e4"]);
+    let o = cli::run(EVA, &["bands", "--to", "1000", "--preload", "8e4"]);
     assert_rejected(&o, &["`pad.preload`"]);
 }
 
@@ -255,22 +228,22 @@ fn bad_pad_inputs_are_clear_errors() {
         assert_rejected(&receptance(text), needles);
     }
     // A temperature outside WLF's range on the command line names the option.
-    let o = run_with(
+    let o = cli::run(
         EVA,
         &["pad-study", "--temperature", "20,-90", "--step", "100"],
     );
     assert_rejected(&o, &["`--temperature`", "-90"]);
     // A preload study of a pad without a static curve.
-    let o = run_with(EVA, &["pad-study", "--preload", "0,2e4", "--step", "100"]);
+    let o = cli::run(EVA, &["pad-study", "--preload", "0,2e4", "--step", "100"]);
     assert_rejected(&o, &["`pad.preload`"]);
     // A stiffness study of a Maxwell pad.
-    let o = run_with(
+    let o = cli::run(
         EVA,
         &["pad-study", "--pad-stiffness", "1e8", "--step", "100"],
     );
     assert_rejected(&o, &["`--pad-stiffness`", "maxwell"]);
     // Two varied properties at once.
-    let o = run_with(
+    let o = cli::run(
         STUDDED,
         &[
             "pad-study",
@@ -286,39 +259,19 @@ fn bad_pad_inputs_are_clear_errors() {
 }
 
 /// A short `trackdyn run` of `text` plus a hammer blow, result file `result.h5` in a temporary
-/// directory: (outcome, whether the file exists, the file read back when it does).
+/// directory: the outcome and the file read back when the run wrote it.
 fn time_domain_run(text: &str) -> (Outcome, Option<trackdyn::output::hdf5::RunData>) {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(
-        &scenario,
-        format!(
-            "{text}\n[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_length = 6.0\n\
-             [time]\nstep = 2.0e-5\nduration = 0.01\n[[load]]\nkind = \"impulse\"\n\
-             peak = 1.0e4\nduration = 4.0e-4\nat = 0.0\n[output]\nprobes = [0.0]\n"
-        ),
-    )
-    .unwrap();
-    let out = dir.path().join("result.h5");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg("run")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .output()
-        .unwrap();
-    let exists = out.exists();
-    let data = exists.then(|| trackdyn::output::hdf5::read_run(&out).unwrap());
-    (
-        Outcome {
-            code: o.status.code().unwrap_or(-1),
-            stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-            stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-            out_file_exists: exists,
-        },
-        data,
-    )
+    let text = format!(
+        "{text}\n[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_length = 6.0\n\
+         [time]\nstep = 2.0e-5\nduration = 0.01\n[[load]]\nkind = \"impulse\"\n\
+         peak = 1.0e4\nduration = 4.0e-4\nat = 0.0\n[output]\nprobes = [0.0]\n"
+    );
+    let o = cli::run_in(dir.path(), &text, &["run", "--quiet"], Some("result.h5"));
+    let data = o
+        .out_exists()
+        .then(|| trackdyn::output::hdf5::read_run(&dir.path().join("result.h5")).unwrap());
+    (o, data)
 }
 
 /// Every pad law runs in the time domain; a fitted law's fit error is printed and stored in

@@ -5,8 +5,7 @@
 
 mod common;
 
-use std::path::Path;
-use std::process::Command;
+use common::cli::{self, Outcome};
 
 const RUN: &str = r#"
 [mesh]
@@ -54,41 +53,22 @@ wheel_radius = 0.46
 probes = [0.0]
 "#;
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    out_exists: bool,
-}
-
 /// Runs `trackdyn run` on the track tables plus `run` (with `files` written beside it).
 fn run(run: &str, files: &[(&str, &str)]) -> Outcome {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(&scenario, format!("{}\n{}", common::track_tables(), run)).unwrap();
     for (name, text) in files {
         std::fs::write(dir.path().join(name), text).unwrap();
     }
-    let out = dir.path().join("out.h5");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args(["run", "--quiet"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let leftovers = std::fs::read_dir(dir.path())
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .any(|e| {
-            e.path()
-                .extension()
-                .is_some_and(|x| x == "h5" || x == "tmp")
-        });
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_exists: out.exists() || leftovers || Path::new(&out).exists(),
-    }
+    let text = format!("{}\n{}", common::track_tables(), run);
+    cli::run_in(dir.path(), &text, &["run", "--quiet"], Some("out.h5"))
+}
+
+/// Whether the run left its output file or an HDF5 or temporary file beside it.
+fn wrote_output(o: &Outcome) -> bool {
+    o.out_exists()
+        || o.new_files
+            .iter()
+            .any(|p| p.extension().is_some_and(|x| x == "h5" || x == "tmp"))
 }
 
 fn rejected(from: &str, to: &str, needles: &[&str]) {
@@ -100,7 +80,7 @@ fn rejected_with(from: &str, to: &str, needles: &[&str], files: &[(&str, &str)])
     let o = run(&RUN.replacen(from, to, 1), files);
     println!("{}", o.stderr);
     assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.out_exists, "an output file was written");
+    assert!(!wrote_output(&o), "an output file was written");
     assert_eq!(
         o.stderr.lines().filter(|l| l.starts_with("error")).count(),
         1,

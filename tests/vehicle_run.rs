@@ -6,7 +6,6 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
 use trackdyn::output::hdf5_vehicle::read_vehicles;
 
@@ -107,25 +106,14 @@ fn without_the_static_start_the_wheel_drops_onto_the_rail() {
 #[test]
 fn run_writes_the_vehicle_datasets() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("wheel.toml");
-    std::fs::write(
-        &scenario,
-        format!(
-            "{}\n{}",
-            common::track_tables(),
-            wheel_run(10.0, 0.01, "every = 2\n")
-        ),
-    )
-    .unwrap();
+    let text = format!(
+        "{}\n{}",
+        common::track_tables(),
+        wheel_run(10.0, 0.01, "every = 2\n")
+    );
+    let o = common::cli::run_in(dir.path(), &text, &["run", "--quiet"], Some("wheel.h5"));
+    assert_eq!(o.code, 0, "{}", o.stderr);
     let out = dir.path().join("wheel.h5");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args(["run", "--quiet"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let run = trackdyn::output::hdf5::read_run(&out).unwrap();
     let v = read_vehicles(&out).unwrap().expect("a /vehicle group");
     assert_eq!(v.rows, run.time.len());

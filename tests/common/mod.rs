@@ -52,6 +52,7 @@ pub fn run(scenario: &Scenario) -> MemoryRecorder {
     recorder
 }
 
+pub mod cli;
 pub mod sweeps;
 
 /// The FFT receptance of a hammer run against the direct frequency solve of the same meshed
