@@ -3,26 +3,15 @@
 //! result file like a measurement, and the bad inputs (as for `receptance`: exit code 2, the
 //! option or key named, nothing written).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::{Path, PathBuf};
+
+use common::cli;
 use serde_json::Value;
 
 const HAMMER: &str = include_str!("../scenarios/decay_rate_hammer.toml");
 const PAPER: &str = include_str!("../scenarios/paper_table1.toml");
-
-fn trackdyn(dir: &Path, args: &[&str]) -> (i32, String, Vec<u8>) {
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-        o.stdout,
-    )
-}
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
@@ -39,7 +28,7 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = write(dir.path(), "hammer.toml", HAMMER);
     let s = scenario.to_str().unwrap();
-    let (code, err, out) = trackdyn(
+    let ran = cli::run_args_in(
         dir.path(),
         &[
             "decay-rate",
@@ -50,8 +39,8 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
             "plots",
         ],
     );
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let v: Value = serde_json::from_str(&ran.stdout).unwrap();
     let n = v["frequency_hz"].as_array().unwrap().len();
     assert_eq!(v["decay_rate_db_per_m"].as_array().unwrap().len(), n);
     assert_eq!(v["wave_decay_db_per_m"].as_array().unwrap().len(), n);
@@ -65,9 +54,9 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
         .path()
         .join("plots/hammer_decay_rate_third_octave.png")
         .exists());
-    let (code, err, _) = trackdyn(dir.path(), &["run", s]);
-    assert_eq!(code, 0, "{err}");
-    let (code, err, out) = trackdyn(
+    let ran = cli::run_args_in(dir.path(), &["run", s]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let ran = cli::run_args_in(
         dir.path(),
         &[
             "decay-rate",
@@ -78,8 +67,8 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
             "2900",
         ],
     );
-    assert_eq!(code, 0, "{err}");
-    let r: Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let r: Value = serde_json::from_str(&ran.stdout).unwrap();
     assert_eq!(r["source"], "time-domain");
     let bands = r["frequency_hz"].as_array().unwrap();
     let mut checked = 0;
@@ -148,23 +137,28 @@ fn decay_rate_bad_inputs_are_refused_naming_the_option() {
     ] {
         let mut all = vec!["decay-rate", p, "--out", o];
         all.extend(args);
-        let (code, err, _) = trackdyn(dir.path(), &all);
-        assert_rejected(code, &err, out.exists(), &needles);
+        let ran = cli::run_args_in(dir.path(), &all);
+        assert_rejected(ran.code, &ran.stderr, out.exists(), &needles);
     }
     let bad = write(
         dir.path(),
         "bad.toml",
         &PAPER.replace("stiffness = 2.6e8", "stiffness = -2.6e8"),
     );
-    let (code, err, _) = trackdyn(
+    let ran = cli::run_args_in(
         dir.path(),
         &["decay-rate", bad.to_str().unwrap(), "--out", o],
     );
-    assert_rejected(code, &err, out.exists(), &["`pad.stiffness`", "-260000000"]);
+    assert_rejected(
+        ran.code,
+        &ran.stderr,
+        out.exists(),
+        &["`pad.stiffness`", "-260000000"],
+    );
     std::fs::write(&out, "keep").unwrap();
-    let (code, err, _) = trackdyn(dir.path(), &["decay-rate", p, "--out", o]);
-    assert_eq!(code, 2);
-    assert!(err.contains("--force"), "{err}");
+    let ran = cli::run_args_in(dir.path(), &["decay-rate", p, "--out", o]);
+    assert_eq!(ran.code, 2);
+    assert!(ran.stderr.contains("--force"), "{}", ran.stderr);
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep");
     std::fs::remove_file(&out).unwrap();
     // a short run whose probes are not at the EN 15461 positions
@@ -176,18 +170,23 @@ fn decay_rate_bad_inputs_are_refused_naming_the_option() {
         .replace("9.9, 12.3, 14.7, 18.3, 21.9, 25.5, 29.1, 32.7, 39.9]", "]")
         .replace("\"decay_rate_hammer.h5\"", "\"short.h5\"");
     let s = write(dir.path(), "short.toml", &short);
-    let (code, err, _) = trackdyn(dir.path(), &["run", s.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    let (code, err, _) = trackdyn(dir.path(), &["decay-rate", "short.h5", "--out", o]);
-    assert_rejected(code, &err, out.exists(), &["output.probes", "x = 0.4500"]);
-    let (code, err, _) = trackdyn(
+    let ran = cli::run_args_in(dir.path(), &["run", s.to_str().unwrap()]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let ran = cli::run_args_in(dir.path(), &["decay-rate", "short.h5", "--out", o]);
+    assert_rejected(
+        ran.code,
+        &ran.stderr,
+        out.exists(),
+        &["output.probes", "x = 0.4500"],
+    );
+    let ran = cli::run_args_in(
         dir.path(),
         &["decay-rate", "short.h5", "--step", "2", "--out", o],
     );
-    assert_rejected(code, &err, out.exists(), &["`--step`"]);
-    let (code, err, _) = trackdyn(
+    assert_rejected(ran.code, &ran.stderr, out.exists(), &["`--step`"]);
+    let ran = cli::run_args_in(
         dir.path(),
         &["decay-rate", "short.h5", "--rail", "both", "--out", o],
     );
-    assert_rejected(code, &err, out.exists(), &["`--rail`"]);
+    assert_rejected(ran.code, &ran.stderr, out.exists(), &["`--rail`"]);
 }

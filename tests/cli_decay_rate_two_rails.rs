@@ -6,24 +6,12 @@
 //! one-rail test's bounds (`tests/cli_decay_rate.rs`: 1 dB/m and 10 %). The same result file's
 //! envelope plot titles the ballast force the whole sleeper's (not "per rail").
 
-use std::process::Command;
+mod common;
 
+use common::cli;
 use serde_json::Value;
 
 const HAMMER: &str = include_str!("../scenarios/decay_rate_hammer.toml");
-
-fn trackdyn(dir: &std::path::Path, args: &[&str]) -> (i32, String, Vec<u8>) {
-    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-        out.stdout,
-    )
-}
 
 #[test]
 fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
@@ -37,8 +25,8 @@ fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
     );
     assert!(text.contains("rail = \"right\""));
     std::fs::write(dir.path().join("hammer.toml"), text).unwrap();
-    let (code, err, _) = trackdyn(dir.path(), &["run", "hammer.toml"]);
-    assert_eq!(code, 0, "{err}");
+    let ran = cli::run_args_in(dir.path(), &["run", "hammer.toml"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
     let envelopes =
         trackdyn::output::envelope_plot::read_envelopes(&dir.path().join("decay_rate_hammer.h5"))
             .unwrap()
@@ -53,7 +41,7 @@ fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
         "{titles:?}"
     );
     assert!(!titles.iter().any(|t| t.contains("per rail")), "{titles:?}");
-    let (code, err, out) = trackdyn(
+    let ran = cli::run_args_in(
         dir.path(),
         &[
             "decay-rate",
@@ -64,8 +52,8 @@ fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
             "2900",
         ],
     );
-    assert_eq!(code, 0, "{err}");
-    let r: Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let r: Value = serde_json::from_str(&ran.stdout).unwrap();
     assert_eq!(r["source"], "time-domain");
     assert_eq!(r["loaded_rail"], "right");
     let mut checked = 0;
@@ -83,12 +71,12 @@ fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
         }
     }
     assert_eq!(checked, 15);
-    let (code, _, out) = trackdyn(
+    let ran = cli::run_args_in(
         dir.path(),
         &["decay-rate", "decay_rate_hammer.h5", "--third-octave"],
     );
-    assert_eq!(code, 0);
-    let table = String::from_utf8_lossy(&out);
+    assert_eq!(ran.code, 0);
+    let table = &ran.stdout;
     assert!(
         table.contains("the blow on the right rail; the right (loaded) rail's response"),
         "{table}"

@@ -71,7 +71,8 @@ pub fn run_in(dir: &Path, text: &str, args: &[&str], out: Option<&str>) -> Outco
     }
 }
 
-/// `trackdyn ARGS` with `dir` as the working directory (the arguments name their files).
+/// `trackdyn ARGS` with `dir` as the working directory (the arguments name their files; `out`
+/// is `None` and `new_files` empty, the run having no `--out` of its own).
 pub fn run_args_in(dir: &Path, args: &[&str]) -> Outcome {
     let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
         .current_dir(dir)
