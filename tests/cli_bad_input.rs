@@ -222,17 +222,7 @@ fn existing_output_is_not_overwritten() {
 #[test]
 fn json_output_has_the_documented_shape() {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1.toml");
-    let run = |args: &[&str]| -> serde_json::Value {
-        let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-            .arg(args[0])
-            .arg(&scenario)
-            .args(&args[1..])
-            .arg("--json")
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        serde_json::from_slice(&o.stdout).unwrap()
-    };
+    let run = |args: &[&str]| cli::json(args, &scenario);
     let b = run(&["bands", "--to", "2000"]);
     assert_eq!(b["passing_bands_hz"].as_array().unwrap().len(), 3);
     let edge = &b["band_edges"][1];

@@ -8,7 +8,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::cli::{self, Outcome};
+use common::cli::{self, json, Outcome};
 use serde_json::Value;
 
 const TWO_RAILS: &str = include_str!("../scenarios/paper_table1_two_rails.toml");
@@ -17,18 +17,6 @@ fn scenario(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join(name)
-}
-
-fn json(args: &[&str], file: &Path) -> Value {
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(file)
-        .args(&args[1..])
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).unwrap()
 }
 
 fn table(args: &[&str], file: &Path) -> String {

@@ -8,8 +8,9 @@
 //! `F*` = 10 kN: `F(u) = F* (exp(u k0 / F*) - 1)`, `k_t = k0 (1 + F / F*)`, pads.md), clamped
 //! at rest with 20 kN (`value`).
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use trackdyn::fe::pad_branches::with_pad_springs;
@@ -408,24 +409,17 @@ fn a_pad_that_would_open_is_a_clear_error() {
         "value = 10.0",
     );
     assert!(text.contains("value = 10.0"));
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(&scenario, format!("{text}\n{}", run_tables(0.01, STANDING))).unwrap();
-    let out = dir.path().join("result.h5");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg("run")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&o.stderr);
+    let o = common::cli::run_out(
+        &format!("{text}\n{}", run_tables(0.01, STANDING)),
+        &["run", "--quiet"],
+        "result.h5",
+    );
+    let stderr = &o.stderr;
     println!("{stderr}");
-    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert_eq!(o.code, 2, "{stderr}");
     assert!(stderr.contains("pad.preload.value"), "{stderr}");
     assert!(stderr.contains("open"), "{stderr}");
-    assert!(!out.exists());
+    assert!(!o.out_exists());
 }
 
 /// `trackdyn static` (`static_state`) solves the same nonlinear curve: its rail deflection is the

@@ -11,8 +11,9 @@
 //! - The same load on both rails is the one-rail model (rails = 1 of the same track), to
 //!   round-off, with no roll.
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 
 use trackdyn::floquet::{RailLoad, TrackReceptance};
 use trackdyn::scenario::Scenario;
@@ -130,24 +131,18 @@ fn static_command_writes_both_rails_of_a_two_rail_track() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("static_two_rails.toml");
     std::fs::write(&path, at_the_middle()).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .current_dir(dir.path())
-        .args([
+    let out = common::cli::run_args_in(
+        dir.path(),
+        &[
             "static",
             path.to_str().unwrap(),
             "--json",
             "--plot",
             "plots",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let v: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     assert_eq!(v["rails"], 2);
     let n = v["x_rail"].as_array().unwrap().len();
     assert_eq!(v["right_rail_displacement_m"].as_array().unwrap().len(), n);

@@ -5,8 +5,9 @@
 //! 9.2e-9 m/N, and 493 Hz, 4.3e-9 m/N, pinned-pinned anti-resonance near 1100 Hz), and the
 //! track runs through receptance, bands, pad-study and decay-rate.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use trackdyn::floquet::{self, Receptance};
 use trackdyn::scenario::Scenario;
@@ -101,19 +102,7 @@ fn twins_track_runs_through_the_frequency_domain_commands() {
         vec!["pad-study", "--from", "10", "--to", "500", "--step", "10"],
         vec!["decay-rate", "--third-octave"],
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-            .arg(args[0])
-            .arg(file())
-            .args(&args[1..])
-            .arg("--json")
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let v = common::cli::json(&args, &file());
         assert!(v.is_object(), "{args:?}");
     }
 }

@@ -88,6 +88,23 @@ pub fn run_args_in(dir: &Path, args: &[&str]) -> Outcome {
     }
 }
 
+/// `trackdyn ARGS[0] FILE ARGS[1..] --json`, required to succeed: the document it prints.
+pub fn json(args: &[&str], file: &Path) -> serde_json::Value {
+    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .arg(args[0])
+        .arg(file)
+        .args(&args[1..])
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
 /// The paths in `dir`, sorted.
 fn files(dir: &Path) -> Vec<PathBuf> {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
