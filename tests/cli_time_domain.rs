@@ -2,6 +2,8 @@
 //! shipped impulse scenario, then `trackdyn fft-receptance` of its result file, compared with
 //! the Floquet receptance (independent solver) — and `trackdyn validate --quick`.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -106,10 +108,7 @@ fn validate_quick_passes_and_prints_one_table() {
 #[test]
 fn a_coarse_step_runs_with_a_warning_on_stderr_and_in_the_result_file() {
     let dir = tempfile::tempdir().unwrap();
-    let track = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1_timoshenko.toml"),
-    )
-    .unwrap();
+    let track = common::track_tables();
     let run = |pulse: &str, name: &str| {
         let scenario = dir.path().join(format!("{name}.toml"));
         std::fs::write(

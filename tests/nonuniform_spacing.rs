@@ -340,10 +340,7 @@ probes = [0.0, 0.9]
 "#;
     let spans = spans(60);
     let one = parse(&text(&spans, run)).unwrap();
-    let two_tables = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1_two_rails.toml"),
-    )
-    .unwrap();
+    let two_tables = common::scenario_text("paper_table1_two_rails.toml");
     assert!(two_tables.contains("spacing = 0.6 "));
     let two_text = format!(
         "{}\n{run}",

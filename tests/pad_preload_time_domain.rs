@@ -38,17 +38,8 @@ fn deflection(force: f64) -> f64 {
     FORCE_SCALE / K0 * (force / FORCE_SCALE).ln_1p()
 }
 
-fn pads_file(file: &str) -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios/pads")
-            .join(file),
-    )
-    .unwrap()
-}
-
 fn studded() -> String {
-    pads_file("paper_table1_studded_pad_preload.toml")
+    common::pad_scenario_text("paper_table1_studded_pad_preload.toml")
 }
 
 /// The EVA pad of set A (four Maxwell branches) given the studded pad's static curve.
@@ -56,7 +47,7 @@ fn eva_with_curve() -> String {
     format!(
         "{}\n[pad.preload]\nlaw = \"exponential\"\ntangent_stiffness = {K0}\n\
          force_scale = {FORCE_SCALE}\nreference = {AT_REST}\nvalue = {AT_REST}\n",
-        pads_file("paper_table1_eva_pad.toml")
+        common::pad_scenario_text("paper_table1_eva_pad.toml")
     )
 }
 

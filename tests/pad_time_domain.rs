@@ -28,15 +28,6 @@ use trackdyn::timedomain::{MemoryRecorder, Simulation};
 use trackdyn::validation::cross::{impulse_comparison, RunSettings, Tolerances};
 use trackdyn::C64;
 
-fn pad_scenario_text(file: &str) -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios/pads")
-            .join(file),
-    )
-    .unwrap()
-}
-
 fn parse(text: &str) -> Scenario {
     Scenario::from_str(text, Path::new("test.toml")).unwrap()
 }
@@ -101,7 +92,7 @@ fn semi_discrete_deviation(scenario: &Scenario) -> (f64, f64) {
 fn maxwell_pad_run_equals_the_semi_discrete_receptance_at_the_warped_frequency() {
     let scenario = parse(&format!(
         "{}\n{SHORT_RUN}",
-        pad_scenario_text("paper_table1_eva_pad.toml")
+        common::pad_scenario_text("paper_table1_eva_pad.toml")
     ));
     let (worst, top) = semi_discrete_deviation(&scenario);
     println!("EVA set A: worst {worst:e} up to {top} Hz");
@@ -113,7 +104,7 @@ fn maxwell_pad_run_equals_the_semi_discrete_receptance_at_the_warped_frequency()
 /// fail. A Kelvin-Voigt model of the same long-term stiffness differs by far more than 1e-9.
 #[test]
 fn the_semi_discrete_check_sees_the_branches() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let scenario = parse(&format!("{text}\n{SHORT_RUN}"));
     let (simulation, _) = run(&scenario);
     let mut with = FrequencyResponse::new(simulation.model());
@@ -139,7 +130,7 @@ fn the_semi_discrete_check_sees_the_branches() {
 }
 
 fn floquet_comparison(file: &str) -> ([f64; 2], [f64; 2], trackdyn::timedomain::Simulation) {
-    let scenario = parse(&pad_scenario_text(file));
+    let scenario = parse(&common::pad_scenario_text(file));
     let settings = RunSettings::default();
     let [rail, sleeper] = impulse_comparison(&scenario.track, file, 0.0, &settings).unwrap();
     for c in [&rail, &sleeper] {
@@ -152,7 +143,7 @@ fn floquet_comparison(file: &str) -> ([f64; 2], [f64; 2], trackdyn::timedomain::
     let spec_text = format!(
         "{}\n[mesh]\nsleepers = {}\nelements_per_span = {}\n[time]\nstep = {}\nduration = 0.4\n\
          [[load]]\nkind = \"impulse\"\npeak = 1.0e4\nduration = 4.0e-4\nat = 0.0\n",
-        pad_scenario_text(file),
+        common::pad_scenario_text(file),
         settings.sleepers,
         settings.elements_per_span,
         settings.time_step
@@ -195,7 +186,7 @@ fn fractional_zener_pad_hammer_receptance_matches_floquet_within_its_fit_error_p
 /// pad whose relaxation times are those of set A times a_T.
 #[test]
 fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.05\n");
     let warm = parse(&format!(
         "{}\n{short}",
@@ -236,7 +227,7 @@ fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
 /// force once relaxed).
 #[test]
 fn the_recorded_pad_force_includes_the_branch_forces() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let scenario = parse(&format!("{text}\n{short}"));
     let (simulation, rec) = run(&scenario);
@@ -256,7 +247,7 @@ fn the_recorded_pad_force_includes_the_branch_forces() {
 /// a static curve (the scaling is 1), and its preload changes the run.
 #[test]
 fn a_preload_at_the_reference_is_the_identity_in_the_time_domain() {
-    let text = pad_scenario_text("paper_table1_studded_pad_preload.toml");
+    let text = common::pad_scenario_text("paper_table1_studded_pad_preload.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let at = |value: f64| {
         let t = regex_value(&text, value);
@@ -317,7 +308,7 @@ fn db_deg(got: C64, want: C64) -> (f64, f64) {
 /// (as the Kelvin-Voigt runs of `tests/timedomain_solvers.rs`).
 #[test]
 fn block_solver_and_faer_agree_with_maxwell_branches() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let scenario = parse(&format!("{text}\n{short}"));
     let spec = scenario.run.as_ref().unwrap();

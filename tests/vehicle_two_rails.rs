@@ -19,15 +19,6 @@ use std::path::Path;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::MemoryRecorder;
 
-fn table(name: &str) -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios")
-            .join(name),
-    )
-    .unwrap()
-}
-
 /// A short car (Manchester benchmark masses per rail) at 30 m/s on 61 sleepers, 4 elements per
 /// span, with the contact `contact` and the irregularity tables `irregularities`.
 fn car_run(contact: &str, irregularities: &str) -> String {
@@ -69,7 +60,7 @@ probes = [0.0]
 }
 
 fn run(track: &str, run_tables: &str) -> MemoryRecorder {
-    let text = format!("{}\n{}", table(track), run_tables);
+    let text = format!("{}\n{}", common::scenario_text(track), run_tables);
     let scenario = Scenario::from_str(&text, Path::new("two_rail_car.toml")).unwrap();
     common::run(&scenario)
 }

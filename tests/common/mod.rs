@@ -7,20 +7,29 @@ use std::sync::atomic::AtomicBool;
 use trackdyn::scenario::Scenario;
 use trackdyn::Result;
 
-/// The track tables of `scenarios/paper_table1_timoshenko.toml`.
-pub fn track_tables() -> String {
+/// The text of the shipped scenario `scenarios/NAME` (`NAME` may name a subfolder).
+pub fn scenario_text(name: &str) -> String {
     std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1_timoshenko.toml"),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(name),
     )
     .unwrap()
 }
 
+/// The text of the shipped pad scenario `scenarios/pads/FILE`.
+pub fn pad_scenario_text(file: &str) -> String {
+    scenario_text(&format!("pads/{file}"))
+}
+
+/// The track tables of `scenarios/paper_table1_timoshenko.toml`.
+pub fn track_tables() -> String {
+    scenario_text("paper_table1_timoshenko.toml")
+}
+
 /// The same with the Euler-Bernoulli rail of `scenarios/paper_table1.toml`.
 pub fn euler_track_tables() -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1.toml"),
-    )
-    .unwrap()
+    scenario_text("paper_table1.toml")
 }
 
 /// Parses the Table 1 Timoshenko track followed by `run_tables`.
