@@ -7,15 +7,13 @@
 mod common;
 
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 use common::cli;
 use nalgebra::{DMatrix, DVector};
 use trackdyn::fe::fe_receptance_sweep;
-use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::static_state::static_state;
-use trackdyn::timedomain::{MemoryRecorder, Simulation};
+use trackdyn::timedomain::Simulation;
 
 /// Span lengths [m] between 0.52 and 0.68 m, irregular (no period).
 fn spans(count: usize) -> Vec<f64> {
@@ -165,22 +163,9 @@ peak = 1.0e4
 duration = 4.0e-4
 at = 0.1
 "#;
-    let scenario = parse(&text(&spans(60), run)).unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut chain, mut faer) = common::chain_and_faer(&parse(&text(&spans(60), run)).unwrap());
     assert!(chain.model().mesh.is_uneven());
-    let mut worst = 0.0f64;
-    let mut peak = 0.0f64;
-    for _ in 0..2000 {
-        chain.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
+    let (worst, peak) = common::history_difference(&mut chain, &mut faer, 2000);
     println!("uneven mesh: chain vs faer {worst:e}, peak {peak:e}");
     assert!(peak > 1e-7, "{peak}");
     assert!(worst <= 1e-10 * peak, "{worst:e} of {peak:e}");
@@ -218,12 +203,7 @@ probes = [0.0, 1.5]
     );
     let spans = spans(100);
     let scenario = parse(&text(&spans, &run)).unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut rec = MemoryRecorder::default();
-    simulation
-        .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
+    let (simulation, rec) = common::simulate(&scenario);
     let model = simulation.model();
     let probes = [(0usize, 0.0), (1, 1.5)];
     let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);

@@ -9,8 +9,7 @@ use std::sync::atomic::AtomicBool;
 
 use trackdyn::fe::{fe_receptance_sweep, TrackModel};
 use trackdyn::floquet::Receptance;
-use trackdyn::newmark::SolverKind;
-use trackdyn::timedomain::{MemoryRecorder, Simulation};
+use trackdyn::timedomain::Simulation;
 
 fn euler(run_tables: &str) -> trackdyn::scenario::Scenario {
     let text = format!("{}\n{}", common::euler_track_tables(), run_tables);
@@ -55,26 +54,13 @@ correlation_length = 3.0
 seed = 11
 "#,
     );
-    let scenario = scenario.unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut chain, mut faer) = common::chain_and_faer(&scenario.unwrap());
     assert_eq!(
         chain.model().support_line.kinds.len(),
         61,
         "every sleeper differs"
     );
-    let mut worst = 0.0f64;
-    let mut peak = 0.0f64;
-    for _ in 0..2000 {
-        chain.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
+    let (worst, peak) = common::history_difference(&mut chain, &mut faer, 2000);
     println!("max difference {worst:e}, peak {peak:e}");
     assert!(peak > 1e-7, "{peak}");
     assert!(
@@ -199,11 +185,7 @@ seed = 5
 "#
     ));
     let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut rec = MemoryRecorder::default();
-    simulation
-        .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
+    let (simulation, rec) = common::simulate(&scenario);
     let model = simulation.model();
     let probes = [(0usize, 0.0), (1, 1.5)];
     let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
@@ -254,11 +236,7 @@ ballast.stiffness = 1.8e8
 "#,
     );
     let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut rec = MemoryRecorder::default();
-    simulation
-        .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
+    let rec = common::run(&scenario);
     let e = rec.envelopes.expect("envelopes");
     for s in 0..41 {
         assert!(e.pad_force_max[s] >= e.pad_force_min[s]);

@@ -32,16 +32,6 @@ fn parse(text: &str) -> Scenario {
     Scenario::from_str(text, Path::new("test.toml")).unwrap()
 }
 
-fn run(scenario: &Scenario) -> (Simulation, MemoryRecorder) {
-    let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut recorder = MemoryRecorder::default();
-    simulation
-        .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
-    (simulation, recorder)
-}
-
 /// A short, well damped meshed track (41 sleepers, 4 elements per span, 6 m absorbing ends)
 /// under a 1 ms hammer blow above the middle sleeper, recorded for 1 s at `dt`.
 const SHORT_RUN: &str = r#"
@@ -65,7 +55,7 @@ probes = [0.0]
 /// receptance of its own model at the warped frequency, over the usable band, and the top of
 /// that band [Hz].
 fn semi_discrete_deviation(scenario: &Scenario) -> (f64, f64) {
-    let (simulation, rec) = run(scenario);
+    let (simulation, rec) = common::simulate(scenario);
     let dt = scenario.run.as_ref().unwrap().time.step;
     let fft = fft_receptance(
         dt,
@@ -106,7 +96,7 @@ fn maxwell_pad_run_equals_the_semi_discrete_receptance_at_the_warped_frequency()
 fn the_semi_discrete_check_sees_the_branches() {
     let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let scenario = parse(&format!("{text}\n{SHORT_RUN}"));
-    let (simulation, _) = run(&scenario);
+    let (simulation, _) = common::simulate(&scenario);
     let mut with = FrequencyResponse::new(simulation.model());
     let spring_only = parse(&format!(
         "{}\n{SHORT_RUN}",
@@ -120,7 +110,7 @@ fn the_semi_discrete_check_sees_the_branches() {
         .to_string()
             + &text[text.find("[pad.temperature]").unwrap()..]
     ));
-    let (plain, _) = run(&spring_only);
+    let (plain, _) = common::simulate(&spring_only);
     let mut without = FrequencyResponse::new(plain.model());
     let (a, b) = (
         with.receptance(100.0, 0.0, 0.0).unwrap(),
@@ -204,8 +194,8 @@ fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
     }
     let scaled = parse(&format!("{scaled_text}\n{short}"));
     assert_eq!(scaled.track.pad.shift_factor(), 1.0);
-    let (_, r_warm) = run(&warm);
-    let (_, r_scaled) = run(&scaled);
+    let r_warm = common::run(&warm);
+    let r_scaled = common::run(&scaled);
     let (w, s) = (r_warm.rail_history(0), r_scaled.rail_history(0));
     let peak = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let worst = w
@@ -214,7 +204,7 @@ fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(worst <= 1e-12 * peak, "{worst:e} of {peak:e}");
     // And the shift matters: the reference pad differs.
-    let (_, r_ref) = run(&parse(&format!("{text}\n{short}")));
+    let r_ref = common::run(&parse(&format!("{text}\n{short}")));
     let d = w
         .iter()
         .zip(&r_ref.rail_history(0))
@@ -230,7 +220,7 @@ fn the_recorded_pad_force_includes_the_branch_forces() {
     let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let scenario = parse(&format!("{text}\n{short}"));
-    let (simulation, rec) = run(&scenario);
+    let (simulation, rec) = common::simulate(&scenario);
     let k_inf = simulation.model().pad.series().long_term_stiffness;
     // During the blow (t = 0.5 ms) the pad is stiffer than k_inf.
     let i = 10;
@@ -251,7 +241,7 @@ fn a_preload_at_the_reference_is_the_identity_in_the_time_domain() {
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let at = |value: f64| {
         let t = regex_value(&text, value);
-        run(&parse(&format!("{t}\n{short}"))).1.rail_history(0)
+        common::run(&parse(&format!("{t}\n{short}"))).rail_history(0)
     };
     let no_curve = {
         let start = text.find("[pad.preload]").unwrap();
@@ -259,7 +249,7 @@ fn a_preload_at_the_reference_is_the_identity_in_the_time_domain() {
             .find("\n[")
             .map_or(text.len(), |e| start + 1 + e);
         let t = format!("{}{}", &text[..start], &text[end..]);
-        run(&parse(&format!("{t}\n{short}"))).1.rail_history(0)
+        common::run(&parse(&format!("{t}\n{short}"))).rail_history(0)
     };
     let reference = at(20e3);
     assert_eq!(reference, no_curve);

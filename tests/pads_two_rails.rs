@@ -13,6 +13,8 @@
 //! series in `Delta(w)` of both families). A pad with its branches dropped would miss by several
 //! dB (the branches are ~40 % of the pad's stiffness at 1 kHz), so the check can fail.
 
+mod common;
+
 use std::path::Path;
 
 use trackdyn::scenario::Scenario;
@@ -68,10 +70,8 @@ probes = [0.0]
 /// loaded and for the other rail, with rolling sleepers and with `roll = false`.
 #[test]
 fn maxwell_pad_two_rail_run_equals_the_semi_discrete_receptance_at_the_warped_frequency() {
-    use std::sync::atomic::AtomicBool;
     use trackdyn::fe::FrequencyResponse;
     use trackdyn::signal::{fft_receptance, trapezoidal_warped_frequency, FftOptions};
-    use trackdyn::timedomain::{MemoryRecorder, Simulation};
 
     for roll in [true, false] {
         let text = format!(
@@ -81,11 +81,7 @@ fn maxwell_pad_two_rail_run_equals_the_semi_discrete_receptance_at_the_warped_fr
         assert!(text.contains(&format!("roll = {roll}")));
         let scenario = Scenario::from_str(&text, Path::new("test.toml")).unwrap();
         let spec = scenario.run.as_ref().unwrap();
-        let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-        let mut rec = MemoryRecorder::default();
-        simulation
-            .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-            .unwrap();
+        let (simulation, rec) = common::simulate(&scenario);
         let dt = spec.time.step;
         let fft = fft_receptance(
             dt,

@@ -7,23 +7,11 @@ mod common;
 use trackdyn::newmark::SolverKind;
 use trackdyn::timedomain::Simulation;
 
+/// Block solver against faer on the Table 1 Timoshenko track with `run_tables`, `steps` steps:
+/// the largest difference of any DOF and the peak displacement.
 fn history_difference(run_tables: &str, steps: usize) -> (f64, f64) {
-    let scenario = common::parse(run_tables).unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
-    let mut worst = 0.0f64;
-    let mut peak = 0.0f64;
-    for _ in 0..steps {
-        chain.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
-    (worst, peak)
+    let (mut chain, mut faer) = common::chain_and_faer(&common::parse(run_tables).unwrap());
+    common::history_difference(&mut chain, &mut faer, steps)
 }
 
 /// Impulse on a 61-sleeper Timoshenko track with absorbing zones (damping matrix not
@@ -107,19 +95,8 @@ at = 0.3
         scenario.track.rail.beam,
         trackdyn::track::BeamTheory::EulerBernoulli
     );
-    let spec = scenario.run.as_ref().unwrap();
-    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
-    let (mut worst, mut peak) = (0.0f64, 0.0f64);
-    for _ in 0..2000 {
-        chain.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
+    let (mut chain, mut faer) = common::chain_and_faer(&scenario);
+    let (worst, peak) = common::history_difference(&mut chain, &mut faer, 2000);
     assert!(peak > 1e-7);
     assert!(
         worst <= 1e-10 * peak,

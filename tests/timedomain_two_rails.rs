@@ -15,7 +15,6 @@ mod common;
 
 use std::path::Path;
 
-use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::Simulation;
 
@@ -57,21 +56,9 @@ probes = [0.0, 0.3]
 /// Largest difference of every DOF over `steps` steps between the family solver and faer's
 /// Cholesky of the full two-rail model, and the peak displacement.
 fn family_vs_faer(scenario: &Scenario, steps: usize) -> (f64, f64) {
-    let spec = scenario.run.as_ref().unwrap();
-    let mut fast = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut fast, mut faer) = common::chain_and_faer(scenario);
     assert_eq!(fast.displacement().len(), faer.displacement().len());
-    let (mut worst, mut peak) = (0.0f64, 0.0f64);
-    for _ in 0..steps {
-        fast.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in fast.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
-    (worst, peak)
+    common::history_difference(&mut fast, &mut faer, steps)
 }
 
 #[test]

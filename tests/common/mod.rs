@@ -4,7 +4,9 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
+use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
+use trackdyn::timedomain::Simulation;
 use trackdyn::Result;
 
 /// The text of the shipped scenario `scenarios/NAME` (`NAME` may name a subfolder).
@@ -52,13 +54,43 @@ pub use trackdyn::timedomain::MemoryRecorder;
 
 /// Runs a scenario's simulation into memory.
 pub fn run(scenario: &Scenario) -> MemoryRecorder {
+    simulate(scenario).1
+}
+
+/// Runs a scenario's simulation into memory: the simulation after its run, and the record.
+pub fn simulate(scenario: &Scenario) -> (Simulation, MemoryRecorder) {
     let spec = scenario.run.as_ref().expect("a run scenario");
-    let mut simulation = trackdyn::timedomain::Simulation::new(&scenario.track, spec).unwrap();
+    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
     let mut recorder = MemoryRecorder::default();
     simulation
         .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
         .unwrap();
-    recorder
+    (simulation, recorder)
+}
+
+/// The block solver's simulation of a run scenario and the reference one on faer's sparse
+/// Cholesky, not yet stepped.
+pub fn chain_and_faer(scenario: &Scenario) -> (Simulation, Simulation) {
+    let spec = scenario.run.as_ref().expect("a run scenario");
+    (
+        Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap(),
+        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap(),
+    )
+}
+
+/// Advances `a` and the reference `b` `steps` times: the largest difference of any DOF at any
+/// step, and the largest |displacement| of the reference.
+pub fn history_difference(a: &mut Simulation, b: &mut Simulation, steps: usize) -> (f64, f64) {
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    for _ in 0..steps {
+        a.advance().unwrap();
+        b.advance().unwrap();
+        for (x, y) in a.displacement().iter().zip(b.displacement()) {
+            worst = worst.max((x - y).abs());
+            peak = peak.max(y.abs());
+        }
+    }
+    (worst, peak)
 }
 
 pub mod cli;
