@@ -49,13 +49,7 @@ fn time_steps_with_maxwell_branches_allocate_nothing() {
         for solver in [SolverKind::BlockChain, SolverKind::FaerCholesky] {
             let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
             assert!(!simulation.model().pad.series().branches.is_empty());
-            simulation.advance().unwrap();
-            let allocations = counting_alloc::allocations_during(|| {
-                for _ in 0..2000 {
-                    simulation.advance().unwrap();
-                    std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
-                }
-            });
+            let allocations = counting_alloc::step_allocations(&mut simulation, 2000, 0.3);
             assert_eq!(allocations, 0, "{file}, {solver:?}");
         }
     }
@@ -105,13 +99,7 @@ probes = [0.0, 0.3]
         } else {
             assert!(simulation.interaction().is_some(), "{label}");
         }
-        simulation.advance().unwrap();
-        let allocations = counting_alloc::allocations_during(|| {
-            for _ in 0..2000 {
-                simulation.advance().unwrap();
-                std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
-            }
-        });
+        let allocations = counting_alloc::step_allocations(&mut simulation, 2000, 0.3);
         assert_eq!(allocations, 0, "{label}");
     }
 }

@@ -37,13 +37,7 @@ probes = [0.0, 0.3]
     let spec = scenario.run.as_ref().unwrap();
     for solver in [SolverKind::BlockChain, SolverKind::FaerCholesky] {
         let mut simulation = Simulation::with_solver(&scenario.track, spec, solver).unwrap();
-        simulation.advance().unwrap();
-        let allocations = counting_alloc::allocations_during(|| {
-            for _ in 0..2000 {
-                simulation.advance().unwrap();
-                std::hint::black_box(simulation.rail_displacement_at(0.3).unwrap());
-            }
-        });
+        let allocations = counting_alloc::step_allocations(&mut simulation, 2000, 0.3);
         assert_eq!(allocations, 0, "{solver:?}: {} allocations", allocations);
     }
 }

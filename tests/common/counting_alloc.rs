@@ -37,3 +37,19 @@ pub fn allocations_during(work: impl FnOnce()) -> usize {
     COUNTED.with(|c| c.set(false));
     after - before
 }
+
+/// The allocations of `steps` time steps of `simulation`, each sampling the rail at `x` [m] as
+/// the probes do, after one first step outside the count.
+pub fn step_allocations(
+    simulation: &mut trackdyn::timedomain::Simulation,
+    steps: usize,
+    x: f64,
+) -> usize {
+    simulation.advance().unwrap();
+    allocations_during(|| {
+        for _ in 0..steps {
+            simulation.advance().unwrap();
+            std::hint::black_box(simulation.rail_displacement_at(x).unwrap());
+        }
+    })
+}
