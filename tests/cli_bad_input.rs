@@ -7,6 +7,7 @@ use std::path::Path;
 use std::process::Command;
 
 use common::cli::{self, Outcome};
+use common::replace;
 
 const PAPER: &str = include_str!("../scenarios/paper_table1.toml");
 const PAPER_TIMOSHENKO: &str = include_str!("../scenarios/paper_table1_timoshenko.toml");
@@ -34,11 +35,6 @@ fn assert_rejected(o: &Outcome, needles: &[&str]) {
     for n in needles {
         assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
     }
-}
-
-fn replace(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "test scenario lacks {from}");
-    text.replacen(from, to, 1)
 }
 
 #[test]

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::cli::{self, json, Outcome};
+use common::replace;
 use serde_json::Value;
 
 const TWO_RAILS: &str = include_str!("../scenarios/paper_table1_two_rails.toml");
@@ -226,11 +227,6 @@ fn assert_rejected(o: &Outcome, needles: &[&str]) {
     for n in needles {
         assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
     }
-}
-
-fn replace(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "test scenario lacks {from}");
-    text.replacen(from, to, 1)
 }
 
 const RECEPTANCE: [&str; 7] = ["receptance", "--from", "1", "--to", "10", "--step", "1"];

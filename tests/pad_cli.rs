@@ -5,6 +5,7 @@
 mod common;
 
 use common::cli::{self, Outcome};
+use common::replace;
 
 const EVA: &str = include_str!("../scenarios/pads/paper_table1_eva_pad.toml");
 const FRACTIONAL: &str = include_str!("../scenarios/pads/paper_table1_eva_fractional_zener.toml");
@@ -25,11 +26,6 @@ fn assert_rejected(o: &Outcome, needles: &[&str]) {
     for n in needles {
         assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
     }
-}
-
-fn replace(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "test scenario lacks {from}");
-    text.replacen(from, to, 1)
 }
 
 /// Every shipped pad scenario runs `receptance` and `bands` (the measured table from 10 Hz).

@@ -13,13 +13,9 @@ mod common;
 
 use std::path::Path;
 
+use common::replace;
 use common::sweeps::{copy_of_shipped, largest, trackdyn, trackdyn_ok, Csv, REDUCED};
 use trackdyn::scenario::Scenario;
-
-fn replace(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "base lacks {from:?}");
-    text.replacen(from, to, 1)
-}
 
 /// The scenario of one run written by hand from the base file's text (not through the sweep's
 /// key paths): the pad stiffness and speed of the run, the `[sweep.set]` of the shipped sweep

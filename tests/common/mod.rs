@@ -34,6 +34,13 @@ pub fn euler_track_tables() -> String {
     scenario_text("paper_table1.toml")
 }
 
+/// `text` with the first `from` replaced by `to`; `text` must hold `from` (so that a test
+/// whose scenario changed does not pass on an unchanged text).
+pub fn replace(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "test scenario lacks {from:?}");
+    text.replacen(from, to, 1)
+}
+
 /// Parses the Table 1 Timoshenko track followed by `run_tables`.
 pub fn parse(run_tables: &str) -> Result<Scenario> {
     let text = format!("{}\n{}", track_tables(), run_tables);
