@@ -20,7 +20,7 @@ fn receptance(scenario_text: &str) -> Outcome {
 }
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
+    o.assert_refused("", needles);
     assert!(!o.out_exists(), "an output file was written");
     assert_eq!(
         o.stderr
@@ -32,9 +32,6 @@ fn assert_rejected(o: &Outcome, needles: &[&str]) {
         "{}",
         o.stderr
     );
-    for n in needles {
-        assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
-    }
 }
 
 #[test]

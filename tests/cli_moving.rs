@@ -16,17 +16,10 @@ fn run(args: &[&str]) -> Outcome {
 
 fn assert_rejected(args: &[&str], needles: &[&str]) {
     let o = run(args);
-    assert_eq!(o.code, 2, "{args:?}: exit code; stderr: {}", o.stderr);
+    o.assert_refused(&format!("{args:?}: "), needles);
     assert!(!o.out_exists(), "{args:?}: an output file was written");
     let errors = o.stderr.lines().filter(|l| l.starts_with("error")).count();
     assert_eq!(errors, 1, "{args:?}: {}", o.stderr);
-    for n in needles {
-        assert!(
-            o.stderr.contains(n),
-            "{args:?}: stderr lacks {n:?}: {}",
-            o.stderr
-        );
-    }
 }
 
 #[test]

@@ -222,11 +222,8 @@ fn dispersion_wave_and_pad_study_work_on_two_rails() {
 }
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
+    o.assert_refused("", needles);
     assert!(!o.out_exists(), "an output file was written");
-    for n in needles {
-        assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
-    }
 }
 
 const RECEPTANCE: [&str; 7] = ["receptance", "--from", "1", "--to", "10", "--step", "1"];

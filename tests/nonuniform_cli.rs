@@ -244,11 +244,8 @@ fn assert_rejected(text: &str, needles: &[&str]) {
         ],
     ] {
         let o = cli::run(text, &command);
-        assert_eq!(o.code, 2, "{command:?}: {}", o.stderr);
+        o.assert_refused(&format!("{command:?}: "), needles);
         assert!(!o.out_exists(), "an output file was written");
-        for n in needles {
-            assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
-        }
     }
 }
 

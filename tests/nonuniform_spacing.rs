@@ -230,15 +230,8 @@ probes = [0.0, 1.5]
 
 fn assert_rejected(text: &str, args: &[&str], needles: &[&str]) {
     let o = cli::run_out(text, args, "out.file");
-    assert_eq!(o.code, 2, "{args:?}: {}", o.stderr);
+    o.assert_refused(&format!("{args:?}: "), needles);
     assert!(o.new_files.is_empty(), "{args:?}: a file was written");
-    for n in needles {
-        assert!(
-            o.stderr.contains(n),
-            "{args:?}: stderr lacks {n:?}: {}",
-            o.stderr
-        );
-    }
 }
 
 /// Every bad spacing list is a clear error with exit code 2 and nothing written: a list of

@@ -20,12 +20,9 @@ fn receptance(text: &str) -> Outcome {
 }
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
+    o.assert_refused("", needles);
     assert!(!o.out_exists(), "an output file was written");
     assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
-    for n in needles {
-        assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
-    }
 }
 
 /// Every shipped pad scenario runs `receptance` and `bands` (the measured table from 10 Hz).

@@ -76,10 +76,9 @@ fn rejected(from: &str, to: &str, needles: &[&str]) {
 }
 
 fn rejected_with(from: &str, to: &str, needles: &[&str], files: &[(&str, &str)]) {
-    assert!(RUN.contains(from), "{from}");
-    let o = run(&RUN.replacen(from, to, 1), files);
+    let o = run(&common::replace(RUN, from, to), files);
     println!("{}", o.stderr);
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
+    o.assert_refused("", needles);
     assert!(!wrote_output(&o), "an output file was written");
     assert_eq!(
         o.stderr.lines().filter(|l| l.starts_with("error")).count(),
@@ -87,9 +86,6 @@ fn rejected_with(from: &str, to: &str, needles: &[&str], files: &[(&str, &str)])
         "{}",
         o.stderr
     );
-    for n in needles {
-        assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
-    }
 }
 
 #[test]

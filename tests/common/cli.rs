@@ -25,6 +25,20 @@ impl Outcome {
         self.out.is_some()
     }
 
+    /// Requires a refusal: exit code 2 and each of `needles` in stderr (`what`, such as the
+    /// arguments and ": ", leads the messages).
+    #[track_caller]
+    pub fn assert_refused(&self, what: &str, needles: &[&str]) {
+        assert_eq!(self.code, 2, "{what}exit code; stderr: {}", self.stderr);
+        for n in needles {
+            assert!(
+                self.stderr.contains(n),
+                "{what}stderr lacks {n:?}: {}",
+                self.stderr
+            );
+        }
+    }
+
     /// The `--out` file parsed as JSON, when the run left one (panics when it is not JSON).
     pub fn out_json(&self) -> Option<serde_json::Value> {
         self.out
@@ -89,6 +103,7 @@ pub fn run_args_in(dir: &Path, args: &[&str]) -> Outcome {
 }
 
 /// `trackdyn ARGS[0] FILE ARGS[1..] --json`, required to succeed: the document it prints.
+#[track_caller]
 pub fn json(args: &[&str], file: &Path) -> serde_json::Value {
     let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
         .arg(args[0])

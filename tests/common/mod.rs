@@ -36,6 +36,7 @@ pub fn euler_track_tables() -> String {
 
 /// `text` with the first `from` replaced by `to`; `text` must hold `from` (so that a test
 /// whose scenario changed does not pass on an unchanged text).
+#[track_caller]
 pub fn replace(text: &str, from: &str, to: &str) -> String {
     assert!(text.contains(from), "test scenario lacks {from:?}");
     text.replacen(from, to, 1)
