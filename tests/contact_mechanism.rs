@@ -51,14 +51,12 @@ fn compare(
     (worst / peak, peak, open_steps)
 }
 
-#[test]
-fn wheel_over_a_dipped_joint_matches_the_monolithic_reference() {
+/// One Hertz wheel ([`wheel`]) at 30 m/s from `start` over `profile` on the 41-sleeper
+/// Timoshenko track, the mechanism against the monolithic reference for `steps` steps:
+/// [`compare`]'s (largest difference / peak, peak force, steps open).
+fn one_wheel(start: f64, profile: RailProfile, steps: usize, label: &str) -> (f64, f64, usize) {
     let model = track_model(&Track::paper_table1_timoshenko(), 41, 4, 6.0);
-    let joint = DippedJoint::with_angle(0.0, 0.5, 0.02, DipShape::Cosine, "j").unwrap();
-    let profile = RailProfile {
-        parts: vec![RailIrregularity::DippedJoint(joint)],
-    };
-    let vehicle = wheel(30.0, -1.2);
+    let vehicle = wheel(30.0, start);
     let setup = VehicleSetup {
         vehicle,
         contact: HERTZ,
@@ -75,7 +73,16 @@ fn wheel_over_a_dipped_joint_matches_the_monolithic_reference() {
         }],
         profile,
     );
-    let (relative, peak, _) = compare(run, reference, 4000, "dipped joint, 108 km/h");
+    compare(run, reference, steps, label)
+}
+
+#[test]
+fn wheel_over_a_dipped_joint_matches_the_monolithic_reference() {
+    let joint = DippedJoint::with_angle(0.0, 0.5, 0.02, DipShape::Cosine, "j").unwrap();
+    let profile = RailProfile {
+        parts: vec![RailIrregularity::DippedJoint(joint)],
+    };
+    let (relative, peak, _) = one_wheel(-1.2, profile, 4000, "dipped joint, 108 km/h");
     assert!(
         peak > 150e3,
         "the joint raises the force well above the static 98 kN: {peak}"
@@ -85,7 +92,6 @@ fn wheel_over_a_dipped_joint_matches_the_monolithic_reference() {
 
 #[test]
 fn wheel_losing_contact_on_deep_corrugation_matches_the_monolithic_reference() {
-    let model = track_model(&Track::paper_table1_timoshenko(), 41, 4, 6.0);
     let profile = RailProfile {
         parts: vec![RailIrregularity::Sinusoid(Sinusoid {
             wavelength: 0.06,
@@ -94,24 +100,7 @@ fn wheel_losing_contact_on_deep_corrugation_matches_the_monolithic_reference() {
             to: Some(1.8),
         })],
     };
-    let vehicle = wheel(30.0, -1.0);
-    let setup = VehicleSetup {
-        vehicle,
-        contact: HERTZ,
-        defects: vec![],
-    };
-    let run = MechanismRun::new(model, 2e-5, &[setup], &[], profile.clone(), true);
-    let reference = Reference::like(
-        &run,
-        Some(vehicle),
-        vec![RefContact::Wheel {
-            law: HERTZ,
-            dof: 0,
-            offset: 0.0,
-        }],
-        profile,
-    );
-    let (relative, _, open) = compare(run, reference, 4000, "deep corrugation, 108 km/h");
+    let (relative, _, open) = one_wheel(-1.0, profile, 4000, "deep corrugation, 108 km/h");
     assert!(
         open > 50,
         "the contact must open on this corrugation: {open} steps"

@@ -38,19 +38,25 @@ fn setup(speed: f64, start: f64) -> VehicleSetup {
     }
 }
 
-/// Relative errors of the FE static rail deflection under a wheel at `x` against the
-/// Floquet static point receptance: (with the particular compliance, the mesh's `N^T u`
-/// alone).
-fn static_errors(track: &Track, elements: usize, x: f64) -> (f64, f64) {
+/// A wheel standing (1e-9 m/s) at `x` on 61 sleepers with `elements` per span, no absorbing
+/// ends, in its static state (step 1e-4 s, smooth rail).
+fn standing_wheel(track: &Track, elements: usize, x: f64) -> MechanismRun {
     let model = track_model(track, 61, elements, 0.0);
-    let run = MechanismRun::new(
+    MechanismRun::new(
         model,
         1e-4,
         &[setup(1e-9, x)],
         &[],
         RailProfile::default(),
         true,
-    );
+    )
+}
+
+/// Relative errors of the FE static rail deflection under a wheel at `x` against the
+/// Floquet static point receptance: (with the particular compliance, the mesh's `N^T u`
+/// alone).
+fn static_errors(track: &Track, elements: usize, x: f64) -> (f64, f64) {
+    let run = standing_wheel(track, elements, x);
     let force = run.interaction.forces()[0];
     let rail = run.interaction.rail_displacements().next().unwrap();
     let (dofs, w) = consistent_load(&run.model.mesh, &run.model.section, x).unwrap();
@@ -140,15 +146,7 @@ fn ranges(track: &Track, speed: f64, dt: f64, start: f64) -> Vec<f64> {
 /// The static point compliance `g(x) = w(x) / F(x)` [m/N] of the FE track (a wheel standing
 /// at `x`, the rail displacement under it with the particular compliance).
 fn fe_point_compliance(track: &Track, elements: usize, x: f64) -> f64 {
-    let model = track_model(track, 61, elements, 0.0);
-    let run = MechanismRun::new(
-        model,
-        1e-4,
-        &[setup(1e-9, x)],
-        &[],
-        RailProfile::default(),
-        true,
-    );
+    let run = standing_wheel(track, elements, x);
     let w = run.interaction.rail_displacements().next().unwrap();
     w / run.interaction.forces()[0]
 }
