@@ -110,31 +110,19 @@ fn a_coarse_step_runs_with_a_warning_on_stderr_and_in_the_result_file() {
     let dir = tempfile::tempdir().unwrap();
     let track = common::track_tables();
     let run = |pulse: &str, name: &str| {
-        let scenario = dir.path().join(format!("{name}.toml"));
-        std::fs::write(
-            &scenario,
-            format!(
-                "{track}\n[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_length = 6.0\n\
-                 [time]\nstep = 2.0e-5\nduration = 0.005\n\
-                 [[load]]\nkind = \"impulse\"\npeak = 1.0e4\nduration = {pulse}\nat = 0.0\n\
-                 [output]\nprobes = [0.0]\n"
-            ),
-        )
-        .unwrap();
-        let result = dir.path().join(format!("{name}.h5"));
-        let o = trackdyn()
-            .arg("run")
-            .arg(&scenario)
-            .arg("--out")
-            .arg(&result)
-            .arg("--quiet")
-            .output()
-            .unwrap();
-        (o, result)
+        let text = format!(
+            "{track}\n[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_length = 6.0\n\
+             [time]\nstep = 2.0e-5\nduration = 0.005\n\
+             [[load]]\nkind = \"impulse\"\npeak = 1.0e4\nduration = {pulse}\nat = 0.0\n\
+             [output]\nprobes = [0.0]\n"
+        );
+        let out = format!("{name}.h5");
+        let o = common::cli::run_in(dir.path(), &text, &["run", "--quiet"], Some(&out));
+        (o, dir.path().join(out))
     };
     let (o, result) = run("2.0e-4", "hammer");
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{stderr}");
+    let stderr = &o.stderr;
+    assert_eq!(o.code, 0, "{stderr}");
     let printed: Vec<&str> = stderr
         .lines()
         .filter_map(|l| l.strip_prefix("warning: "))
@@ -148,8 +136,8 @@ fn a_coarse_step_runs_with_a_warning_on_stderr_and_in_the_result_file() {
     assert_eq!(data.warnings, printed);
 
     let (o, result) = run("5.0e-5", "too_short");
-    assert_eq!(o.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.code, 2);
+    let stderr = &o.stderr;
     assert!(
         stderr.contains("time.step") && stderr.contains("fewer than the 4 needed"),
         "{stderr}"
