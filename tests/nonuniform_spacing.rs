@@ -10,7 +10,6 @@ use std::path::Path;
 
 use common::cli;
 use nalgebra::{DMatrix, DVector};
-use trackdyn::fe::fe_receptance_sweep;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::static_state::static_state;
 use trackdyn::timedomain::Simulation;
@@ -207,23 +206,11 @@ probes = [0.0, 1.5]
     let model = simulation.model();
     let probes = [(0usize, 0.0), (1, 1.5)];
     let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
-    let warped = check.warped_hz;
-    for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&check.worst) {
-        println!("uneven mesh, probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
-        assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
-        assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");
-    }
+    check.assert_exact(&probes, "uneven mesh, ");
     let even = parse(&format!("{}\n{run}", common::euler_track_tables())).unwrap();
     let even_spec = even.run.as_ref().unwrap();
     let even_model = Simulation::new(&even.track, even_spec).unwrap();
-    let a = fe_receptance_sweep(model, &warped, 0.0, 1.5, 50).unwrap();
-    let b = fe_receptance_sweep(even_model.model(), &warped, 0.0, 1.5, 50).unwrap();
-    let most = a
-        .rail
-        .iter()
-        .zip(&b.rail)
-        .map(|(p, q)| (20.0 * (p.norm() / q.norm()).log10()).abs())
-        .fold(0.0, f64::max);
+    let most = common::largest_level_difference(model, even_model.model(), &check.warped_hz, 1.5);
     println!("uneven vs even spacing: up to {most:.2} dB");
     assert!(most > 0.1, "{most} dB");
 }

@@ -189,24 +189,12 @@ seed = 5
     let model = simulation.model();
     let probes = [(0usize, 0.0), (1, 1.5)];
     let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
-    let warped = check.warped_hz;
-    for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&check.worst) {
-        println!("probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
-        assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
-        assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");
-    }
+    check.assert_exact(&probes, "");
     // the patch matters: the receptance differs from the uniform track's by more than the
     // tolerance somewhere in the band
     let uniform_model =
         TrackModel::new(&scenario.track, model.mesh.clone(), spec.mesh.absorbing).unwrap();
-    let a = fe_receptance_sweep(model, &warped, 0.0, 0.0, 50).unwrap();
-    let b = fe_receptance_sweep(&uniform_model, &warped, 0.0, 0.0, 50).unwrap();
-    let most = a
-        .rail
-        .iter()
-        .zip(&b.rail)
-        .map(|(p, q)| (20.0 * (p.norm() / q.norm()).log10()).abs())
-        .fold(0.0, f64::max);
+    let most = common::largest_level_difference(model, &uniform_model, &check.warped_hz, 0.0);
     println!("non-uniform vs uniform: up to {most:.2} dB");
     assert!(most > 1.0, "{most}");
 }

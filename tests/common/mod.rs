@@ -116,6 +116,37 @@ pub struct FftAgainstFe {
     pub worst: Vec<(f64, f64)>,
 }
 
+impl FftAgainstFe {
+    /// Requires the identity to hold at every probe of `probes` (as given to
+    /// [`fft_against_fe_receptance`]): within 1e-6 dB and 1e-5 degrees. Prints each probe's
+    /// worst after `label`.
+    #[track_caller]
+    pub fn assert_exact(&self, probes: &[(usize, f64)], label: &str) {
+        for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&self.worst) {
+            println!("{label}probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
+            assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
+            assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");
+        }
+    }
+}
+
+/// The largest |level difference| [dB] between the rail receptances of two meshed models at
+/// `hz` (force on the rail at x = 0, response at `x`).
+pub fn largest_level_difference(
+    a: &trackdyn::fe::TrackModel,
+    b: &trackdyn::fe::TrackModel,
+    hz: &[f64],
+    x: f64,
+) -> f64 {
+    let a = trackdyn::fe::fe_receptance_sweep(a, hz, 0.0, x, 50).unwrap();
+    let b = trackdyn::fe::fe_receptance_sweep(b, hz, 0.0, x, 50).unwrap();
+    a.rail
+        .iter()
+        .zip(&b.rail)
+        .map(|(p, q)| (20.0 * (p.norm() / q.norm()).log10()).abs())
+        .fold(0.0, f64::max)
+}
+
 /// [`FftAgainstFe`] of the run recorded in `rec` (force on the rail at x = 0, step `dt` [s]) for
 /// the probes `(probe index in the record, x [m])`.
 pub fn fft_against_fe_receptance(
