@@ -70,19 +70,11 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
     assert_eq!(ran.code, 0, "{}", ran.stderr);
     let r: Value = serde_json::from_str(&ran.stdout).unwrap();
     assert_eq!(r["source"], "time-domain");
+    common::assert_hammer_rate_is_floquets(&r);
     let bands = r["frequency_hz"].as_array().unwrap();
-    let mut checked = 0;
     for (i, band) in bands.iter().enumerate() {
         let band = band.as_f64().unwrap();
-        let td = r["decay_rate_db_per_m"][i].as_f64().unwrap();
         let fl = r["floquet_decay_rate_db_per_m"][i].as_f64().unwrap();
-        if (100.0..=2500.0).contains(&band) {
-            assert!(
-                (td - fl).abs() <= 1.0 && (td / fl - 1.0).abs() <= 0.1,
-                "{band}: {td} vs {fl}"
-            );
-            checked += 1;
-        }
         // the Floquet rate at the run's lines equals the scenario's rate at its own lines
         // to the band averaging (1.5 vs 1 Hz lines)
         if let Some(j) = v["frequency_hz"]
@@ -95,7 +87,6 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
             assert!((own / fl - 1.0).abs() < 0.02, "{band}: {own} vs {fl}");
         }
     }
-    assert_eq!(checked, 15);
 }
 
 fn assert_rejected(code: i32, err: &str, out_exists: bool, needles: &[&str]) {

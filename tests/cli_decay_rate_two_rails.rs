@@ -56,21 +56,7 @@ fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
     let r: Value = serde_json::from_str(&ran.stdout).unwrap();
     assert_eq!(r["source"], "time-domain");
     assert_eq!(r["loaded_rail"], "right");
-    let mut checked = 0;
-    for (i, band) in r["frequency_hz"].as_array().unwrap().iter().enumerate() {
-        let band = band.as_f64().unwrap();
-        let td = r["decay_rate_db_per_m"][i].as_f64().unwrap();
-        let fl = r["floquet_decay_rate_db_per_m"][i].as_f64().unwrap();
-        if (100.0..=2500.0).contains(&band) {
-            println!("{band} Hz: run {td:.3}, Floquet {fl:.3} dB/m");
-            assert!(
-                (td - fl).abs() <= 1.0 && (td / fl - 1.0).abs() <= 0.1,
-                "{band}: {td} vs {fl}"
-            );
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, 15);
+    common::assert_hammer_rate_is_floquets(&r);
     let ran = cli::run_args_in(
         dir.path(),
         &["decay-rate", "decay_rate_hammer.h5", "--third-octave"],

@@ -101,6 +101,29 @@ pub fn history_difference(a: &mut Simulation, b: &mut Simulation, steps: usize) 
     (worst, peak)
 }
 
+/// Requires the time-domain decay rate of `doc` (the `decay-rate --third-octave --json`
+/// document of a hammer run's result file) within 1 dB/m and 10 % of the Floquet rate beside
+/// it in every one-third-octave band of 100-2500 Hz, and those bands to be the 15 of that
+/// range; prints each.
+#[track_caller]
+pub fn assert_hammer_rate_is_floquets(doc: &serde_json::Value) {
+    let mut checked = 0;
+    for (i, band) in doc["frequency_hz"].as_array().unwrap().iter().enumerate() {
+        let band = band.as_f64().unwrap();
+        let td = doc["decay_rate_db_per_m"][i].as_f64().unwrap();
+        let fl = doc["floquet_decay_rate_db_per_m"][i].as_f64().unwrap();
+        if (100.0..=2500.0).contains(&band) {
+            println!("{band} Hz: run {td:.3}, Floquet {fl:.3} dB/m");
+            assert!(
+                (td - fl).abs() <= 1.0 && (td / fl - 1.0).abs() <= 0.1,
+                "{band}: {td} vs {fl}"
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 15);
+}
+
 pub mod cli;
 pub mod sweeps;
 
