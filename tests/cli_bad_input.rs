@@ -1,46 +1,27 @@
 //! Every kind of bad input gets one clear message naming the key, the value and what is
 //! allowed (with the line where TOML gives one), exit code 2, and no output file.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
+
+use common::cli::{self, Outcome};
+use common::replace;
 
 const PAPER: &str = include_str!("../scenarios/paper_table1.toml");
 const PAPER_TIMOSHENKO: &str = include_str!("../scenarios/paper_table1_timoshenko.toml");
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    out_file_exists: bool,
-}
-
-fn run_with(scenario_text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("s.toml");
-    std::fs::write(&scenario, scenario_text).unwrap();
-    let out: PathBuf = dir.path().join("result.json");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_trackdyn"));
-    let command = args[0];
-    cmd.arg(command).arg(&scenario);
-    cmd.args(&args[1..]);
-    cmd.arg("--out").arg(&out);
-    let o = cmd.output().unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_file_exists: out.exists(),
-    }
-}
-
 fn receptance(scenario_text: &str) -> Outcome {
-    run_with(
+    cli::run(
         scenario_text,
         &["receptance", "--from", "1", "--to", "100", "--step", "1"],
     )
 }
 
 fn assert_rejected(o: &Outcome, needles: &[&str]) {
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.out_file_exists, "an output file was written");
+    o.assert_refused("", needles);
+    assert!(!o.out_exists(), "an output file was written");
     assert_eq!(
         o.stderr
             .trim()
@@ -51,21 +32,13 @@ fn assert_rejected(o: &Outcome, needles: &[&str]) {
         "{}",
         o.stderr
     );
-    for n in needles {
-        assert!(o.stderr.contains(n), "stderr lacks {n:?}: {}", o.stderr);
-    }
-}
-
-fn replace(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "test scenario lacks {from}");
-    text.replacen(from, to, 1)
 }
 
 #[test]
 fn good_scenario_writes_its_output() {
     let o = receptance(PAPER);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    assert!(o.out_file_exists);
+    assert!(o.out_exists());
 }
 
 #[test]
@@ -142,29 +115,29 @@ fn nan_and_infinity_are_rejected() {
 
 #[test]
 fn empty_or_reversed_frequency_range_is_rejected() {
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["receptance", "--from", "100", "--to", "100", "--step", "1"],
     );
     assert_rejected(&o, &["`--to`", "100", "empty or reversed"]);
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["dispersion", "--from", "200", "--to", "10", "--step", "1"],
     );
     assert_rejected(&o, &["`--to`", "10", "empty or reversed"]);
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["dispersion", "--from", "0", "--to", "10", "--step", "0"],
     );
     assert_rejected(&o, &["`--step`", "> 0"]);
-    let o = run_with(
+    let o = cli::run(
         PAPER,
         &["receptance", "--from", "-5", "--to", "10", "--step", "1"],
     );
     assert_rejected(&o, &["`--from`", "-5", ">= 0"]);
-    let o = run_with(PAPER, &["bands", "--to", "-1"]);
+    let o = cli::run(PAPER, &["bands", "--to", "-1"]);
     assert_rejected(&o, &["`--to`", "-1"]);
-    let o = run_with(PAPER, &["wave", "--frequency", "nan"]);
+    let o = cli::run(PAPER, &["wave", "--frequency", "nan"]);
     assert_rejected(&o, &["`--frequency`", "NaN"]);
 }
 
@@ -192,7 +165,7 @@ fn timoshenko_rail_without_shear_data_is_rejected() {
 #[test]
 fn position_outside_the_track_is_rejected() {
     let receptance_with = |option: &str, value: &str| {
-        run_with(
+        cli::run(
             PAPER,
             &[
                 "receptance",
@@ -242,17 +215,7 @@ fn existing_output_is_not_overwritten() {
 #[test]
 fn json_output_has_the_documented_shape() {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1.toml");
-    let run = |args: &[&str]| -> serde_json::Value {
-        let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-            .arg(args[0])
-            .arg(&scenario)
-            .args(&args[1..])
-            .arg("--json")
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        serde_json::from_slice(&o.stdout).unwrap()
-    };
+    let run = |args: &[&str]| cli::json(args, &scenario);
     let b = run(&["bands", "--to", "2000"]);
     assert_eq!(b["passing_bands_hz"].as_array().unwrap().len(), 3);
     let edge = &b["band_edges"][1];

@@ -7,15 +7,12 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
-use std::sync::atomic::AtomicBool;
 
+use common::cli;
 use nalgebra::{DMatrix, DVector};
-use trackdyn::fe::fe_receptance_sweep;
-use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::static_state::static_state;
-use trackdyn::timedomain::{MemoryRecorder, Simulation};
+use trackdyn::timedomain::Simulation;
 
 /// Span lengths [m] between 0.52 and 0.68 m, irregular (no period).
 fn spans(count: usize) -> Vec<f64> {
@@ -165,22 +162,9 @@ peak = 1.0e4
 duration = 4.0e-4
 at = 0.1
 "#;
-    let scenario = parse(&text(&spans(60), run)).unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut chain, mut faer) = common::chain_and_faer(&parse(&text(&spans(60), run)).unwrap());
     assert!(chain.model().mesh.is_uneven());
-    let mut worst = 0.0f64;
-    let mut peak = 0.0f64;
-    for _ in 0..2000 {
-        chain.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
+    let (worst, peak) = common::history_difference(&mut chain, &mut faer, 2000);
     println!("uneven mesh: chain vs faer {worst:e}, peak {peak:e}");
     assert!(peak > 1e-7, "{peak}");
     assert!(worst <= 1e-10 * peak, "{worst:e} of {peak:e}");
@@ -218,74 +202,23 @@ probes = [0.0, 1.5]
     );
     let spans = spans(100);
     let scenario = parse(&text(&spans, &run)).unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut rec = MemoryRecorder::default();
-    simulation
-        .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
+    let (simulation, rec) = common::simulate(&scenario);
     let model = simulation.model();
     let probes = [(0usize, 0.0), (1, 1.5)];
     let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
-    let warped = check.warped_hz;
-    for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&check.worst) {
-        println!("uneven mesh, probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
-        assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
-        assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");
-    }
+    check.assert_exact(&probes, "uneven mesh, ");
     let even = parse(&format!("{}\n{run}", common::euler_track_tables())).unwrap();
     let even_spec = even.run.as_ref().unwrap();
     let even_model = Simulation::new(&even.track, even_spec).unwrap();
-    let a = fe_receptance_sweep(model, &warped, 0.0, 1.5, 50).unwrap();
-    let b = fe_receptance_sweep(even_model.model(), &warped, 0.0, 1.5, 50).unwrap();
-    let most = a
-        .rail
-        .iter()
-        .zip(&b.rail)
-        .map(|(p, q)| (20.0 * (p.norm() / q.norm()).log10()).abs())
-        .fold(0.0, f64::max);
+    let most = common::largest_level_difference(model, even_model.model(), &check.warped_hz, 1.5);
     println!("uneven vs even spacing: up to {most:.2} dB");
     assert!(most > 0.1, "{most} dB");
 }
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    written: bool,
-}
-
-fn trackdyn(text: &str, args: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.toml");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.path().join("out.file");
-    let o = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .arg(args[0])
-        .arg(&path)
-        .args(&args[1..])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let written = std::fs::read_dir(dir.path()).unwrap().count() > 1;
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        written,
-    }
-}
-
 fn assert_rejected(text: &str, args: &[&str], needles: &[&str]) {
-    let o = trackdyn(text, args);
-    assert_eq!(o.code, 2, "{args:?}: {}", o.stderr);
-    assert!(!o.written, "{args:?}: a file was written");
-    for n in needles {
-        assert!(
-            o.stderr.contains(n),
-            "{args:?}: stderr lacks {n:?}: {}",
-            o.stderr
-        );
-    }
+    let o = cli::run_out(text, args, "out.file");
+    o.assert_refused(&format!("{args:?}: "), needles);
+    assert!(o.new_files.is_empty(), "{args:?}: a file was written");
 }
 
 /// Every bad spacing list is a clear error with exit code 2 and nothing written: a list of
@@ -339,7 +272,7 @@ fn bad_spacing_lists_are_clear_errors_with_exit_code_2() {
         &["sleeper.spacing", "one periodic spacing"],
     );
     // a valid list runs
-    let o = trackdyn(&text(&spans(40), run), &["run", "--quiet"]);
+    let o = cli::run_out(&text(&spans(40), run), &["run", "--quiet"], "out.file");
     assert_eq!(o.code, 0, "{}", o.stderr);
 }
 
@@ -367,10 +300,7 @@ probes = [0.0, 0.9]
 "#;
     let spans = spans(60);
     let one = parse(&text(&spans, run)).unwrap();
-    let two_tables = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1_two_rails.toml"),
-    )
-    .unwrap();
+    let two_tables = common::scenario_text("paper_table1_two_rails.toml");
     assert!(two_tables.contains("spacing = 0.6 "));
     let two_text = format!(
         "{}\n{run}",

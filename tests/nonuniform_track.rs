@@ -9,8 +9,7 @@ use std::sync::atomic::AtomicBool;
 
 use trackdyn::fe::{fe_receptance_sweep, TrackModel};
 use trackdyn::floquet::Receptance;
-use trackdyn::newmark::SolverKind;
-use trackdyn::timedomain::{MemoryRecorder, Simulation};
+use trackdyn::timedomain::Simulation;
 
 fn euler(run_tables: &str) -> trackdyn::scenario::Scenario {
     let text = format!("{}\n{}", common::euler_track_tables(), run_tables);
@@ -55,26 +54,13 @@ correlation_length = 3.0
 seed = 11
 "#,
     );
-    let scenario = scenario.unwrap();
-    let spec = scenario.run.as_ref().unwrap();
-    let mut chain = Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap();
-    let mut faer =
-        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap();
+    let (mut chain, mut faer) = common::chain_and_faer(&scenario.unwrap());
     assert_eq!(
         chain.model().support_line.kinds.len(),
         61,
         "every sleeper differs"
     );
-    let mut worst = 0.0f64;
-    let mut peak = 0.0f64;
-    for _ in 0..2000 {
-        chain.advance().unwrap();
-        faer.advance().unwrap();
-        for (a, b) in chain.displacement().iter().zip(faer.displacement()) {
-            worst = worst.max((a - b).abs());
-            peak = peak.max(b.abs());
-        }
-    }
+    let (worst, peak) = common::history_difference(&mut chain, &mut faer, 2000);
     println!("max difference {worst:e}, peak {peak:e}");
     assert!(peak > 1e-7, "{peak}");
     assert!(
@@ -199,32 +185,16 @@ seed = 5
 "#
     ));
     let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut rec = MemoryRecorder::default();
-    simulation
-        .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
+    let (simulation, rec) = common::simulate(&scenario);
     let model = simulation.model();
     let probes = [(0usize, 0.0), (1, 1.5)];
     let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
-    let warped = check.warped_hz;
-    for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&check.worst) {
-        println!("probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
-        assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
-        assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");
-    }
+    check.assert_exact(&probes, "");
     // the patch matters: the receptance differs from the uniform track's by more than the
     // tolerance somewhere in the band
     let uniform_model =
         TrackModel::new(&scenario.track, model.mesh.clone(), spec.mesh.absorbing).unwrap();
-    let a = fe_receptance_sweep(model, &warped, 0.0, 0.0, 50).unwrap();
-    let b = fe_receptance_sweep(&uniform_model, &warped, 0.0, 0.0, 50).unwrap();
-    let most = a
-        .rail
-        .iter()
-        .zip(&b.rail)
-        .map(|(p, q)| (20.0 * (p.norm() / q.norm()).log10()).abs())
-        .fold(0.0, f64::max);
+    let most = common::largest_level_difference(model, &uniform_model, &check.warped_hz, 0.0);
     println!("non-uniform vs uniform: up to {most:.2} dB");
     assert!(most > 1.0, "{most}");
 }
@@ -254,11 +224,7 @@ ballast.stiffness = 1.8e8
 "#,
     );
     let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut rec = MemoryRecorder::default();
-    simulation
-        .run(&mut rec, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
+    let rec = common::run(&scenario);
     let e = rec.envelopes.expect("envelopes");
     for s in 0..41 {
         assert!(e.pad_force_max[s] >= e.pad_force_min[s]);

@@ -28,27 +28,8 @@ use trackdyn::timedomain::{MemoryRecorder, Simulation};
 use trackdyn::validation::cross::{impulse_comparison, RunSettings, Tolerances};
 use trackdyn::C64;
 
-fn pad_scenario_text(file: &str) -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios/pads")
-            .join(file),
-    )
-    .unwrap()
-}
-
 fn parse(text: &str) -> Scenario {
     Scenario::from_str(text, Path::new("test.toml")).unwrap()
-}
-
-fn run(scenario: &Scenario) -> (Simulation, MemoryRecorder) {
-    let spec = scenario.run.as_ref().unwrap();
-    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
-    let mut recorder = MemoryRecorder::default();
-    simulation
-        .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
-        .unwrap();
-    (simulation, recorder)
 }
 
 /// A short, well damped meshed track (41 sleepers, 4 elements per span, 6 m absorbing ends)
@@ -74,7 +55,7 @@ probes = [0.0]
 /// receptance of its own model at the warped frequency, over the usable band, and the top of
 /// that band [Hz].
 fn semi_discrete_deviation(scenario: &Scenario) -> (f64, f64) {
-    let (simulation, rec) = run(scenario);
+    let (simulation, rec) = common::simulate(scenario);
     let dt = scenario.run.as_ref().unwrap().time.step;
     let fft = fft_receptance(
         dt,
@@ -101,7 +82,7 @@ fn semi_discrete_deviation(scenario: &Scenario) -> (f64, f64) {
 fn maxwell_pad_run_equals_the_semi_discrete_receptance_at_the_warped_frequency() {
     let scenario = parse(&format!(
         "{}\n{SHORT_RUN}",
-        pad_scenario_text("paper_table1_eva_pad.toml")
+        common::pad_scenario_text("paper_table1_eva_pad.toml")
     ));
     let (worst, top) = semi_discrete_deviation(&scenario);
     println!("EVA set A: worst {worst:e} up to {top} Hz");
@@ -113,9 +94,9 @@ fn maxwell_pad_run_equals_the_semi_discrete_receptance_at_the_warped_frequency()
 /// fail. A Kelvin-Voigt model of the same long-term stiffness differs by far more than 1e-9.
 #[test]
 fn the_semi_discrete_check_sees_the_branches() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let scenario = parse(&format!("{text}\n{SHORT_RUN}"));
-    let (simulation, _) = run(&scenario);
+    let (simulation, _) = common::simulate(&scenario);
     let mut with = FrequencyResponse::new(simulation.model());
     let spring_only = parse(&format!(
         "{}\n{SHORT_RUN}",
@@ -129,7 +110,7 @@ fn the_semi_discrete_check_sees_the_branches() {
         .to_string()
             + &text[text.find("[pad.temperature]").unwrap()..]
     ));
-    let (plain, _) = run(&spring_only);
+    let (plain, _) = common::simulate(&spring_only);
     let mut without = FrequencyResponse::new(plain.model());
     let (a, b) = (
         with.receptance(100.0, 0.0, 0.0).unwrap(),
@@ -139,7 +120,7 @@ fn the_semi_discrete_check_sees_the_branches() {
 }
 
 fn floquet_comparison(file: &str) -> ([f64; 2], [f64; 2], trackdyn::timedomain::Simulation) {
-    let scenario = parse(&pad_scenario_text(file));
+    let scenario = parse(&common::pad_scenario_text(file));
     let settings = RunSettings::default();
     let [rail, sleeper] = impulse_comparison(&scenario.track, file, 0.0, &settings).unwrap();
     for c in [&rail, &sleeper] {
@@ -152,7 +133,7 @@ fn floquet_comparison(file: &str) -> ([f64; 2], [f64; 2], trackdyn::timedomain::
     let spec_text = format!(
         "{}\n[mesh]\nsleepers = {}\nelements_per_span = {}\n[time]\nstep = {}\nduration = 0.4\n\
          [[load]]\nkind = \"impulse\"\npeak = 1.0e4\nduration = 4.0e-4\nat = 0.0\n",
-        pad_scenario_text(file),
+        common::pad_scenario_text(file),
         settings.sleepers,
         settings.elements_per_span,
         settings.time_step
@@ -195,7 +176,7 @@ fn fractional_zener_pad_hammer_receptance_matches_floquet_within_its_fit_error_p
 /// pad whose relaxation times are those of set A times a_T.
 #[test]
 fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.05\n");
     let warm = parse(&format!(
         "{}\n{short}",
@@ -213,8 +194,8 @@ fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
     }
     let scaled = parse(&format!("{scaled_text}\n{short}"));
     assert_eq!(scaled.track.pad.shift_factor(), 1.0);
-    let (_, r_warm) = run(&warm);
-    let (_, r_scaled) = run(&scaled);
+    let r_warm = common::run(&warm);
+    let r_scaled = common::run(&scaled);
     let (w, s) = (r_warm.rail_history(0), r_scaled.rail_history(0));
     let peak = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let worst = w
@@ -223,7 +204,7 @@ fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(worst <= 1e-12 * peak, "{worst:e} of {peak:e}");
     // And the shift matters: the reference pad differs.
-    let (_, r_ref) = run(&parse(&format!("{text}\n{short}")));
+    let r_ref = common::run(&parse(&format!("{text}\n{short}")));
     let d = w
         .iter()
         .zip(&r_ref.rail_history(0))
@@ -236,10 +217,10 @@ fn a_warm_pad_runs_as_the_pad_with_scaled_relaxation_times() {
 /// force once relaxed).
 #[test]
 fn the_recorded_pad_force_includes_the_branch_forces() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let scenario = parse(&format!("{text}\n{short}"));
-    let (simulation, rec) = run(&scenario);
+    let (simulation, rec) = common::simulate(&scenario);
     let k_inf = simulation.model().pad.series().long_term_stiffness;
     // During the blow (t = 0.5 ms) the pad is stiffer than k_inf.
     let i = 10;
@@ -256,11 +237,11 @@ fn the_recorded_pad_force_includes_the_branch_forces() {
 /// a static curve (the scaling is 1), and its preload changes the run.
 #[test]
 fn a_preload_at_the_reference_is_the_identity_in_the_time_domain() {
-    let text = pad_scenario_text("paper_table1_studded_pad_preload.toml");
+    let text = common::pad_scenario_text("paper_table1_studded_pad_preload.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let at = |value: f64| {
         let t = regex_value(&text, value);
-        run(&parse(&format!("{t}\n{short}"))).1.rail_history(0)
+        common::run(&parse(&format!("{t}\n{short}"))).rail_history(0)
     };
     let no_curve = {
         let start = text.find("[pad.preload]").unwrap();
@@ -268,7 +249,7 @@ fn a_preload_at_the_reference_is_the_identity_in_the_time_domain() {
             .find("\n[")
             .map_or(text.len(), |e| start + 1 + e);
         let t = format!("{}{}", &text[..start], &text[end..]);
-        run(&parse(&format!("{t}\n{short}"))).1.rail_history(0)
+        common::run(&parse(&format!("{t}\n{short}"))).rail_history(0)
     };
     let reference = at(20e3);
     assert_eq!(reference, no_curve);
@@ -317,7 +298,7 @@ fn db_deg(got: C64, want: C64) -> (f64, f64) {
 /// (as the Kelvin-Voigt runs of `tests/timedomain_solvers.rs`).
 #[test]
 fn block_solver_and_faer_agree_with_maxwell_branches() {
-    let text = pad_scenario_text("paper_table1_eva_pad.toml");
+    let text = common::pad_scenario_text("paper_table1_eva_pad.toml");
     let short = SHORT_RUN.replace("duration = 1.0\n", "duration = 0.02\n");
     let scenario = parse(&format!("{text}\n{short}"));
     let spec = scenario.run.as_ref().unwrap();

@@ -4,23 +4,42 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
+use trackdyn::newmark::SolverKind;
 use trackdyn::scenario::Scenario;
+use trackdyn::timedomain::Simulation;
 use trackdyn::Result;
 
-/// The track tables of `scenarios/paper_table1_timoshenko.toml`.
-pub fn track_tables() -> String {
+/// The text of the shipped scenario `scenarios/NAME` (`NAME` may name a subfolder).
+pub fn scenario_text(name: &str) -> String {
     std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1_timoshenko.toml"),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(name),
     )
     .unwrap()
 }
 
+/// The text of the shipped pad scenario `scenarios/pads/FILE`.
+pub fn pad_scenario_text(file: &str) -> String {
+    scenario_text(&format!("pads/{file}"))
+}
+
+/// The track tables of `scenarios/paper_table1_timoshenko.toml`.
+pub fn track_tables() -> String {
+    scenario_text("paper_table1_timoshenko.toml")
+}
+
 /// The same with the Euler-Bernoulli rail of `scenarios/paper_table1.toml`.
 pub fn euler_track_tables() -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_table1.toml"),
-    )
-    .unwrap()
+    scenario_text("paper_table1.toml")
+}
+
+/// `text` with the first `from` replaced by `to`; `text` must hold `from` (so that a test
+/// whose scenario changed does not pass on an unchanged text).
+#[track_caller]
+pub fn replace(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "test scenario lacks {from:?}");
+    text.replacen(from, to, 1)
 }
 
 /// Parses the Table 1 Timoshenko track followed by `run_tables`.
@@ -43,15 +62,69 @@ pub use trackdyn::timedomain::MemoryRecorder;
 
 /// Runs a scenario's simulation into memory.
 pub fn run(scenario: &Scenario) -> MemoryRecorder {
+    simulate(scenario).1
+}
+
+/// Runs a scenario's simulation into memory: the simulation after its run, and the record.
+pub fn simulate(scenario: &Scenario) -> (Simulation, MemoryRecorder) {
     let spec = scenario.run.as_ref().expect("a run scenario");
-    let mut simulation = trackdyn::timedomain::Simulation::new(&scenario.track, spec).unwrap();
+    let mut simulation = Simulation::new(&scenario.track, spec).unwrap();
     let mut recorder = MemoryRecorder::default();
     simulation
         .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
         .unwrap();
-    recorder
+    (simulation, recorder)
 }
 
+/// The block solver's simulation of a run scenario and the reference one on faer's sparse
+/// Cholesky, not yet stepped.
+pub fn chain_and_faer(scenario: &Scenario) -> (Simulation, Simulation) {
+    let spec = scenario.run.as_ref().expect("a run scenario");
+    (
+        Simulation::with_solver(&scenario.track, spec, SolverKind::BlockChain).unwrap(),
+        Simulation::with_solver(&scenario.track, spec, SolverKind::FaerCholesky).unwrap(),
+    )
+}
+
+/// Advances `a` and the reference `b` `steps` times: the largest difference of any DOF at any
+/// step, and the largest |displacement| of the reference.
+pub fn history_difference(a: &mut Simulation, b: &mut Simulation, steps: usize) -> (f64, f64) {
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    for _ in 0..steps {
+        a.advance().unwrap();
+        b.advance().unwrap();
+        for (x, y) in a.displacement().iter().zip(b.displacement()) {
+            worst = worst.max((x - y).abs());
+            peak = peak.max(y.abs());
+        }
+    }
+    (worst, peak)
+}
+
+/// Requires the time-domain decay rate of `doc` (the `decay-rate --third-octave --json`
+/// document of a hammer run's result file) within 1 dB/m and 10 % of the Floquet rate beside
+/// it in every one-third-octave band of 100-2500 Hz, and those bands to be the 15 of that
+/// range; prints each.
+#[track_caller]
+pub fn assert_hammer_rate_is_floquets(doc: &serde_json::Value) {
+    let mut checked = 0;
+    for (i, band) in doc["frequency_hz"].as_array().unwrap().iter().enumerate() {
+        let band = band.as_f64().unwrap();
+        let td = doc["decay_rate_db_per_m"][i].as_f64().unwrap();
+        let fl = doc["floquet_decay_rate_db_per_m"][i].as_f64().unwrap();
+        if (100.0..=2500.0).contains(&band) {
+            println!("{band} Hz: run {td:.3}, Floquet {fl:.3} dB/m");
+            assert!(
+                (td - fl).abs() <= 1.0 && (td / fl - 1.0).abs() <= 0.1,
+                "{band}: {td} vs {fl}"
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 15);
+}
+
+pub mod cli;
 pub mod sweeps;
 
 /// The FFT receptance of a hammer run against the direct frequency solve of the same meshed
@@ -64,6 +137,37 @@ pub struct FftAgainstFe {
     pub warped_hz: Vec<f64>,
     /// Per probe: (largest |level difference| [dB], largest |phase difference| [deg]).
     pub worst: Vec<(f64, f64)>,
+}
+
+impl FftAgainstFe {
+    /// Requires the identity to hold at every probe of `probes` (as given to
+    /// [`fft_against_fe_receptance`]): within 1e-6 dB and 1e-5 degrees. Prints each probe's
+    /// worst after `label`.
+    #[track_caller]
+    pub fn assert_exact(&self, probes: &[(usize, f64)], label: &str) {
+        for (&(_, x), &(worst_db, worst_deg)) in probes.iter().zip(&self.worst) {
+            println!("{label}probe x = {x} m: worst {worst_db:.2e} dB, {worst_deg:.2e} deg");
+            assert!(worst_db < 1e-6, "x = {x}: {worst_db} dB");
+            assert!(worst_deg < 1e-5, "x = {x}: {worst_deg} deg");
+        }
+    }
+}
+
+/// The largest |level difference| [dB] between the rail receptances of two meshed models at
+/// `hz` (force on the rail at x = 0, response at `x`).
+pub fn largest_level_difference(
+    a: &trackdyn::fe::TrackModel,
+    b: &trackdyn::fe::TrackModel,
+    hz: &[f64],
+    x: f64,
+) -> f64 {
+    let a = trackdyn::fe::fe_receptance_sweep(a, hz, 0.0, x, 50).unwrap();
+    let b = trackdyn::fe::fe_receptance_sweep(b, hz, 0.0, x, 50).unwrap();
+    a.rail
+        .iter()
+        .zip(&b.rail)
+        .map(|(p, q)| (20.0 * (p.norm() / q.norm()).log10()).abs())
+        .fold(0.0, f64::max)
 }
 
 /// [`FftAgainstFe`] of the run recorded in `rec` (force on the rail at x = 0, step `dt` [s]) for
