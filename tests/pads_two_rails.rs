@@ -119,3 +119,26 @@ fn maxwell_pad_two_rail_run_equals_the_semi_discrete_receptance_at_the_warped_fr
         );
     }
 }
+
+/// Vehicles on a two-rail track with a Maxwell-branch pad: the contacts' flexibility is formed
+/// from the physical stiffness with every physical pad's instantaneous branch stiffness
+/// (`FamilyPadBranches::instantaneous_physical`), which is what the family chains factor. A
+/// symmetric car (Hertz wheels, 50 µm at 0.5 m on both rails) on the EVA pad of set A under
+/// both rails must then equal its half on the one-rail track with the same pad (the symmetric
+/// family is the one-rail model, `two_rails.md`; the one-rail contacts see the branches
+/// through `Interaction::with_stiffness`), to the round-off floor of the vehicles' integration
+/// (1e-8, as for a Kelvin-Voigt pad in `tests/vehicle_two_rails.rs`). Without the branches'
+/// stiffness in the two-rail contacts' flexibility the wheels would see a pad some 40 % softer
+/// at the contact's frequencies, far outside that.
+#[test]
+fn symmetric_car_on_maxwell_pads_on_two_rails_equals_the_half_car_on_one_rail() {
+    let car = common::short_car_run(common::HERTZ, &common::sinusoid(5e-5, ""));
+    let run = |rails: usize| {
+        let text = format!("[track]\nrails = {rails}\n{EVA}\n{car}");
+        let scenario = Scenario::from_str(&text, Path::new("eva_car.toml")).unwrap();
+        common::run(&scenario)
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(two.vehicle_layout.as_ref().unwrap().wheel_labels.len(), 8);
+    common::assert_symmetric_car_equals_half_car(&one, &two, 1e-8);
+}

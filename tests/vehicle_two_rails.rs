@@ -19,65 +19,13 @@ use std::path::Path;
 use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::MemoryRecorder;
 
-/// A short car (Manchester benchmark masses per rail) at 30 m/s on 61 sleepers, 4 elements per
-/// span, with the contact `contact` and the irregularity tables `irregularities`.
-fn car_run(contact: &str, irregularities: &str) -> String {
-    format!(
-        r#"
-[mesh]
-sleepers = 61
-elements_per_span = 4
-absorbing_length = 6.0
-
-[time]
-step = 5.0e-5
-duration = 0.12
-
-[[vehicle]]
-kind = "car"
-body_mass = 16000.0
-body_pitch_inertia = 0.985e6
-bogie_mass = 1307.5
-bogie_pitch_inertia = 738.0
-unsprung_mass = 906.5
-primary_stiffness = 1.2e6
-primary_damping = 4.0e3
-secondary_stiffness = 4.3e5
-secondary_damping = 2.0e4
-bogie_spacing = 4.2
-wheelbase = 1.8
-speed = 30.0
-start = 4.0
-
-{contact}
-
-{irregularities}
-
-[output]
-probes = [0.0]
-"#
-    )
-}
-
 fn run(track: &str, run_tables: &str) -> MemoryRecorder {
     let text = format!("{}\n{}", common::scenario_text(track), run_tables);
     let scenario = Scenario::from_str(&text, Path::new("two_rail_car.toml")).unwrap();
     common::run(&scenario)
 }
 
-const HERTZ: &str = "[contact]\nmodel = \"hertz\"\nhertz_constant = 1.153e11";
 const LINEAR: &str = "[contact]\nmodel = \"linear\"\nstiffness = 1.5e9\ntension = true";
-
-fn sinusoid(amplitude: f64, rail: &str) -> String {
-    format!(
-        "[[irregularity]]\nkind = \"sinusoid\"\nwavelength = 0.5\namplitude = {amplitude}\n\
-         from = -6.0\nto = 12.0\n{rail}\n"
-    )
-}
-
-fn peak(rows: &[Vec<f64>]) -> f64 {
-    rows.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()))
-}
 
 /// 50 µm at 0.5 m (60 Hz at 30 m/s), Hertz contact: the contact is kept. Measured: 2.6e-9 of
 /// the peak force, 3.0e-9 of the largest vehicle DOF (the body's 0.22 m static deflection).
@@ -90,56 +38,19 @@ fn peak(rows: &[Vec<f64>]) -> f64 {
 /// amplifies it: 2.6e-8 of the peak force.)
 #[test]
 fn symmetric_car_on_two_rails_equals_the_half_car_on_one_rail() {
-    let one = run("paper_table1.toml", &car_run(HERTZ, &sinusoid(5e-5, "")));
+    let one = run(
+        "paper_table1.toml",
+        &common::short_car_run(common::HERTZ, &common::sinusoid(5e-5, "")),
+    );
     let two = run(
         "paper_table1_two_rails.toml",
-        &car_run(HERTZ, &sinusoid(5e-5, "")),
+        &common::short_car_run(common::HERTZ, &common::sinusoid(5e-5, "")),
     );
     let layout = two.vehicle_layout.as_ref().unwrap();
     assert_eq!(layout.wheel_labels.len(), 8);
     assert_eq!(layout.wheel_labels[0], "vehicle[0] wheel 1 left");
     assert_eq!(layout.wheel_labels[1], "vehicle[0] wheel 1 right");
-    let scale = peak(&one.contact_force);
-    let low = one
-        .contact_force
-        .iter()
-        .flatten()
-        .fold(f64::INFINITY, |m, v| m.min(*v));
-    let (mut worst_force, mut worst_dof) = (0.0f64, 0.0f64);
-    let dof_scale = peak(&one.vehicle_displacement);
-    for (a, b) in one.contact_force.iter().zip(&two.contact_force) {
-        for k in 0..4 {
-            worst_force = worst_force
-                .max((b[2 * k] - a[k]).abs())
-                .max((b[2 * k + 1] - a[k]).abs());
-        }
-    }
-    for (a, b) in one
-        .vehicle_displacement
-        .iter()
-        .zip(&two.vehicle_displacement)
-    {
-        // Two rails: the half's 10 DOFs (left wheels in place), then the 4 right wheels.
-        for i in 0..10 {
-            worst_dof = worst_dof.max((b[i] - a[i]).abs());
-        }
-        for k in 0..4 {
-            worst_dof = worst_dof.max((b[10 + k] - a[6 + k]).abs());
-        }
-    }
-    println!(
-        "{} rows; contact force {:.1} .. {:.1} kN: largest difference {worst_force:.2e} N \
-         ({:.1e}); vehicle DOFs {worst_dof:.2e} ({:.1e} of the largest)",
-        one.contact_force.len(),
-        low / 1e3,
-        scale / 1e3,
-        worst_force / scale,
-        worst_dof / dof_scale
-    );
-    assert!(low > 0.0, "the contact is kept");
-    assert_eq!(one.contact_force.len(), two.contact_force.len());
-    assert!(worst_force < 1e-8 * scale);
-    assert!(worst_dof < 1e-8 * dof_scale);
+    common::assert_symmetric_car_equals_half_car(&one, &two, 1e-8);
 }
 
 /// Largest change from `base` over the run: (of the DOFs `dofs` of the vehicle, of the
@@ -179,13 +90,16 @@ fn antisymmetric_irregularity_excites_only_roll_and_one_rail_is_the_sum_of_both_
     let pair = |left: f64, right: f64| {
         format!(
             "{}{}",
-            sinusoid(left, "rail = \"left\""),
-            sinusoid(right, "rail = \"right\"")
+            common::sinusoid(left, "rail = \"left\""),
+            common::sinusoid(right, "rail = \"right\"")
         )
     };
-    let smooth = run(track, &car_run(LINEAR, ""));
-    let antisymmetric = run(track, &car_run(LINEAR, &pair(a, -a)));
-    let symmetric = run(track, &car_run(LINEAR, &sinusoid(a, "")));
+    let smooth = run(track, &common::short_car_run(LINEAR, ""));
+    let antisymmetric = run(track, &common::short_car_run(LINEAR, &pair(a, -a)));
+    let symmetric = run(
+        track,
+        &common::short_car_run(LINEAR, &common::sinusoid(a, "")),
+    );
     let [body, bounce, roll, variation, sum] = changes(&antisymmetric, &smooth);
     let [body_s, bounce_s, roll_s, _, sum_s] = changes(&symmetric, &smooth);
     println!(
@@ -201,9 +115,18 @@ fn antisymmetric_irregularity_excites_only_roll_and_one_rail_is_the_sum_of_both_
     assert!(body < 1e-8 * static_body, "{body:e} vs {static_body:e}");
     assert!(roll_s < 1e-8 * bounce_s, "{roll_s:e}");
     // The left rail only = (a/2 both) + (+-a/2) - smooth (each of those a linear run).
-    let left = run(track, &car_run(LINEAR, &sinusoid(a, "rail = \"left\"")));
-    let half_s = run(track, &car_run(LINEAR, &sinusoid(0.5 * a, "")));
-    let half_a = run(track, &car_run(LINEAR, &pair(0.5 * a, -0.5 * a)));
+    let left = run(
+        track,
+        &common::short_car_run(LINEAR, &common::sinusoid(a, "rail = \"left\"")),
+    );
+    let half_s = run(
+        track,
+        &common::short_car_run(LINEAR, &common::sinusoid(0.5 * a, "")),
+    );
+    let half_a = run(
+        track,
+        &common::short_car_run(LINEAR, &pair(0.5 * a, -0.5 * a)),
+    );
     let (mut worst, mut left_right) = (0.0f64, 0.0f64);
     for i in 0..left.contact_force.len() {
         for j in 0..8 {
@@ -216,7 +139,7 @@ fn antisymmetric_irregularity_excites_only_roll_and_one_rail_is_the_sum_of_both_
             left_right = left_right.max((f[2 * k] - f[2 * k + 1]).abs());
         }
     }
-    let scale = peak(&left.contact_force);
+    let scale = common::peak(&left.contact_force);
     println!(
         "left rail only: superposition error {worst:.2e} N ({:.1e} of {:.1} kN); left - right \
          up to {left_right:.1} N",

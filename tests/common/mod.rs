@@ -211,3 +211,114 @@ pub fn fft_against_fe_receptance(
         .collect();
     FftAgainstFe { warped_hz, worst }
 }
+
+/// A short car (Manchester benchmark masses per rail) at 30 m/s on 61 sleepers, 4 elements per
+/// span, with the contact `contact` and the irregularity tables `irregularities`.
+pub fn short_car_run(contact: &str, irregularities: &str) -> String {
+    format!(
+        r#"
+[mesh]
+sleepers = 61
+elements_per_span = 4
+absorbing_length = 6.0
+
+[time]
+step = 5.0e-5
+duration = 0.12
+
+[[vehicle]]
+kind = "car"
+body_mass = 16000.0
+body_pitch_inertia = 0.985e6
+bogie_mass = 1307.5
+bogie_pitch_inertia = 738.0
+unsprung_mass = 906.5
+primary_stiffness = 1.2e6
+primary_damping = 4.0e3
+secondary_stiffness = 4.3e5
+secondary_damping = 2.0e4
+bogie_spacing = 4.2
+wheelbase = 1.8
+speed = 30.0
+start = 4.0
+
+{contact}
+
+{irregularities}
+
+[output]
+probes = [0.0]
+"#
+    )
+}
+
+/// A Hertz contact table (the wheel of `scenarios/wheel_corrugation.toml`).
+pub const HERTZ: &str = "[contact]\nmodel = \"hertz\"\nhertz_constant = 1.153e11";
+
+/// An `[[irregularity]]` sinusoid of `amplitude` [m] and 0.5 m wavelength from -6 to 12 m, with
+/// the extra line `rail` (e.g. `rail = "left"`, or empty).
+pub fn sinusoid(amplitude: f64, rail: &str) -> String {
+    format!(
+        "[[irregularity]]\nkind = \"sinusoid\"\nwavelength = 0.5\namplitude = {amplitude}\n\
+         from = -6.0\nto = 12.0\n{rail}\n"
+    )
+}
+
+/// Largest absolute entry of a recorded table.
+pub fn peak(rows: &[Vec<f64>]) -> f64 {
+    rows.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// Asserts that the run `two` of a symmetric car of [`short_car_run`] on a two-rail track
+/// (contacts left, right per wheelset; the per-rail half's 10 DOFs, then the 4 right wheels)
+/// equals the run `one` of its half on the one-rail track: every contact force within
+/// `relative` of the peak force, every vehicle DOF within `relative` of the largest, and the
+/// contact kept throughout. Prints the differences.
+#[track_caller]
+pub fn assert_symmetric_car_equals_half_car(
+    one: &MemoryRecorder,
+    two: &MemoryRecorder,
+    relative: f64,
+) {
+    let scale = peak(&one.contact_force);
+    let low = one
+        .contact_force
+        .iter()
+        .flatten()
+        .fold(f64::INFINITY, |m, v| m.min(*v));
+    let (mut worst_force, mut worst_dof) = (0.0f64, 0.0f64);
+    let dof_scale = peak(&one.vehicle_displacement);
+    for (a, b) in one.contact_force.iter().zip(&two.contact_force) {
+        for k in 0..4 {
+            worst_force = worst_force
+                .max((b[2 * k] - a[k]).abs())
+                .max((b[2 * k + 1] - a[k]).abs());
+        }
+    }
+    for (a, b) in one
+        .vehicle_displacement
+        .iter()
+        .zip(&two.vehicle_displacement)
+    {
+        // Two rails: the half's 10 DOFs (left wheels in place), then the 4 right wheels.
+        for i in 0..10 {
+            worst_dof = worst_dof.max((b[i] - a[i]).abs());
+        }
+        for k in 0..4 {
+            worst_dof = worst_dof.max((b[10 + k] - a[6 + k]).abs());
+        }
+    }
+    println!(
+        "{} rows; contact force {:.1} .. {:.1} kN: largest difference {worst_force:.2e} N \
+         ({:.1e}); vehicle DOFs {worst_dof:.2e} ({:.1e} of the largest)",
+        one.contact_force.len(),
+        low / 1e3,
+        scale / 1e3,
+        worst_force / scale,
+        worst_dof / dof_scale
+    );
+    assert!(low > 0.0, "the contact is kept");
+    assert_eq!(one.contact_force.len(), two.contact_force.len());
+    assert!(worst_force < relative * scale);
+    assert!(worst_dof < relative * dof_scale);
+}
