@@ -16,9 +16,11 @@
 //! physical: the integrator keeps the combined vectors `p' = T p`, `q' = T q` in family
 //! coordinates, the products' output is the families' right-hand side directly, the loads are
 //! added to it through `T^-T` DOF by DOF ([`FamilyTransform::add_load`], behind
-//! [`crate::newmark::LoadVector`]), and one transform `u = T^-1 u'` per step gives the physical
-//! displacement, which the state update (fused with the transforms of `p`, `q`) and every
-//! reader (probes, envelopes, the local nonlinearities of [`crate::newmark::local`]) use. Exact:
+//! [`crate::newmark::LoadVector`]), and the physical displacement `u = T^-1 u'` is formed in
+//! the state update's pass, which also carries the transforms of `p`, `q` in registers (a step
+//! split for local nonlinearities, [`crate::newmark::Newmark::predict`], forms it right after
+//! the solve instead, for the contacts to read and correct). Velocity, acceleration and
+//! displacement stay physical for every reader (probes, envelopes, contacts). Exact:
 //! the tests compare the history with faer's Cholesky of the full physical effective stiffness
 //! to 1e-10. Allocation-free steps.
 
@@ -323,7 +325,11 @@ impl FamilyTransform {
 /// The state of a Newmark step on a two-rail track solved by its families: the physical
 /// displacement, velocity and acceleration, and the combined vectors in family coordinates.
 pub(super) struct FamilyState<'a> {
-    pub displacement: &'a [f64],
+    /// `u_{n+1}`, physical; formed here from `solution` when that is given.
+    pub displacement: &'a mut [f64],
+    /// The families' solution `u' = T u_{n+1}`, `[u_s, u_a]`, when the physical displacement is
+    /// still to be formed (`None`: `displacement` holds it already).
+    pub solution: Option<&'a [f64]>,
     pub velocity: &'a mut [f64],
     pub acceleration: &'a mut [f64],
     /// `p' = T p`, `[p_s, p_a]`.
@@ -335,7 +341,8 @@ pub(super) struct FamilyState<'a> {
 /// The Newmark state update ([`advance_dof`], DOF by DOF) of a two-rail track whose combined
 /// vectors are kept in family coordinates: each pair of rail DOFs (left, right) and each
 /// sleeper reads its physical `p_n` from `p'` (`T^-1`), updates its physical velocity and
-/// acceleration, and writes the new `p`, `q` back as `T p`, `T q`. One pass, with the
+/// acceleration, and writes the new `p`, `q` back as `T p`, `T q`; with a family `solution` it
+/// also forms the physical displacement `u = T^-1 u'` on the way. One pass, with the
 /// transforms in registers.
 #[inline(always)]
 pub(super) fn update_families<A: MultiplyAdd>(
@@ -345,14 +352,37 @@ pub(super) fn update_families<A: MultiplyAdd>(
     dt: f64,
     gamma: f64,
 ) {
+    match state.solution {
+        Some(solution) => {
+            update_families_from::<A, true>(transform, solution, state, coefficients, dt, gamma)
+        }
+        None => update_families_from::<A, false>(transform, &[], state, coefficients, dt, gamma),
+    }
+}
+
+/// [`update_families`], forming the displacement from `solution` when `FORM`.
+#[inline(always)]
+fn update_families_from<A: MultiplyAdd, const FORM: bool>(
+    transform: &FamilyTransform,
+    solution: &[f64],
+    state: FamilyState<'_>,
+    coefficients: [f64; 6],
+    dt: f64,
+    gamma: f64,
+) {
     let rail = 2 * transform.nodes;
     let sleepers = transform.sleepers;
     let n = transform.family_dof_count();
     let (u, v, acc) = (state.displacement, state.velocity, state.acceleration);
+    let (us, ua) = if FORM {
+        solution.split_at(n)
+    } else {
+        (&[][..], &[][..])
+    };
     let (ps, pa) = state.combined_mass.split_at_mut(n);
     let (qs, qa) = state.combined_damping.split_at_mut(n);
-    let (ul, rest) = u.split_at(rail);
-    let (ur, u_sleeper) = rest.split_at(rail);
+    let (ul, rest) = u.split_at_mut(rail);
+    let (ur, u_sleeper) = rest.split_at_mut(rail);
     let (vl, rest) = v.split_at_mut(rail);
     let (vr, v_sleeper) = rest.split_at_mut(rail);
     let (al, rest) = acc.split_at_mut(rail);
@@ -361,13 +391,23 @@ pub(super) fn update_families<A: MultiplyAdd>(
     let (pa_rail, pa_sleeper) = pa.split_at_mut(rail);
     let (qs_rail, qs_sleeper) = qs.split_at_mut(rail);
     let (qa_rail, qa_sleeper) = qa.split_at_mut(rail);
-    let (ur, vr, ar) = (&ur[..rail], &mut vr[..rail], &mut ar[..rail]);
+    let (ur, vr, ar) = (&mut ur[..rail], &mut vr[..rail], &mut ar[..rail]);
     let (pa_rail, qs_rail, qa_rail) = (
         &mut pa_rail[..rail],
         &mut qs_rail[..rail],
         &mut qa_rail[..rail],
     );
+    let (us_rail, ua_rail) = if FORM {
+        (&us[..rail], &ua[..rail])
+    } else {
+        (&[][..], &[][..])
+    };
     for i in 0..rail {
+        if FORM {
+            let (s, d) = (us_rail[i], ua_rail[i]);
+            ul[i] = H * (s + d);
+            ur[i] = H * (s - d);
+        }
         let (s, d) = (ps_rail[i], pa_rail[i]);
         let (vl1, al1, pl1, ql1) =
             advance_dof::<A>(ul[i], vl[i], al[i], H * (s + d), coefficients, dt, gamma);
@@ -382,11 +422,14 @@ pub(super) fn update_families<A: MultiplyAdd>(
         qs_rail[i] = H * (ql1 + qr1);
         qa_rail[i] = H * (ql1 - qr1);
     }
-    let (u_bounce, u_roll) = u_sleeper.split_at(sleepers);
+    let (u_bounce, u_roll) = u_sleeper.split_at_mut(sleepers);
     let (v_bounce, v_roll) = v_sleeper.split_at_mut(sleepers);
     let (a_bounce, a_roll) = a_sleeper.split_at_mut(sleepers);
     let root2 = std::f64::consts::SQRT_2;
     for j in 0..sleepers {
+        if FORM {
+            u_bounce[j] = H * us[rail + j];
+        }
         let (v1, a1, p1, q1) = advance_dof::<A>(
             u_bounce[j],
             v_bounce[j],
@@ -404,6 +447,9 @@ pub(super) fn update_families<A: MultiplyAdd>(
     if transform.rolls() {
         let (scale, inverse) = (transform.roll_scale, 1.0 / transform.roll_scale);
         for j in 0..sleepers {
+            if FORM {
+                u_roll[j] = inverse * ua[rail + j];
+            }
             let (v1, a1, p1, q1) = advance_dof::<A>(
                 u_roll[j],
                 v_roll[j],

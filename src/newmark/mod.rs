@@ -502,8 +502,9 @@ impl Newmark {
     /// into the right-hand side it is given, by physical DOF ([`LoadVector::add`]).
     /// Allocation-free. Equal to [`Newmark::predict`] followed by [`Newmark::commit`].
     pub fn step(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
-        self.predict(add_force);
-        self.commit();
+        self.solve_step(add_force);
+        // Families: the physical displacement is formed within the state update.
+        self.update_state(true);
     }
 
     /// First half of a step with local nonlinearities (contacts): solves
@@ -512,9 +513,21 @@ impl Newmark {
     /// response to its local forces (`u_{n+1} = u* + K_eff^-1 N F`, exact because the step is
     /// linear in the load) and calls [`Newmark::commit`]. Allocation-free.
     pub fn predict(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
+        self.solve_step(add_force);
+        if let Solver::Families(solver) = &self.solver {
+            let transform = solver.transform();
+            let (s, a) = self.work.split_at(transform.family_dof_count());
+            transform.backward(s, a, &mut self.displacement, true);
+        }
+    }
+
+    /// Solves the step's `K_eff u_{n+1} = f_{n+1} + M p_n + C q_n`: the solution is the new
+    /// displacement (swapped in) for the physical solvers, the family vector in `work` for
+    /// families (whose physical displacement is formed by the caller). Allocation-free.
+    fn solve_step(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
         if let Solver::Families(solver) = &mut self.solver {
             // Family coordinates throughout (`families` module docs): the products' output is
-            // the families' right-hand side, the loads enter through `T^-T`, one `T^-1` at the end.
+            // the families' right-hand side, the loads enter through `T^-T`.
             solver.family_product(&self.combined_mass, &self.combined_damping, &mut self.work);
             let transform = solver.transform();
             {
@@ -522,8 +535,6 @@ impl Newmark {
                 add_force(&mut LoadVector::families(transform, s, a));
             }
             solver.solve_family_in_place(&mut self.work);
-            let (s, a) = self.work.split_at(transform.family_dof_count());
-            transform.backward(s, a, &mut self.displacement, true);
             return;
         }
         match &self.right_hand_side {
@@ -556,24 +567,24 @@ impl Newmark {
     /// Second half of a step: takes the (corrected) displacement as `u_{n+1}` and updates
     /// velocity, acceleration and the combined vectors of the next right-hand side.
     pub fn commit(&mut self) {
+        self.update_state(false);
+    }
+
+    /// The state update after a solve; for families with `form_displacement` the physical
+    /// displacement is formed from the family solution in `work` in the same pass.
+    fn update_state(&mut self, form_displacement: bool) {
         let coefficients = self.coefficients;
         let (dt, gamma) = (self.parameters.time_step, self.parameters.gamma);
-        let state = State {
-            displacement: &self.displacement,
-            velocity: &mut self.velocity,
-            acceleration: &mut self.acceleration,
-            combined_mass: &mut self.combined_mass,
-            combined_damping: &mut self.combined_damping,
-        };
         self.steps += 1;
         if let Solver::Families(solver) = &self.solver {
             let transform = solver.transform();
             let state = families::FamilyState {
-                displacement: state.displacement,
-                velocity: state.velocity,
-                acceleration: state.acceleration,
-                combined_mass: state.combined_mass,
-                combined_damping: state.combined_damping,
+                displacement: &mut self.displacement,
+                solution: form_displacement.then_some(&self.work[..]),
+                velocity: &mut self.velocity,
+                acceleration: &mut self.acceleration,
+                combined_mass: &mut self.combined_mass,
+                combined_damping: &mut self.combined_damping,
             };
             #[cfg(target_arch = "x86_64")]
             if self.fma {
@@ -584,6 +595,13 @@ impl Newmark {
             families::update_families::<Plain>(&transform, state, coefficients, dt, gamma);
             return;
         }
+        let state = State {
+            displacement: &self.displacement,
+            velocity: &mut self.velocity,
+            acceleration: &mut self.acceleration,
+            combined_mass: &mut self.combined_mass,
+            combined_damping: &mut self.combined_damping,
+        };
         #[cfg(target_arch = "x86_64")]
         if self.fma {
             // SAFETY: the CPU has AVX2 and FMA (checked at construction).
