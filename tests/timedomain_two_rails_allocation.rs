@@ -15,7 +15,8 @@ mod counting_alloc;
 #[global_allocator]
 static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
-/// The two-rail step (family solver: transforms, two chain products, two chain solves) and the
+/// The two-rail step (family solver: two chain products, the loads through `T^-T`, two chain
+/// solves, the update in family coordinates; probes and `rail_displacement_at` by DOF) and the
 /// faer reference on the full two-rail model allocate nothing either, probes included.
 #[test]
 fn two_rail_time_steps_allocate_nothing() {

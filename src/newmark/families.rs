@@ -12,22 +12,21 @@
 //! ```
 //!
 //! each bracket a one-rail chain product ([`ChainPairProduct`]) or twisted block solve
-//! ([`ChainSolver`]). Since `T^-T T^T = I`, the right-hand side of a step never needs to be
-//! physical: the integrator keeps the combined vectors `p' = T p`, `q' = T q` in family
-//! coordinates, the products' output is the families' right-hand side directly, the loads are
-//! added to it through `T^-T` DOF by DOF ([`FamilyTransform::add_load`], behind
-//! [`crate::newmark::LoadVector`]), and the physical displacement `u = T^-1 u'` is formed in
-//! the state update's pass, which also carries the transforms of `p`, `q` in registers (a step
-//! split for local nonlinearities, [`crate::newmark::Newmark::predict`], forms it right after
-//! the solve instead, for the contacts to read and correct). Velocity, acceleration and
-//! displacement stay physical for every reader (probes, envelopes, contacts). Exact:
+//! ([`ChainSolver`]). The integrator therefore keeps its whole state in the families'
+//! coordinates (`u' = T u`, `v'`, `a'`, `p'`, `q'`: the Newmark update is linear and the same
+//! for every DOF, so it is that of the family vectors): a step multiplies and solves the two
+//! chains, with the loads added to the families' right-hand side through `T^-T` DOF by DOF
+//! ([`FamilyTransform::add_load`], behind [`crate::newmark::LoadVector`]), and never transforms
+//! a whole vector. Readers take physical values DOF by DOF through `T^-1`
+//! ([`crate::newmark::PhysicalState`]: probes, envelopes, snapshots); a step split for local
+//! nonlinearities ([`crate::newmark::Newmark::predict`]) forms the physical trial displacement
+//! for the contacts to read and correct, and transforms it back at the commit. Exact:
 //! the tests compare the history with faer's Cholesky of the full physical effective stiffness
 //! to 1e-10. Allocation-free steps.
 
-use super::{advance_dof, effective_stiffness};
+use super::effective_stiffness;
 use crate::error::{Error, Result};
 use crate::fe::two_rails::FamilyModels;
-use crate::linalg::kernels::MultiplyAdd;
 use crate::linalg::{ChainMatrix, ChainPairProduct, ChainSolver};
 use crate::mesh::Mesh;
 
@@ -120,7 +119,8 @@ impl FamilySolver {
 
     /// Solves `K_eff' x' = rhs'` of both families in place on the family vector `[x_s, x_a]`
     /// (`2 (2 N + S)` long). Without roll the antisymmetric family's sleeper entries are set
-    /// to 0 first (its seats are held; the physical model has no such DOF). Allocation-free.
+    /// to 0 before and after (its seats are held; the physical model has no such DOF).
+    /// Allocation-free.
     pub fn solve_family_in_place(&self, rhs: &mut [f64]) {
         let n = self.transform.family_dof_count();
         let (s, a) = rhs.split_at_mut(n);
@@ -129,6 +129,10 @@ impl FamilySolver {
         }
         self.solvers[0].solve_in_place(s);
         self.solvers[1].solve_in_place(a);
+        if !self.transform.rolls() {
+            // Not a DOF of the physical model: it stays 0 in the state.
+            a[2 * self.transform.nodes..].fill(0.0);
+        }
     }
 
     /// Solves `K_eff x = rhs` of the physical model in place (set-up: the responses of the
@@ -318,151 +322,6 @@ impl FamilyTransform {
         }
         for (t, a) in roll.iter_mut().zip(&a[rail..]) {
             *t = roll_factor * a;
-        }
-    }
-}
-
-/// The state of a Newmark step on a two-rail track solved by its families: the physical
-/// displacement, velocity and acceleration, and the combined vectors in family coordinates.
-pub(super) struct FamilyState<'a> {
-    /// `u_{n+1}`, physical; formed here from `solution` when that is given.
-    pub displacement: &'a mut [f64],
-    /// The families' solution `u' = T u_{n+1}`, `[u_s, u_a]`, when the physical displacement is
-    /// still to be formed (`None`: `displacement` holds it already).
-    pub solution: Option<&'a [f64]>,
-    pub velocity: &'a mut [f64],
-    pub acceleration: &'a mut [f64],
-    /// `p' = T p`, `[p_s, p_a]`.
-    pub combined_mass: &'a mut [f64],
-    /// `q' = T q`, `[q_s, q_a]`.
-    pub combined_damping: &'a mut [f64],
-}
-
-/// The Newmark state update ([`advance_dof`], DOF by DOF) of a two-rail track whose combined
-/// vectors are kept in family coordinates: each pair of rail DOFs (left, right) and each
-/// sleeper reads its physical `p_n` from `p'` (`T^-1`), updates its physical velocity and
-/// acceleration, and writes the new `p`, `q` back as `T p`, `T q`; with a family `solution` it
-/// also forms the physical displacement `u = T^-1 u'` on the way. One pass, with the
-/// transforms in registers.
-#[inline(always)]
-pub(super) fn update_families<A: MultiplyAdd>(
-    transform: &FamilyTransform,
-    state: FamilyState<'_>,
-    coefficients: [f64; 6],
-    dt: f64,
-    gamma: f64,
-) {
-    match state.solution {
-        Some(solution) => {
-            update_families_from::<A, true>(transform, solution, state, coefficients, dt, gamma)
-        }
-        None => update_families_from::<A, false>(transform, &[], state, coefficients, dt, gamma),
-    }
-}
-
-/// [`update_families`], forming the displacement from `solution` when `FORM`.
-#[inline(always)]
-fn update_families_from<A: MultiplyAdd, const FORM: bool>(
-    transform: &FamilyTransform,
-    solution: &[f64],
-    state: FamilyState<'_>,
-    coefficients: [f64; 6],
-    dt: f64,
-    gamma: f64,
-) {
-    let rail = 2 * transform.nodes;
-    let sleepers = transform.sleepers;
-    let n = transform.family_dof_count();
-    let (u, v, acc) = (state.displacement, state.velocity, state.acceleration);
-    let (us, ua) = if FORM {
-        solution.split_at(n)
-    } else {
-        (&[][..], &[][..])
-    };
-    let (ps, pa) = state.combined_mass.split_at_mut(n);
-    let (qs, qa) = state.combined_damping.split_at_mut(n);
-    let (ul, rest) = u.split_at_mut(rail);
-    let (ur, u_sleeper) = rest.split_at_mut(rail);
-    let (vl, rest) = v.split_at_mut(rail);
-    let (vr, v_sleeper) = rest.split_at_mut(rail);
-    let (al, rest) = acc.split_at_mut(rail);
-    let (ar, a_sleeper) = rest.split_at_mut(rail);
-    let (ps_rail, ps_sleeper) = ps.split_at_mut(rail);
-    let (pa_rail, pa_sleeper) = pa.split_at_mut(rail);
-    let (qs_rail, qs_sleeper) = qs.split_at_mut(rail);
-    let (qa_rail, qa_sleeper) = qa.split_at_mut(rail);
-    let (ur, vr, ar) = (&mut ur[..rail], &mut vr[..rail], &mut ar[..rail]);
-    let (pa_rail, qs_rail, qa_rail) = (
-        &mut pa_rail[..rail],
-        &mut qs_rail[..rail],
-        &mut qa_rail[..rail],
-    );
-    let (us_rail, ua_rail) = if FORM {
-        (&us[..rail], &ua[..rail])
-    } else {
-        (&[][..], &[][..])
-    };
-    for i in 0..rail {
-        if FORM {
-            let (s, d) = (us_rail[i], ua_rail[i]);
-            ul[i] = H * (s + d);
-            ur[i] = H * (s - d);
-        }
-        let (s, d) = (ps_rail[i], pa_rail[i]);
-        let (vl1, al1, pl1, ql1) =
-            advance_dof::<A>(ul[i], vl[i], al[i], H * (s + d), coefficients, dt, gamma);
-        let (vr1, ar1, pr1, qr1) =
-            advance_dof::<A>(ur[i], vr[i], ar[i], H * (s - d), coefficients, dt, gamma);
-        vl[i] = vl1;
-        al[i] = al1;
-        vr[i] = vr1;
-        ar[i] = ar1;
-        ps_rail[i] = H * (pl1 + pr1);
-        pa_rail[i] = H * (pl1 - pr1);
-        qs_rail[i] = H * (ql1 + qr1);
-        qa_rail[i] = H * (ql1 - qr1);
-    }
-    let (u_bounce, u_roll) = u_sleeper.split_at_mut(sleepers);
-    let (v_bounce, v_roll) = v_sleeper.split_at_mut(sleepers);
-    let (a_bounce, a_roll) = a_sleeper.split_at_mut(sleepers);
-    let root2 = std::f64::consts::SQRT_2;
-    for j in 0..sleepers {
-        if FORM {
-            u_bounce[j] = H * us[rail + j];
-        }
-        let (v1, a1, p1, q1) = advance_dof::<A>(
-            u_bounce[j],
-            v_bounce[j],
-            a_bounce[j],
-            H * ps_sleeper[j],
-            coefficients,
-            dt,
-            gamma,
-        );
-        v_bounce[j] = v1;
-        a_bounce[j] = a1;
-        ps_sleeper[j] = root2 * p1;
-        qs_sleeper[j] = root2 * q1;
-    }
-    if transform.rolls() {
-        let (scale, inverse) = (transform.roll_scale, 1.0 / transform.roll_scale);
-        for j in 0..sleepers {
-            if FORM {
-                u_roll[j] = inverse * ua[rail + j];
-            }
-            let (v1, a1, p1, q1) = advance_dof::<A>(
-                u_roll[j],
-                v_roll[j],
-                a_roll[j],
-                inverse * pa_sleeper[j],
-                coefficients,
-                dt,
-                gamma,
-            );
-            v_roll[j] = v1;
-            a_roll[j] = a1;
-            pa_sleeper[j] = scale * p1;
-            qa_sleeper[j] = scale * q1;
         }
     }
 }

@@ -42,9 +42,9 @@
 //! solver, [`chain`] the block-chain matrix, product and twisted factorisation, [`kernels`] the
 //! multiply-add kernels compiled with and without FMA.
 
+mod coordinates;
 pub mod families;
 pub mod flexibility;
-mod load_vector;
 pub mod local;
 
 use nalgebra_sparse::CscMatrix;
@@ -59,8 +59,8 @@ pub use crate::linalg::{
     csc_mul_add, ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver, FaerCholesky,
     SystemMatrix,
 };
+pub use coordinates::{LoadVector, PhysicalState};
 pub use families::{FamilySolver, FamilyTransform};
-pub use load_vector::LoadVector;
 
 /// Newmark parameters and time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -217,24 +217,12 @@ unsafe fn update_fma(state: State<'_>, coefficients: [f64; 6], dt: f64, gamma: f
     update_generic::<Fused>(state, coefficients, dt, gamma);
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn update_families_fma(
-    transform: &FamilyTransform,
-    state: families::FamilyState<'_>,
-    coefficients: [f64; 6],
-    dt: f64,
-    gamma: f64,
-) {
-    families::update_families::<Fused>(transform, state, coefficients, dt, gamma);
-}
-
 /// One DOF of the state update (module docs): from `u_{n+1}`, `v_n`, `a_n` and `p_n`,
 /// `a_{n+1} = a0 u_{n+1} - p_n`, `v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1})` and the
 /// combined `p_{n+1}`, `q_{n+1}` of the new state; returns `(v_{n+1}, a_{n+1}, p_{n+1},
 /// q_{n+1})`. The one formula of the update, for every solver.
 #[inline(always)]
-pub(crate) fn advance_dof<A: MultiplyAdd>(
+fn advance_dof<A: MultiplyAdd>(
     u: f64,
     v: f64,
     a: f64,
@@ -290,16 +278,20 @@ pub struct Newmark {
     coefficients: [f64; 6],
     solver: Solver,
     right_hand_side: RightHandSide,
+    /// The state `u`, `v`, `a` and the combined `p`, `q` (module docs), in the solver's
+    /// coordinates: physical, or the families' `T x` (`families` module docs).
     displacement: Vec<f64>,
     velocity: Vec<f64>,
     acceleration: Vec<f64>,
-    /// `p` (module docs): physical, or `T p` for families.
     combined_mass: Vec<f64>,
-    /// `q` (module docs): physical, or `T q` for families.
     combined_damping: Vec<f64>,
-    /// The right-hand side and solution of a step: physical (swapped with the displacement),
-    /// or the family vector for families.
+    /// The right-hand side and solution of a step (swapped with the displacement).
     work: Vec<f64>,
+    /// Families only: the physical displacement of a step split for local nonlinearities
+    /// (the trial `u*` after [`Newmark::predict`], corrected, then `u_{n+1}`); empty otherwise.
+    physical: Vec<f64>,
+    /// Number of physical DOFs.
+    dofs: usize,
     steps: usize,
     fma: bool,
 }
@@ -373,7 +365,8 @@ impl Newmark {
     /// As [`Newmark::new`] for a two-rail track, solved exactly by its symmetric and
     /// antisymmetric one-rail chains ([`families`]); `mass`, `damping`, `stiffness` are the
     /// physical two-rail matrices (for the initial state), `families` their decomposition on
-    /// the one-rail `mesh`. The state is physical.
+    /// the one-rail `mesh`. The state is held in the families' coordinates (read it through
+    /// [`Newmark::state`]).
     pub fn with_families(
         stiffness: &CscMatrix<f64>,
         families: &crate::fe::two_rails::FamilyModels,
@@ -399,12 +392,16 @@ impl Newmark {
             n,
         );
         for v in [
+            &mut newmark.displacement,
+            &mut newmark.velocity,
+            &mut newmark.acceleration,
             &mut newmark.combined_mass,
             &mut newmark.combined_damping,
             &mut newmark.work,
         ] {
             *v = vec![0.0; family_length];
         }
+        newmark.physical = vec![0.0; n];
         Ok(newmark)
     }
 
@@ -426,6 +423,8 @@ impl Newmark {
             combined_mass: vec![0.0; n],
             combined_damping: vec![0.0; n],
             work: vec![0.0; n],
+            physical: Vec::new(),
+            dofs: n,
             steps: 0,
             fma: has_fma(),
         }
@@ -442,7 +441,7 @@ impl Newmark {
         velocity: &[f64],
         force: &[f64],
     ) -> Result<()> {
-        let n = self.displacement.len();
+        let n = self.dofs;
         if displacement.len() != n || velocity.len() != n || force.len() != n {
             return Err(Error::Numerical("state vectors of the wrong length".into()));
         }
@@ -454,39 +453,38 @@ impl Newmark {
         if residual.iter().any(|r| *r != 0.0) {
             mass.solve_positive_definite(&mut residual)?;
         }
-        self.displacement.copy_from_slice(displacement);
-        self.velocity.copy_from_slice(velocity);
-        self.acceleration.copy_from_slice(&residual);
+        match self.family_transform() {
+            Some(t) => {
+                let m = t.family_dof_count();
+                for (physical, family) in [
+                    (displacement, &mut self.displacement),
+                    (velocity, &mut self.velocity),
+                    (&residual[..], &mut self.acceleration),
+                ] {
+                    let (s, a) = family.split_at_mut(m);
+                    t.forward(physical, s, a, false);
+                }
+                self.physical.copy_from_slice(displacement);
+            }
+            None => {
+                self.displacement.copy_from_slice(displacement);
+                self.velocity.copy_from_slice(velocity);
+                self.acceleration.copy_from_slice(&residual);
+            }
+        }
         self.update_combined();
         self.steps = 0;
         Ok(())
     }
 
-    /// The combined vectors `p`, `q` of the state (module docs), in the solver's coordinates.
+    /// The combined vectors `p`, `q` of the state (module docs), in the solver's coordinates
+    /// (the map is linear and the same for every vector).
     fn update_combined(&mut self) {
         let [a0, a1, a2, a3, a4, a5] = self.coefficients;
-        let n = self.displacement.len();
-        let (mut p, mut q) = (vec![0.0; n], vec![0.0; n]);
-        for i in 0..n {
+        for i in 0..self.displacement.len() {
             let (u, v, a) = (self.displacement[i], self.velocity[i], self.acceleration[i]);
-            p[i] = a0 * u + a2 * v + a3 * a;
-            q[i] = a1 * u + a4 * v + a5 * a;
-        }
-        match self.family_transform() {
-            Some(t) => {
-                let m = t.family_dof_count();
-                for (physical, family) in [
-                    (&p, &mut self.combined_mass),
-                    (&q, &mut self.combined_damping),
-                ] {
-                    let (s, a) = family.split_at_mut(m);
-                    t.forward(physical, s, a, false);
-                }
-            }
-            None => {
-                self.combined_mass = p;
-                self.combined_damping = q;
-            }
+            self.combined_mass[i] = a0 * u + a2 * v + a3 * a;
+            self.combined_damping[i] = a1 * u + a4 * v + a5 * a;
         }
     }
 
@@ -503,8 +501,7 @@ impl Newmark {
     /// Allocation-free. Equal to [`Newmark::predict`] followed by [`Newmark::commit`].
     pub fn step(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
         self.solve_step(add_force);
-        // Families: the physical displacement is formed within the state update.
-        self.update_state(true);
+        self.update_state();
     }
 
     /// First half of a step with local nonlinearities (contacts): solves
@@ -515,15 +512,16 @@ impl Newmark {
     pub fn predict(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
         self.solve_step(add_force);
         if let Solver::Families(solver) = &self.solver {
+            // The contacts read and correct the physical trial displacement.
             let transform = solver.transform();
             let (s, a) = self.work.split_at(transform.family_dof_count());
-            transform.backward(s, a, &mut self.displacement, true);
+            transform.backward(s, a, &mut self.physical, true);
         }
     }
 
     /// Solves the step's `K_eff u_{n+1} = f_{n+1} + M p_n + C q_n`: the solution is the new
-    /// displacement (swapped in) for the physical solvers, the family vector in `work` for
-    /// families (whose physical displacement is formed by the caller). Allocation-free.
+    /// displacement (swapped in) for the physical solvers, the families' vector in `work` for
+    /// families (swapped in by the state update). Allocation-free.
     fn solve_step(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
         if let Solver::Families(solver) = &mut self.solver {
             // Family coordinates throughout (`families` module docs): the products' output is
@@ -561,39 +559,42 @@ impl Newmark {
     /// The displacement of the step being taken [m, rad], between [`Newmark::predict`] and
     /// [`Newmark::commit`]: the trial `u*`, to be corrected in place.
     pub fn trial_displacement_mut(&mut self) -> &mut [f64] {
-        &mut self.displacement
+        match &self.solver {
+            Solver::Families(_) => &mut self.physical,
+            _ => &mut self.displacement,
+        }
+    }
+
+    /// The physical trial displacement `u*` [m, rad] between [`Newmark::predict`] and
+    /// [`Newmark::commit`] (as corrected so far).
+    pub fn trial_displacement(&self) -> &[f64] {
+        match &self.solver {
+            Solver::Families(_) => &self.physical,
+            _ => &self.displacement,
+        }
     }
 
     /// Second half of a step: takes the (corrected) displacement as `u_{n+1}` and updates
     /// velocity, acceleration and the combined vectors of the next right-hand side.
     pub fn commit(&mut self) {
-        self.update_state(false);
+        if let Solver::Families(solver) = &self.solver {
+            // The corrected physical displacement back to the families' coordinates.
+            let transform = solver.transform();
+            let (s, a) = self.work.split_at_mut(transform.family_dof_count());
+            transform.forward(&self.physical, s, a, false);
+        }
+        self.update_state();
     }
 
-    /// The state update after a solve; for families with `form_displacement` the physical
-    /// displacement is formed from the family solution in `work` in the same pass.
-    fn update_state(&mut self, form_displacement: bool) {
+    /// The state update after a solve, in the solver's coordinates (the update is the same
+    /// for every DOF and linear, so it is that of the families' vectors as well; their new
+    /// displacement is swapped in from `work` first). Allocation-free.
+    fn update_state(&mut self) {
         let coefficients = self.coefficients;
         let (dt, gamma) = (self.parameters.time_step, self.parameters.gamma);
         self.steps += 1;
-        if let Solver::Families(solver) = &self.solver {
-            let transform = solver.transform();
-            let state = families::FamilyState {
-                displacement: &mut self.displacement,
-                solution: form_displacement.then_some(&self.work[..]),
-                velocity: &mut self.velocity,
-                acceleration: &mut self.acceleration,
-                combined_mass: &mut self.combined_mass,
-                combined_damping: &mut self.combined_damping,
-            };
-            #[cfg(target_arch = "x86_64")]
-            if self.fma {
-                // SAFETY: the CPU has AVX2 and FMA (checked at construction).
-                unsafe { update_families_fma(&transform, state, coefficients, dt, gamma) };
-                return;
-            }
-            families::update_families::<Plain>(&transform, state, coefficients, dt, gamma);
-            return;
+        if let Solver::Families(_) = &self.solver {
+            std::mem::swap(&mut self.displacement, &mut self.work);
         }
         let state = State {
             displacement: &self.displacement,
@@ -632,17 +633,33 @@ impl Newmark {
         self.fma
     }
 
-    /// Displacement vector [m, rad].
+    /// The state read by physical DOF (any solver): probes, envelopes, snapshots.
+    pub fn state(&self) -> PhysicalState<'_> {
+        PhysicalState::new(self.family_transform(), &self.displacement, &self.velocity)
+    }
+
+    /// Number of physical DOFs.
+    pub fn dof_count(&self) -> usize {
+        self.dofs
+    }
+
+    /// Displacement vector [m, rad] in the solver's coordinates: physical, except for a
+    /// two-rail track solved by its families ([`Newmark::with_families`]), whose vectors are
+    /// the families' `T u` (read physical values through [`Newmark::state`]). Between
+    /// [`Newmark::predict`] and [`Newmark::commit`] the physical solvers hold the trial here
+    /// ([`Newmark::trial_displacement`] for every solver).
     pub fn displacement(&self) -> &[f64] {
         &self.displacement
     }
 
-    /// Velocity vector [m/s, rad/s].
+    /// Velocity vector [m/s, rad/s], in the solver's coordinates (as
+    /// [`Newmark::displacement`]).
     pub fn velocity(&self) -> &[f64] {
         &self.velocity
     }
 
-    /// Acceleration vector [m/s^2, rad/s^2].
+    /// Acceleration vector [m/s^2, rad/s^2], in the solver's coordinates (as
+    /// [`Newmark::displacement`]).
     pub fn acceleration(&self) -> &[f64] {
         &self.acceleration
     }
@@ -669,16 +686,9 @@ impl Newmark {
     /// [`Newmark::predict`] and [`Newmark::commit`], and before `predict`).
     pub fn velocity_offset(&self, dof: usize) -> f64 {
         let (dt, gamma) = (self.parameters.time_step, self.parameters.gamma);
-        let combined_mass = match &self.solver {
-            Solver::Families(solver) => {
-                let t = solver.transform();
-                let (s, a) = self.combined_mass.split_at(t.family_dof_count());
-                t.physical_component(s, a, dof)
-            }
-            _ => self.combined_mass[dof],
-        };
-        self.velocity[dof] + dt * (1.0 - gamma) * self.acceleration[dof]
-            - dt * gamma * combined_mass
+        let at = |x: &[f64]| PhysicalState::new(self.family_transform(), x, x).displacement(dof);
+        at(&self.velocity) + dt * (1.0 - gamma) * at(&self.acceleration)
+            - dt * gamma * at(&self.combined_mass)
     }
 
     /// Steps taken since the state was set.

@@ -9,6 +9,7 @@
 //! sleeper's vertical one and the displacement its bounce.
 
 use crate::fe::assemble::TrackModel;
+use crate::newmark::PhysicalState;
 use crate::support_line::{DrawnVariation, SleeperProperties};
 
 /// Envelopes per sleeper (left to right), in N and m.
@@ -105,9 +106,10 @@ impl EnvelopeTracker {
         }
     }
 
-    /// Takes the state `u`, `v` [m, m/s] and the contact forces [N] into the envelopes.
-    pub fn update(&mut self, u: &[f64], v: &[f64], contact_forces: &[f64]) {
-        self.update_with_pad_branches(u, v, contact_forces, &[]);
+    /// Takes the state (displacement and velocity by physical DOF [m, m/s]) and the contact
+    /// forces [N] into the envelopes.
+    pub fn update(&mut self, state: &PhysicalState<'_>, contact_forces: &[f64]) {
+        self.update_with_pad_branches(state, contact_forces, &[]);
     }
 
     /// As [`EnvelopeTracker::update`] with the sum of each pad's Maxwell-branch forces [N] (a
@@ -117,19 +119,22 @@ impl EnvelopeTracker {
     /// to its spring and dashpot.
     pub fn update_with_pad_branches(
         &mut self,
-        u: &[f64],
-        v: &[f64],
+        state: &PhysicalState<'_>,
         contact_forces: &[f64],
         pad_branch_forces: &[f64],
     ) {
+        let (u, v) = (
+            |d: usize| state.displacement(d),
+            |d: usize| state.velocity(d),
+        );
         let e = &mut self.envelopes;
         for s in 0..self.sleeper_dof.len() {
             let (r, d) = (self.rail_dof[s], self.sleeper_dof[s]);
             let (kp, cp) = self.pad[s];
             let (pad_max, pad_min) = match &self.two_rails {
                 None => {
-                    let pad = kp * (u[r] - u[d])
-                        + cp * (v[r] - v[d])
+                    let pad = kp * (u(r) - u(d))
+                        + cp * (v(r) - v(d))
                         + pad_branch_forces.get(s).copied().unwrap_or(0.0);
                     (pad, pad)
                 }
@@ -137,11 +142,11 @@ impl EnvelopeTracker {
                     // Branch forces: the left rail's pads, then the right rail's.
                     let n = self.sleeper_dof.len();
                     let branch = |p: usize| pad_branch_forces.get(p).copied().unwrap_or(0.0);
-                    let (t, tv) = roll[s].map_or((0.0, 0.0), |t| (u[t], v[t]));
-                    let left = kp * (u[r] - u[d] - a * t) + cp * (v[r] - v[d] - a * tv) + branch(s);
+                    let (t, tv) = roll[s].map_or((0.0, 0.0), |t| (u(t), v(t)));
+                    let left = kp * (u(r) - u(d) - a * t) + cp * (v(r) - v(d) - a * tv) + branch(s);
                     let (rr, rs) = (r + right, d);
-                    let right_pad = kp * (u[rr] - u[rs] + a * t)
-                        + cp * (v[rr] - v[rs] + a * tv)
+                    let right_pad = kp * (u(rr) - u(rs) + a * t)
+                        + cp * (v(rr) - v(rs) + a * tv)
                         + branch(n + s);
                     (left.max(right_pad), left.min(right_pad))
                 }
@@ -150,15 +155,15 @@ impl EnvelopeTracker {
                 Some(c) => contact_forces[c],
                 None => {
                     let (kb, cb) = self.ballast[s];
-                    kb * u[d] + cb * v[d]
+                    kb * u(d) + cb * v(d)
                 }
             };
             e.pad_force_max[s] = e.pad_force_max[s].max(pad_max);
             e.pad_force_min[s] = e.pad_force_min[s].min(pad_min);
             e.ballast_force_max[s] = e.ballast_force_max[s].max(ballast);
             e.ballast_force_min[s] = e.ballast_force_min[s].min(ballast);
-            e.sleeper_displacement_max[s] = e.sleeper_displacement_max[s].max(u[d]);
-            e.sleeper_displacement_min[s] = e.sleeper_displacement_min[s].min(u[d]);
+            e.sleeper_displacement_max[s] = e.sleeper_displacement_max[s].max(u(d));
+            e.sleeper_displacement_min[s] = e.sleeper_displacement_min[s].min(u(d));
         }
     }
 

@@ -701,7 +701,7 @@ impl Interaction {
             self.flexibility.response(&w.coupling, &mut w.response);
         }
         self.solver.begin(n);
-        let u_trial = track.displacement();
+        let u_trial = track.trial_displacement();
         // Track compliance: sigma_j sigma_k N_j^T K^-1 N_k (sigma = -1 for wheels, +1 for
         // supports), symmetrised.
         for j in 0..n {

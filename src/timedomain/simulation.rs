@@ -75,6 +75,8 @@ pub struct Simulation {
     sleeper_roll: Vec<f64>,
     snapshot_rail: Vec<f64>,
     snapshot_roll: Vec<f64>,
+    /// Sleeper bounce of a snapshot [m].
+    snapshot_bounce: Vec<f64>,
     two_rails: Option<TwoRailProbe>,
     step: usize,
     warnings: Vec<String>,
@@ -237,6 +239,7 @@ impl Simulation {
             initial_displacement: vec![0.0; model.dof_count()],
             snapshot_rail: vec![0.0; mesh.node_count() * rails],
             snapshot_roll: vec![0.0; if rails == 2 { mesh.sleepers } else { 0 }],
+            snapshot_bounce: vec![0.0; mesh.sleepers],
             sleeper_roll: vec![0.0; roll_count],
             two_rails,
             model,
@@ -361,9 +364,14 @@ impl Simulation {
     }
 
     /// Current displacement vector [m, rad] (DOFs numbered as in [`crate::mesh`], on two
-    /// rails as in [`crate::fe::two_rails`]).
-    pub fn displacement(&self) -> &[f64] {
-        self.newmark.displacement()
+    /// rails as in [`crate::fe::two_rails`]). A copy, formed from the integrator's state
+    /// (allocates: not for a loop over steps; probes and envelopes read
+    /// [`Newmark::state`] DOF by DOF).
+    pub fn displacement(&self) -> Vec<f64> {
+        let state = self.newmark.state();
+        let mut u = vec![0.0; state.dof_count()];
+        state.displacement_into(&mut u);
+        u
     }
 
     /// Chooses the integrator's kernels: `true` for AVX2 + FMA (where the CPU has them, the
@@ -372,9 +380,12 @@ impl Simulation {
         self.newmark.set_fma(fma);
     }
 
-    /// Current velocity vector [m/s, rad/s].
-    pub fn velocity(&self) -> &[f64] {
-        self.newmark.velocity()
+    /// Current velocity vector [m/s, rad/s] (a copy, as [`Simulation::displacement`]).
+    pub fn velocity(&self) -> Vec<f64> {
+        let state = self.newmark.state();
+        let mut v = vec![0.0; state.dof_count()];
+        state.velocity_into(&mut v);
+        v
     }
 
     /// Static rail deflection [m] at `response_x` [m] of this simulation's mesh under point
@@ -386,12 +397,12 @@ impl Simulation {
     /// Current rail deflection at `x` [m] by shape-function interpolation [m] (on two rails:
     /// the left rail).
     pub fn rail_displacement_at(&self, x: f64) -> Result<f64> {
-        interpolate_deflection(
-            &self.model.mesh,
-            &self.model.section,
-            self.newmark.displacement(),
-            x,
-        )
+        // The shape functions of `fe::loads::interpolate_deflection`, on the state by DOF.
+        let (dofs, weights) = consistent_load(&self.model.mesh, &self.model.section, x)?;
+        let state = self.newmark.state();
+        Ok((0..4)
+            .map(|i| weights[i] * state.displacement(dofs[i]))
+            .sum())
     }
 
     /// Full load vector at time `t` [s] [N, N m], with the pads' static offsets (allocates; for
@@ -471,17 +482,18 @@ impl Simulation {
             Some(interaction) => interaction.step(&mut self.newmark, t, add_loads)?,
             None => self.newmark.step(add_loads),
         }
-        self.pad_branches.update(self.newmark.displacement());
+        if let Some(u) = self.newmark.state().physical_displacement() {
+            self.pad_branches.update(u);
+        }
         if let Some(b) = self.family_branches.as_mut() {
-            b.update(self.newmark.displacement());
+            b.update(&self.newmark.state());
         }
         self.step += 1;
-        let u = self.newmark.displacement();
-        let full_check = self.step % 64 == 0;
-        let finite = if full_check {
-            u.iter().all(|x| x.is_finite())
+        let state = self.newmark.state();
+        let finite = if self.step % 64 == 0 {
+            state.displacement_is_finite()
         } else {
-            u[0].is_finite() && u[u.len() / 2].is_finite() && u[u.len() - 1].is_finite()
+            state.displacement_samples_are_finite()
         };
         if !finite {
             return Err(Error::Numerical(format!(
@@ -503,13 +515,16 @@ impl Simulation {
 
     /// Fills the probe buffers from the current state.
     fn sample_probes(&mut self) -> Result<()> {
-        let u = self.newmark.displacement();
-        let v = self.newmark.velocity();
+        let state = self.newmark.state();
+        let (u, v) = (
+            |d: usize| state.displacement(d),
+            |d: usize| state.velocity(d),
+        );
         let contact_forces = self.interaction.as_ref().map_or(&[][..], |i| i.forces());
         for (i, probe) in self.probes.iter().enumerate() {
             let support = self.model.sleeper_supports[probe.sleeper];
-            let (us, vs) = (u[probe.sleeper_dof], v[probe.sleeper_dof]);
-            let (ut, vt) = probe.roll_dof.map_or((0.0, 0.0), |d| (u[d], v[d]));
+            let (us, vs) = (u(probe.sleeper_dof), v(probe.sleeper_dof));
+            let (ut, vt) = probe.roll_dof.map_or((0.0, 0.0), |d| (u(d), v(d)));
             let (rails, right, a) = match self.two_rails {
                 None => (1, 0, 0.0),
                 Some(t) => (2, t.right, t.half_seat_distance),
@@ -519,8 +534,8 @@ impl Simulation {
                 let mut w = 0.0;
                 let mut wv = 0.0;
                 for k in 0..4 {
-                    w += probe.weights[k] * u[offset + probe.dofs[k]];
-                    wv += probe.weights[k] * v[offset + probe.dofs[k]];
+                    w += probe.weights[k] * u(offset + probe.dofs[k]);
+                    wv += probe.weights[k] * v(offset + probe.dofs[k]);
                 }
                 let r = offset + probe.rail_at_sleeper;
                 let (seat, seat_v) = (us + sign * a * ut, vs + sign * a * vt);
@@ -530,8 +545,8 @@ impl Simulation {
                     Some(b) => b.force(rail, probe.sleeper),
                     None => self.pad_branches.force(probe.sleeper),
                 };
-                self.pad_force[i * rails + rail] = support.pad_stiffness * (u[r] - seat)
-                    + support.pad_damping * (v[r] - seat_v)
+                self.pad_force[i * rails + rail] = support.pad_stiffness * (u(r) - seat)
+                    + support.pad_damping * (v(r) - seat_v)
                     + branch;
                 if !(w.is_finite() && wv.is_finite()) {
                     return Err(Error::Numerical(format!(
@@ -633,13 +648,13 @@ impl Simulation {
     }
 
     fn record_snapshot(&mut self, recorder: &mut dyn Recorder, max: &mut f64) -> Result<()> {
-        let u = self.newmark.displacement();
+        let state = self.newmark.state();
         let nodes = self.model.mesh.node_count();
         let rails = self.model.rail_count();
         for rail in 0..rails {
             let offset = self.model.rail_offset(rail);
             for node in 0..nodes {
-                let w = u[offset + 2 * node];
+                let w = state.displacement(offset + 2 * node);
                 self.snapshot_rail[node * rails + rail] = w;
                 *max = max.max(w.abs());
             }
@@ -651,16 +666,18 @@ impl Simulation {
                 self.time()
             )));
         }
-        let sleepers = self.model.mesh.sleepers;
-        let bounce = self.model.bounce_dof(0);
-        if let Some(roll) = self.model.roll_dof(0) {
-            self.snapshot_roll
-                .copy_from_slice(&u[roll..roll + sleepers]);
+        for (s, z) in self.snapshot_bounce.iter_mut().enumerate() {
+            *z = state.displacement(self.model.bounce_dof(s));
+        }
+        for (s, t) in self.snapshot_roll.iter_mut().enumerate() {
+            if let Some(dof) = self.model.roll_dof(s) {
+                *t = state.displacement(dof);
+            }
         }
         recorder.snapshot(&Snapshot {
             time: self.time(),
             rail_displacement: &self.snapshot_rail,
-            sleeper_displacement: &u[bounce..bounce + sleepers],
+            sleeper_displacement: &self.snapshot_bounce,
             sleeper_roll: &self.snapshot_roll,
         })
     }
@@ -696,8 +713,7 @@ impl Simulation {
         let report_every = (total / 500).max(1);
         let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
         envelopes.update_with_pad_branches(
-            self.newmark.displacement(),
-            self.newmark.velocity(),
+            &self.newmark.state(),
             self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
             self.branch_forces(),
         );
@@ -711,8 +727,7 @@ impl Simulation {
             }
             self.advance()?;
             envelopes.update_with_pad_branches(
-                self.newmark.displacement(),
-                self.newmark.velocity(),
+                &self.newmark.state(),
                 self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
                 self.branch_forces(),
             );
@@ -727,7 +742,7 @@ impl Simulation {
                 progress(k, total);
             }
         }
-        if !self.newmark.displacement().iter().all(|x| x.is_finite()) {
+        if !self.newmark.state().displacement_is_finite() {
             return Err(Error::Numerical(format!(
                 "the solution blew up (non-finite displacement) by step {} (t = {} s)",
                 self.step,

@@ -9,10 +9,11 @@
 //! 2`. The branch law is linear and the same for every pad, so the branch forces transform
 //! alike: the one-rail [`PadBranches`] of each family's model, run on the family vectors, carry
 //! the branch forces exactly, and the physical pads' are `f_left = (f_s + f_a) / sqrt 2`,
-//! `f_right = (f_s - f_a) / sqrt 2`. Their history enters the physical right-hand side as
-//! `T^T h'` and their instantaneous stiffness the family chains' effective stiffness (a fixed
-//! seat's on the rail DOF alone). Independent of the solver of the step (the state is physical);
-//! allocation-free steps.
+//! `f_right = (f_s - f_a) / sqrt 2`. Their history enters the families' right-hand side
+//! directly (or, for the faer reference, the physical one as `T^T h'`), their instantaneous
+//! stiffness the family chains' effective stiffness (a fixed seat's on the rail DOF alone) and,
+//! for the contacts, the physical stiffness pad by pad; they read the pads' DOFs of the state
+//! in either coordinates. Allocation-free steps.
 
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 
@@ -21,7 +22,7 @@ use crate::fe::assemble::TrackModel;
 use crate::fe::compact::AssembledMatrix;
 use crate::fe::pad_branches::PadBranches;
 use crate::fe::two_rails::{FamilyModels, Matrices};
-use crate::newmark::{FamilyTransform, LoadVector};
+use crate::newmark::{FamilyTransform, LoadVector, PhysicalState};
 use crate::pad::Prony;
 
 /// `1 / sqrt 2`.
@@ -172,15 +173,29 @@ impl FamilyPadBranches {
         }
     }
 
-    /// Advances every branch force to the new physical displacement `displacement` [m, rad]
-    /// (the step just solved). Allocation-free.
-    pub fn update(&mut self, displacement: &[f64]) {
+    /// Advances every branch force to the new displacement of `state` (the step just solved).
+    /// Allocation-free.
+    pub fn update(&mut self, state: &PhysicalState<'_>) {
         let [s, a] = &mut self.family;
-        // Only the pads' DOFs of the family vectors are read.
-        for &(r, z) in &self.pads {
-            for dof in [r, z] {
-                (s[dof], a[dof]) = self.transform.family_components(displacement, dof);
+        // Only the pads' DOFs of the family vectors are read: straight from a state held by
+        // families, else through `T`.
+        let n = self.transform.family_dof_count();
+        match (state.family_displacement(), state.physical_displacement()) {
+            (Some((_, x)), _) => {
+                for &(r, z) in &self.pads {
+                    for dof in [r, z] {
+                        (s[dof], a[dof]) = (x[dof], x[n + dof]);
+                    }
+                }
             }
+            (None, Some(x)) => {
+                for &(r, z) in &self.pads {
+                    for dof in [r, z] {
+                        (s[dof], a[dof]) = self.transform.family_components(x, dof);
+                    }
+                }
+            }
+            (None, None) => unreachable!("a state is held physically or by families"),
         }
         for (b, x) in self.branches.iter_mut().zip(&self.family) {
             b.update(x);
