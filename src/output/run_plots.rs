@@ -651,22 +651,48 @@ fn snapshot_figures(data: &RunData) -> Result<Vec<Figure>> {
     for k in 0..s.time.len() {
         let (xr, wr) = inside(&s.x_rail, s.rail_displacement.row(k));
         let (xs, ws) = inside(&s.x_sleeper, s.sleeper_displacement.row(k));
-        for w in wr.iter().chain(&ws).filter(|w| w.is_finite()) {
+        // Two rails: the right rail beside the left one, on the same scale.
+        let right = s
+            .right_rail_displacement
+            .as_ref()
+            .map(|right| inside(&s.x_rail, right.row(k)));
+        let right_values = right.as_ref().map_or(&[][..], |(_, w)| &w[..]);
+        for w in wr
+            .iter()
+            .chain(&ws)
+            .chain(right_values)
+            .filter(|w| w.is_finite())
+        {
             y_lo = y_lo.min(*w);
             y_hi = y_hi.max(*w);
         }
+        let mut series = match right {
+            None => vec![Series::line("rail", xr, wr)],
+            Some((x_right, w_right)) => vec![
+                Series::line("left rail", xr, wr),
+                Series::line("right rail", x_right, w_right).with_colour(1),
+            ],
+        };
+        let sleeper_label = if s.right_rail_displacement.is_some() {
+            "sleepers (bounce)"
+        } else {
+            "sleepers"
+        };
+        series.push(Series::markers(sleeper_label, xs, ws));
         panels.push(Panel {
             title: format!(
-                "Rail and sleepers at t = {} {}",
+                "{} and sleepers at t = {} {}",
+                if s.right_rail_displacement.is_some() {
+                    "Rails"
+                } else {
+                    "Rail"
+                },
                 format_number(s.time[k] * clock.per_si),
                 clock.symbol
             ),
             x_label: x_label.clone(),
             y_label: format!("displacement [{}], + down", unit.symbol),
-            series: vec![
-                Series::line("rail", xr, wr),
-                Series::markers("sleepers", xs, ws),
-            ],
+            series,
             y_range: None,
         });
     }
