@@ -149,3 +149,61 @@ fn antisymmetric_irregularity_excites_only_roll_and_one_rail_is_the_sum_of_both_
     assert!(left_right > 1e3);
     assert!(worst < 1e-8 * scale);
 }
+
+/// On two rails the result holds each rail's surface: an irregularity on the right rail only
+/// leaves the left rail's profile (`/vehicle/profile`) smooth and samples the right rail's
+/// (`/vehicle/profile_right`) as the irregularity gives it (`r = a sin(2 pi x / wavelength)`
+/// over its range, the closed form of the sinusoid), through the HDF5 file and back; one rail
+/// has no right profile.
+#[test]
+fn two_rail_results_hold_the_profile_of_each_rail() {
+    use std::sync::atomic::AtomicBool;
+    use trackdyn::output::hdf5::Hdf5Recorder;
+    use trackdyn::output::hdf5_vehicle::read_vehicles;
+    use trackdyn::timedomain::Simulation;
+
+    let a = 5e-5;
+    let text = format!(
+        "{}\n{}",
+        common::scenario_text("paper_table1_two_rails.toml"),
+        common::short_car_run(common::HERTZ, &common::sinusoid(a, "rail = \"right\""))
+    )
+    .replace("duration = 0.12", "duration = 0.002");
+    let scenario = Scenario::from_str(&text, Path::new("right_rail.toml")).unwrap();
+    let mut simulation = Simulation::new(&scenario.track, scenario.run.as_ref().unwrap()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("right.h5");
+    let mut recorder = Hdf5Recorder::create(&path, false).unwrap();
+    simulation
+        .run(&mut recorder, &mut |_, _| {}, &AtomicBool::new(false))
+        .unwrap();
+    let data = read_vehicles(&path).unwrap().unwrap();
+    assert!(data.profile_r.is_empty(), "the left rail is smooth");
+    let (x, r) = data
+        .right_profile
+        .expect("a two-rail file has the right rail's profile");
+    assert!(x.len() > 100 && x.len() == r.len());
+    let mut worst = 0.0f64;
+    for (x, r) in x.iter().zip(&r) {
+        let expected = if (-6.0..=12.0).contains(x) {
+            a * (2.0 * std::f64::consts::PI * x / 0.5).sin()
+        } else {
+            0.0
+        };
+        worst = worst.max((r - expected).abs());
+    }
+    println!(
+        "{} samples of the right rail, largest deviation {worst:.1e} m",
+        x.len()
+    );
+    assert!(worst < 1e-12 * a, "{worst:e}");
+    let one = common::scenario_text("paper_table1.toml");
+    let text = format!(
+        "{one}\n{}",
+        common::short_car_run(common::HERTZ, &common::sinusoid(a, ""))
+    )
+    .replace("duration = 0.12", "duration = 0.002");
+    let scenario = Scenario::from_str(&text, Path::new("one_rail.toml")).unwrap();
+    let simulation = Simulation::new(&scenario.track, scenario.run.as_ref().unwrap()).unwrap();
+    assert!(simulation.vehicle_layout().unwrap().right_profile.is_none());
+}

@@ -21,6 +21,7 @@
 //! | `/vehicle/support_in_contact` | rows x supports | - (uint8: 1 closed, 0 open) |
 //! | `/vehicle/static_wheel_load` | wheels | N |
 //! | `/vehicle/profile/x`, `/vehicle/profile/r` | samples | m |
+//! | `/vehicle/profile_right/x`, `/vehicle/profile_right/r` (two rails) | samples | m |
 //!
 //! The group carries `wheels` (a label per wheel, e.g. `vehicle[0] wheel 1`), `wheel_vehicle`
 //! (the vehicle of each wheel), `supports` (a label per support); `/vehicle/dofs` carries
@@ -249,8 +250,27 @@ impl VehicleSets {
             &layout.profile_r,
             "m",
             "the rail's profile r(x) (sum of the irregularities), positive up (raises the rail \
-             surface); empty for a smooth rail",
+             surface); empty for a smooth rail; on two rails the left rail's",
         )?;
+        if let Some((x, r)) = &layout.right_profile {
+            let right = group
+                .create_group("profile_right")
+                .map_err(h5err("profile_right"))?;
+            fixed(
+                &right,
+                "x",
+                x,
+                "m",
+                "positions of the samples of the right rail's profile (two rails)",
+            )?;
+            fixed(
+                &right,
+                "r",
+                r,
+                "m",
+                "the right rail's profile r(x), positive up; empty for a smooth right rail",
+            )?;
+        }
         fixed(
             &group,
             "sleeper_x",
@@ -425,8 +445,11 @@ pub struct VehicleData {
     pub static_wheel_load: Vec<f64>,
     /// Rail profile samples: positions [m].
     pub profile_x: Vec<f64>,
-    /// Rail profile samples: values [m].
+    /// Rail profile samples: values [m] (two rails: the left rail's).
     pub profile_r: Vec<f64>,
+    /// Two rails: the right rail's profile samples, positions and values [m] (`None` in a
+    /// one-rail file).
+    pub right_profile: Option<(Vec<f64>, Vec<f64>)>,
     /// Sleeper positions [m].
     pub sleeper_x: Vec<f64>,
     /// Label of each unilateral support (hanging sleeper).
@@ -507,13 +530,22 @@ pub fn read_vehicles(path: &Path) -> Result<Option<VehicleData>> {
     } else {
         Vec::new()
     };
-    let profile = group.group("profile").map_err(|e| err("profile", e))?;
-    let profile_raw = |name: &str| -> Result<Vec<f64>> {
+    let samples = |group_name: &str, name: &str| -> Result<Vec<f64>> {
+        let profile = group.group(group_name).map_err(|e| err(group_name, e))?;
         let set = profile.dataset(name).map_err(|e| err(name, e))?;
         if set.size() == 0 {
             return Ok(Vec::new());
         }
         set.read_raw::<f64>().map_err(|e| err(name, e))
+    };
+    let profile_raw = |name: &str| samples("profile", name);
+    let right_profile = if group.link_exists("profile_right") {
+        Some((
+            samples("profile_right", "x")?,
+            samples("profile_right", "r")?,
+        ))
+    } else {
+        None
     };
     Ok(Some(VehicleData {
         rows,
@@ -529,6 +561,7 @@ pub fn read_vehicles(path: &Path) -> Result<Option<VehicleData>> {
         static_wheel_load: raw("static_wheel_load")?,
         profile_x: profile_raw("x")?,
         profile_r: profile_raw("r")?,
+        right_profile,
         sleeper_x: raw("sleeper_x")?,
         supports: read_list(&group, "supports", path)?,
         support_force: raw("support_force")?,

@@ -637,9 +637,14 @@ impl Simulation {
     pub fn vehicle_layout(&self) -> Option<crate::timedomain::VehicleLayout> {
         let mesh = &self.model.mesh;
         self.interaction.as_ref().map(|i| {
+            let left = &self.spec.interaction.profile;
+            // Two rails: the right rail's own surface, or the same as the left one.
+            let right = (self.model.rail_count() == 2)
+                .then(|| self.spec.interaction.right_profile.as_ref().unwrap_or(left));
             vehicle_record::layout(
                 i,
-                &self.spec.interaction.profile,
+                left,
+                right,
                 mesh.start(),
                 mesh.end(),
                 mesh.sleeper_positions(),

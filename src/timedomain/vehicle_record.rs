@@ -26,8 +26,12 @@ pub struct VehicleLayout {
     pub static_wheel_load: Vec<f64>,
     /// Positions [m] of the samples of the rail's profile (empty for a smooth rail).
     pub profile_x: Vec<f64>,
-    /// The rail's profile `r(x)` [m] at `profile_x` (positive up).
+    /// The rail's profile `r(x)` [m] at `profile_x` (positive up); on two rails the left
+    /// rail's.
     pub profile_r: Vec<f64>,
+    /// Two rails: the right rail's profile, its sample positions [m] and values [m] (positive
+    /// up; both empty for a smooth right rail); `None` on one rail.
+    pub right_profile: Option<(Vec<f64>, Vec<f64>)>,
     /// Sleeper positions [m] (for plots: contact force against position, sleepers marked).
     pub sleeper_x: Vec<f64>,
 }
@@ -199,10 +203,12 @@ impl VehicleBuffers {
 }
 
 /// The layout of the vehicles of `interaction` on a mesh from `start` to `end` [m] with
-/// sleepers at `sleeper_x` [m]; `profile` is the rail's profile.
+/// sleepers at `sleeper_x` [m]; `profile` is the rail's profile (on two rails the left one),
+/// `right_profile` the right rail's on two rails.
 pub fn layout(
     interaction: &Interaction,
     profile: &RailProfile,
+    right_profile: Option<&RailProfile>,
     start: f64,
     end: f64,
     sleeper_x: Vec<f64>,
@@ -235,6 +241,7 @@ pub fn layout(
         static_wheel_load: interaction.static_wheel_loads().to_vec(),
         profile_x,
         profile_r,
+        right_profile: right_profile.map(|p| sample_profile(p, start, end)),
         sleeper_x,
     }
 }
