@@ -186,21 +186,19 @@ impl<'a> PhysicalState<'a> {
     /// The whole physical displacement vector [m, rad] into `out` (as long as
     /// [`PhysicalState::dof_count`]). Allocation-free.
     pub fn displacement_into(&self, out: &mut [f64]) {
-        match self.transform {
-            None => out.copy_from_slice(self.displacement),
-            Some(t) => {
-                let (s, a) = self.displacement.split_at(t.family_dof_count());
-                t.backward(s, a, out, true);
-            }
-        }
+        self.vector_into(self.displacement, out);
     }
 
     /// The whole physical velocity vector [m/s, rad/s] into `out`. Allocation-free.
     pub fn velocity_into(&self, out: &mut [f64]) {
+        self.vector_into(self.velocity, out);
+    }
+
+    fn vector_into(&self, x: &[f64], out: &mut [f64]) {
         match self.transform {
-            None => out.copy_from_slice(self.velocity),
+            None => out.copy_from_slice(x),
             Some(t) => {
-                let (s, a) = self.velocity.split_at(t.family_dof_count());
+                let (s, a) = x.split_at(t.family_dof_count());
                 t.backward(s, a, out, true);
             }
         }
