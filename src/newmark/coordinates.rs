@@ -142,13 +142,7 @@ impl<'a> PhysicalState<'a> {
 
     #[inline(always)]
     fn component(&self, x: &[f64], dof: usize) -> f64 {
-        match self.transform {
-            None => x[dof],
-            Some(t) => {
-                let (s, a) = x.split_at(t.family_dof_count());
-                t.physical_component(s, a, dof)
-            }
-        }
+        physical_component(self.transform, x, dof)
     }
 
     /// Displacement of physical DOF `dof` [m, rad].
@@ -163,16 +157,24 @@ impl<'a> PhysicalState<'a> {
         self.component(self.velocity, dof)
     }
 
+    /// Entry `family_dof` of both family vectors `(symmetric, antisymmetric)` of the
+    /// displacement `T u` of a two-rail track with the map `transform`: stored as such when
+    /// the state is held by families, through `T` when it is physical (the faer reference).
+    #[inline(always)]
+    pub fn family_components(&self, transform: &FamilyTransform, family_dof: usize) -> (f64, f64) {
+        match self.transform {
+            Some(t) => {
+                let x = self.displacement;
+                (x[family_dof], x[t.family_dof_count() + family_dof])
+            }
+            None => transform.family_components(self.displacement, family_dof),
+        }
+    }
+
     /// The physical displacement vector [m, rad] when the state is held physically (`None`
     /// for families: see [`PhysicalState::displacement_into`]).
     pub fn physical_displacement(&self) -> Option<&'a [f64]> {
         self.transform.is_none().then_some(self.displacement)
-    }
-
-    /// The displacement in family coordinates `T u` and the map, when the state is held by
-    /// families (`None` when physical).
-    pub fn family_displacement(&self) -> Option<(FamilyTransform, &'a [f64])> {
-        self.transform.map(|t| (t, self.displacement))
     }
 
     /// Number of physical DOFs.
@@ -215,5 +217,18 @@ impl<'a> PhysicalState<'a> {
     pub fn displacement_samples_are_finite(&self) -> bool {
         let u = self.displacement;
         u[0].is_finite() && u[u.len() / 2].is_finite() && u[u.len() - 1].is_finite()
+    }
+}
+
+/// Physical component `dof` of the vector `x` held in the coordinates of `transform` (`None`:
+/// physical; families: through `T^-1`).
+#[inline(always)]
+pub(super) fn physical_component(transform: Option<FamilyTransform>, x: &[f64], dof: usize) -> f64 {
+    match transform {
+        None => x[dof],
+        Some(t) => {
+            let (s, a) = x.split_at(t.family_dof_count());
+            t.physical_component(s, a, dof)
+        }
     }
 }

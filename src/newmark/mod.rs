@@ -255,21 +255,21 @@ fn update_generic<A: MultiplyAdd>(state: State<'_>, coefficients: [f64; 6], dt: 
     }
 }
 
+/// The factored effective stiffness with the product `M p + C q` of the same structure.
 enum Solver {
-    Faer(FaerCholesky),
-    Chain(ChainSolver),
-    Families(Box<FamilySolver>),
-}
-
-enum RightHandSide {
-    General {
+    /// faer's Cholesky, the right-hand side by sparse products.
+    Faer {
+        solver: FaerCholesky,
         mass: CscMatrix<f64>,
         damping: CscMatrix<f64>,
     },
-    Chain(ChainPairProduct),
-    /// The product is the family solver's ([`FamilySolver::family_product`]), in family
-    /// coordinates.
-    Families,
+    /// The twisted block chain and its fused product.
+    Chain {
+        solver: ChainSolver,
+        product: ChainPairProduct,
+    },
+    /// The two families' chains and products, in family coordinates.
+    Families(Box<FamilySolver>),
 }
 
 /// The Newmark integrator of one semi-discrete model: factored effective stiffness and state.
@@ -277,7 +277,6 @@ pub struct Newmark {
     parameters: NewmarkParameters,
     coefficients: [f64; 6],
     solver: Solver,
-    right_hand_side: RightHandSide,
     /// The state `u`, `v`, `a` and the combined `p`, `q` (module docs), in the solver's
     /// coordinates: physical, or the families' `T x` (`families` module docs).
     displacement: Vec<f64>,
@@ -312,7 +311,7 @@ impl Newmark {
         parameters.validate()?;
         let coefficients = parameters.coefficients();
         let n = stiffness.dim();
-        let (solver, right_hand_side) = match solver {
+        let solver = match solver {
             SolverKind::FaerCholesky => {
                 let (mass, damping) = (mass.csc(), damping.csc());
                 let effective = effective_stiffness(
@@ -322,13 +321,11 @@ impl Newmark {
                     coefficients[0],
                     coefficients[1],
                 );
-                (
-                    Solver::Faer(FaerCholesky::new(&effective)?),
-                    RightHandSide::General {
-                        mass: mass.clone(),
-                        damping: damping.clone(),
-                    },
-                )
+                Solver::Faer {
+                    solver: FaerCholesky::new(&effective)?,
+                    mass: mass.clone(),
+                    damping: damping.clone(),
+                }
             }
             SolverKind::BlockChain => {
                 let extracted;
@@ -347,19 +344,13 @@ impl Newmark {
                     }
                 };
                 let effective = ChainMatrix::combination(k, coefficients[1], c, coefficients[0], m);
-                (
-                    Solver::Chain(ChainSolver::new(&effective)?),
-                    RightHandSide::Chain(ChainPairProduct::new(m, c)),
-                )
+                Solver::Chain {
+                    solver: ChainSolver::new(&effective)?,
+                    product: ChainPairProduct::new(m, c),
+                }
             }
         };
-        Ok(Self::from_parts(
-            parameters,
-            coefficients,
-            solver,
-            right_hand_side,
-            n,
-        ))
+        Ok(Self::from_parts(parameters, coefficients, solver, n))
     }
 
     /// As [`Newmark::new`] for a two-rail track, solved exactly by its symmetric and
@@ -388,7 +379,6 @@ impl Newmark {
             parameters,
             coefficients,
             Solver::Families(Box::new(solver)),
-            RightHandSide::Families,
             n,
         );
         for v in [
@@ -409,14 +399,12 @@ impl Newmark {
         parameters: NewmarkParameters,
         coefficients: [f64; 6],
         solver: Solver,
-        right_hand_side: RightHandSide,
         n: usize,
     ) -> Self {
         Newmark {
             parameters,
             coefficients,
             solver,
-            right_hand_side,
             displacement: vec![0.0; n],
             velocity: vec![0.0; n],
             acceleration: vec![0.0; n],
@@ -523,37 +511,38 @@ impl Newmark {
     /// displacement (swapped in) for the physical solvers, the families' vector in `work` for
     /// families (swapped in by the state update). Allocation-free.
     fn solve_step(&mut self, add_force: impl FnOnce(&mut LoadVector<'_>)) {
-        if let Solver::Families(solver) = &mut self.solver {
-            // Family coordinates throughout (`families` module docs): the products' output is
-            // the families' right-hand side, the loads enter through `T^-T`.
-            solver.family_product(&self.combined_mass, &self.combined_damping, &mut self.work);
-            let transform = solver.transform();
-            {
-                let (s, a) = self.work.split_at_mut(transform.family_dof_count());
-                add_force(&mut LoadVector::families(transform, s, a));
+        match &mut self.solver {
+            Solver::Families(solver) => {
+                // Family coordinates throughout (`families` module docs): the products' output
+                // is the families' right-hand side, the loads enter through `T^-T`.
+                solver.family_product(&self.combined_mass, &self.combined_damping, &mut self.work);
+                let transform = solver.transform();
+                {
+                    let (s, a) = self.work.split_at_mut(transform.family_dof_count());
+                    add_force(&mut LoadVector::families(transform, s, a));
+                }
+                solver.solve_family_in_place(&mut self.work);
             }
-            solver.solve_family_in_place(&mut self.work);
-            return;
-        }
-        match &self.right_hand_side {
-            RightHandSide::Chain(product) => {
-                product.apply(&self.combined_mass, &self.combined_damping, &mut self.work)
+            Solver::Chain { solver, product } => {
+                product.apply(&self.combined_mass, &self.combined_damping, &mut self.work);
+                add_force(&mut LoadVector::physical(&mut self.work));
+                solver.solve_in_place(&mut self.work);
+                // The solution is the new displacement (the old one is not needed).
+                std::mem::swap(&mut self.displacement, &mut self.work);
             }
-            RightHandSide::General { mass, damping } => {
+            Solver::Faer {
+                solver,
+                mass,
+                damping,
+            } => {
                 self.work.fill(0.0);
                 csc_mul_add(mass, &self.combined_mass, &mut self.work);
                 csc_mul_add(damping, &self.combined_damping, &mut self.work);
+                add_force(&mut LoadVector::physical(&mut self.work));
+                solver.solve_in_place(&mut self.work);
+                std::mem::swap(&mut self.displacement, &mut self.work);
             }
-            RightHandSide::Families => unreachable!("families are solved above"),
         }
-        add_force(&mut LoadVector::physical(&mut self.work));
-        match &mut self.solver {
-            Solver::Chain(solver) => solver.solve_in_place(&mut self.work),
-            Solver::Faer(solver) => solver.solve_in_place(&mut self.work),
-            Solver::Families(_) => unreachable!("families are solved above"),
-        }
-        // The solution is the new displacement: swap it in (the old one is not needed).
-        std::mem::swap(&mut self.displacement, &mut self.work);
     }
 
     /// The displacement of the step being taken [m, rad], between [`Newmark::predict`] and
@@ -619,12 +608,12 @@ impl Newmark {
     pub fn set_fma(&mut self, fma: bool) {
         self.fma = fma && has_fma();
         match &mut self.solver {
-            Solver::Chain(solver) => solver.set_fma(fma),
+            Solver::Chain { solver, product } => {
+                solver.set_fma(fma);
+                product.set_fma(fma);
+            }
             Solver::Families(solver) => solver.set_fma(fma),
-            Solver::Faer(_) => {}
-        }
-        if let RightHandSide::Chain(product) = &mut self.right_hand_side {
-            product.set_fma(fma);
+            Solver::Faer { .. } => {}
         }
     }
 
@@ -668,8 +657,8 @@ impl Newmark {
     /// of the model to a unit local force, once at setup). Allocation-free.
     pub fn solve_effective(&mut self, rhs: &mut [f64]) {
         match &mut self.solver {
-            Solver::Chain(solver) => solver.solve_in_place(rhs),
-            Solver::Faer(solver) => solver.solve_in_place(rhs),
+            Solver::Chain { solver, .. } => solver.solve_in_place(rhs),
+            Solver::Faer { solver, .. } => solver.solve_in_place(rhs),
             Solver::Families(solver) => solver.solve_in_place(rhs),
         }
     }
@@ -686,7 +675,7 @@ impl Newmark {
     /// [`Newmark::predict`] and [`Newmark::commit`], and before `predict`).
     pub fn velocity_offset(&self, dof: usize) -> f64 {
         let (dt, gamma) = (self.parameters.time_step, self.parameters.gamma);
-        let at = |x: &[f64]| PhysicalState::new(self.family_transform(), x, x).displacement(dof);
+        let at = |x: &[f64]| coordinates::physical_component(self.family_transform(), x, dof);
         at(&self.velocity) + dt * (1.0 - gamma) * at(&self.acceleration)
             - dt * gamma * at(&self.combined_mass)
     }

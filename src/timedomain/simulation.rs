@@ -482,6 +482,7 @@ impl Simulation {
             Some(interaction) => interaction.step(&mut self.newmark, t, add_loads)?,
             None => self.newmark.step(add_loads),
         }
+        // The one-rail pads' branches (empty on two rails, whose state may be the families').
         if let Some(u) = self.newmark.state().physical_displacement() {
             self.pad_branches.update(u);
         }

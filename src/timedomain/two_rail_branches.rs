@@ -177,25 +177,11 @@ impl FamilyPadBranches {
     /// Allocation-free.
     pub fn update(&mut self, state: &PhysicalState<'_>) {
         let [s, a] = &mut self.family;
-        // Only the pads' DOFs of the family vectors are read: straight from a state held by
-        // families, else through `T`.
-        let n = self.transform.family_dof_count();
-        match (state.family_displacement(), state.physical_displacement()) {
-            (Some((_, x)), _) => {
-                for &(r, z) in &self.pads {
-                    for dof in [r, z] {
-                        (s[dof], a[dof]) = (x[dof], x[n + dof]);
-                    }
-                }
+        // Only the pads' DOFs of the family vectors are read.
+        for &(r, z) in &self.pads {
+            for dof in [r, z] {
+                (s[dof], a[dof]) = state.family_components(&self.transform, dof);
             }
-            (None, Some(x)) => {
-                for &(r, z) in &self.pads {
-                    for dof in [r, z] {
-                        (s[dof], a[dof]) = self.transform.family_components(x, dof);
-                    }
-                }
-            }
-            (None, None) => unreachable!("a state is held physically or by families"),
         }
         for (b, x) in self.branches.iter_mut().zip(&self.family) {
             b.update(x);
