@@ -56,20 +56,7 @@ fn decay_rate_from_scenario_and_from_a_hammer_result_file() {
         .exists());
     let ran = cli::run_args_in(dir.path(), &["run", s]);
     assert_eq!(ran.code, 0, "{}", ran.stderr);
-    let ran = cli::run_args_in(
-        dir.path(),
-        &[
-            "decay-rate",
-            "decay_rate_hammer.h5",
-            "--third-octave",
-            "--json",
-            "--to",
-            "2900",
-        ],
-    );
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
-    let r: Value = serde_json::from_str(&ran.stdout).unwrap();
-    assert_eq!(r["source"], "time-domain");
+    let r = common::hammer_file_third_octave_rate(dir.path());
     common::assert_hammer_rate_is_floquets(&r);
     let bands = r["frequency_hz"].as_array().unwrap();
     for (i, band) in bands.iter().enumerate() {

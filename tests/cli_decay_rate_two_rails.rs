@@ -9,7 +9,6 @@
 mod common;
 
 use common::cli;
-use serde_json::Value;
 
 const HAMMER: &str = include_str!("../scenarios/decay_rate_hammer.toml");
 
@@ -41,20 +40,7 @@ fn decay_rate_of_a_two_rail_hammer_run_is_the_loaded_rails() {
         "{titles:?}"
     );
     assert!(!titles.iter().any(|t| t.contains("per rail")), "{titles:?}");
-    let ran = cli::run_args_in(
-        dir.path(),
-        &[
-            "decay-rate",
-            "decay_rate_hammer.h5",
-            "--third-octave",
-            "--json",
-            "--to",
-            "2900",
-        ],
-    );
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
-    let r: Value = serde_json::from_str(&ran.stdout).unwrap();
-    assert_eq!(r["source"], "time-domain");
+    let r = common::hammer_file_third_octave_rate(dir.path());
     assert_eq!(r["loaded_rail"], "right");
     common::assert_hammer_rate_is_floquets(&r);
     let ran = cli::run_args_in(

@@ -229,21 +229,8 @@ fn fe_receptance_writes_the_receptance() {
 }
 
 fn assert_rejected(text: &str, needles: &[&str]) {
-    for command in [
-        vec!["static"],
-        vec![
-            "fe-receptance",
-            "--at",
-            "0",
-            "--from",
-            "10",
-            "--to",
-            "20",
-            "--step",
-            "10",
-        ],
-    ] {
-        let o = cli::run(text, &command);
+    for command in [&["static"][..], &cli::SHORT_FE_RECEPTANCE] {
+        let o = cli::run(text, command);
         o.assert_refused(&format!("{command:?}: "), needles);
         assert!(!o.out_exists(), "an output file was written");
     }

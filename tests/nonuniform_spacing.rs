@@ -181,25 +181,7 @@ at = 0.1
 #[test]
 fn impulse_fft_on_an_uneven_mesh_equals_fe_receptance() {
     let dt = 2.0e-5;
-    let run = format!(
-        r#"
-[mesh]
-sleepers = 101
-elements_per_span = 6
-absorbing_length = 12.0
-[time]
-step = {dt}
-duration = 0.25
-[[load]]
-kind = "impulse"
-shape = "half-sine"
-peak = 1.0e4
-duration = 2.0e-4
-at = 0.0
-[output]
-probes = [0.0, 1.5]
-"#
-    );
+    let run = common::hammer_101_sleepers(dt);
     let spans = spans(100);
     let scenario = parse(&text(&spans, &run)).unwrap();
     let (simulation, rec) = common::simulate(&scenario);
@@ -230,17 +212,7 @@ fn bad_spacing_lists_are_clear_errors_with_exit_code_2() {
     let run = "[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_length = 6.0\n[time]\n\
                step = 1.0e-4\nduration = 0.01\n[[load]]\nkind = \"moving\"\nforce = 1.0e5\n\
                speed = 0.0\nstart = 0.0\n";
-    let fe = [
-        "fe-receptance",
-        "--at",
-        "0",
-        "--from",
-        "10",
-        "--to",
-        "20",
-        "--step",
-        "10",
-    ];
+    let fe = cli::SHORT_FE_RECEPTANCE;
     for args in [&["run"][..], &["static"], &fe] {
         assert_rejected(
             &text(&spans(39), run),

@@ -159,22 +159,7 @@ at = 0.0
 fn impulse_fft_on_a_non_uniform_track_equals_fe_receptance() {
     let dt = 2.0e-5;
     let scenario = euler(&format!(
-        r#"
-[mesh]
-sleepers = 101
-elements_per_span = 6
-absorbing_length = 12.0
-[time]
-step = {dt}
-duration = 0.25
-[[load]]
-kind = "impulse"
-shape = "half-sine"
-peak = 1.0e4
-duration = 2.0e-4
-at = 0.0
-[output]
-probes = [0.0, 1.5]
+        r#"{}
 [[zone]]
 sleepers = [1, 7]
 ballast.stiffness = 9.0e7
@@ -182,7 +167,8 @@ ballast.stiffness = 9.0e7
 cov = 0.2
 correlation_length = 2.0
 seed = 5
-"#
+"#,
+        common::hammer_101_sleepers(dt)
     ));
     let spec = scenario.run.as_ref().unwrap();
     let (simulation, rec) = common::simulate(&scenario);

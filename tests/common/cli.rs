@@ -129,3 +129,17 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     paths.sort();
     paths
 }
+
+/// The arguments of a short `fe-receptance` (two frequencies above the middle sleeper), for
+/// the checks that a command refuses a scenario.
+pub const SHORT_FE_RECEPTANCE: [&str; 9] = [
+    "fe-receptance",
+    "--at",
+    "0",
+    "--from",
+    "10",
+    "--to",
+    "20",
+    "--step",
+    "10",
+];

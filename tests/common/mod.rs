@@ -322,3 +322,50 @@ pub fn assert_symmetric_car_equals_half_car(
     assert!(worst_force < relative * scale);
     assert!(worst_dof < relative * dof_scale);
 }
+
+/// The run tables of the hammer checks on 101 sleepers (6 elements per span, 12 m absorbing
+/// ends, a 0.2 ms half-sine of 10 kN above the middle sleeper, 0.25 s at `dt` [s], probes at 0
+/// and 1.5 m).
+pub fn hammer_101_sleepers(dt: f64) -> String {
+    format!(
+        r#"
+[mesh]
+sleepers = 101
+elements_per_span = 6
+absorbing_length = 12.0
+[time]
+step = {dt}
+duration = 0.25
+[[load]]
+kind = "impulse"
+shape = "half-sine"
+peak = 1.0e4
+duration = 2.0e-4
+at = 0.0
+[output]
+probes = [0.0, 1.5]
+"#
+    )
+}
+
+/// `trackdyn decay-rate decay_rate_hammer.h5 --third-octave --json --to 2900` in `dir` (the
+/// result of `scenarios/decay_rate_hammer.toml` run there), required to succeed from the
+/// time-domain record: the document it prints.
+#[track_caller]
+pub fn hammer_file_third_octave_rate(dir: &Path) -> serde_json::Value {
+    let ran = cli::run_args_in(
+        dir,
+        &[
+            "decay-rate",
+            "decay_rate_hammer.h5",
+            "--third-octave",
+            "--json",
+            "--to",
+            "2900",
+        ],
+    );
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let r: serde_json::Value = serde_json::from_str(&ran.stdout).unwrap();
+    assert_eq!(r["source"], "time-domain");
+    r
+}
