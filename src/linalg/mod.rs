@@ -9,6 +9,8 @@
 //! ([`crate::newmark`]) factors and multiplies them.
 
 pub mod chain;
+#[cfg(test)]
+pub(crate) mod kernel_tests;
 pub mod kernels;
 pub mod layout;
 pub mod reference;

@@ -325,3 +325,7 @@ impl FamilyTransform {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "families_tests.rs"]
+mod tests;
