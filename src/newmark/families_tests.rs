@@ -196,7 +196,7 @@ fn check_family_solver(
 /// bound `2 gamma_64 |T|^T (|M'| |T| |p| + |C'| |T| |q|)`.
 #[test]
 fn family_solver_of_a_mesh_equals_dense_solve_of_the_two_rail_matrices() {
-    let mut rng = Rng::new(0xFA31_1E5);
+    let mut rng = Rng::new(0x0FA3_11E5);
     let (mut cases, mut fused_differs) = (0, 0);
     for nodes in NODE_COUNTS.filter(|n| n % 2 == 1) {
         let spans = nodes - 1;
@@ -250,7 +250,7 @@ fn family_solver_of_a_mesh_equals_dense_solve_of_the_two_rail_matrices() {
 /// twisted factors of each family's `K + a1 C + a0 M` and the fused products of `M`, `C`.
 #[test]
 fn family_solver_equals_dense_solve_on_every_node_count_3_to_40() {
-    let mut rng = Rng::new(0xFA31_1E5_0E7E);
+    let mut rng = Rng::new(0x0FA3_11E5_0E7E);
     let (mut cases, mut fused_differs) = (0, 0);
     for nodes in NODE_COUNTS {
         for layout in sleeper_layouts(&mut rng, nodes) {
