@@ -5,9 +5,10 @@
 //! which is what makes the contact problem of a time step well posed (see
 //! [`crate::newmark::local`]).
 //!
-//! - Hertz (`vehicle.md`): `F = C_H delta^(3/2)` for `delta > 0`, else 0 (loss of contact), with
-//!   the Hertz constant `C_H` [N/m^1.5], or from the wheel radius through the empirical
-//!   `G = 3.86e-8 R^-0.115` [m/N^(2/3)] of a new tread (Jenkins et al. 1974), `C_H = G^(-3/2)`.
+//! - Hertz (`docs/models/vehicle.md`): `F = C_H delta^(3/2)` for `delta > 0`, else 0 (loss of
+//!   contact), with the Hertz constant `C_H` [N/m^1.5], or from the wheel radius through the
+//!   empirical `G = 3.86e-8 R^-0.115` [m/N^(2/3)] of a new tread (Jenkins et al. 1974),
+//!   `C_H = G^(-3/2)`.
 //! - Linear: `F = k delta + c delta_rate`; with `tension = false` the force is
 //!   `max(0, k delta + c delta_rate)` for `delta > 0` and 0 for `delta <= 0` (a unilateral
 //!   spring-dashpot: it never pulls). `c = 0` for a wheel; a hanging sleeper's ballast has the
@@ -24,7 +25,7 @@
 use crate::error::{require_non_negative, require_positive, Result};
 
 /// Coefficient of the empirical Hertz flexibility of a new (conical) tread,
-/// `G = 3.86e-8 R^-0.115` [m/N^(2/3)], R in metres (Jenkins et al. 1974, `vehicle.md`).
+/// `G = 3.86e-8 R^-0.115` [m/N^(2/3)], R in metres (Jenkins et al. 1974, `docs/models/vehicle.md`).
 pub const NEW_TREAD_G_COEFFICIENT: f64 = 3.86e-8;
 /// Exponent of the wheel radius in [`NEW_TREAD_G_COEFFICIENT`]'s formula.
 pub const NEW_TREAD_G_EXPONENT: f64 = -0.115;
@@ -65,7 +66,8 @@ pub struct GraphPoint {
 
 impl ContactLaw {
     /// The Hertz law of a new tread of wheel radius `wheel_radius` [m]:
-    /// `C_H = (3.86e-8 R^-0.115)^(-3/2)` (1.153e11 N/m^1.5 at R = 0.46 m, `vehicle.md`).
+    /// `C_H = (3.86e-8 R^-0.115)^(-3/2)` (1.153e11 N/m^1.5 at R = 0.46 m,
+    /// `docs/models/vehicle.md`).
     pub fn hertz_from_wheel_radius(wheel_radius: f64) -> Result<Self> {
         require_positive("contact.wheel_radius", wheel_radius, "[m]")?;
         let g = NEW_TREAD_G_COEFFICIENT * wheel_radius.powf(NEW_TREAD_G_EXPONENT);
@@ -157,7 +159,7 @@ impl ContactLaw {
     }
 
     /// The linearised stiffness [N/m] about the static force `force` [N]: Hertz
-    /// `1.5 C_H^(2/3) F^(1/3)` (`vehicle.md`: 1.65 GN/m at 100 kN), linear `k`.
+    /// `1.5 C_H^(2/3) F^(1/3)` (`docs/models/vehicle.md`: 1.65 GN/m at 100 kN), linear `k`.
     pub fn linearised_stiffness(&self, force: f64) -> f64 {
         match *self {
             ContactLaw::Hertz { constant } => {
@@ -271,7 +273,7 @@ impl ContactLaw {
 mod tests {
     use super::*;
 
-    /// `vehicle.md`: C_H = 1.153e11 N/m^1.5 for R = 0.46 m (new tread).
+    /// `docs/models/vehicle.md`: C_H = 1.153e11 N/m^1.5 for R = 0.46 m (new tread).
     #[test]
     fn hertz_constant_of_a_046_m_wheel_is_1_153e11() {
         let ContactLaw::Hertz { constant } = ContactLaw::hertz_from_wheel_radius(0.46).unwrap()
@@ -281,10 +283,10 @@ mod tests {
         assert!((constant / 1.153e11 - 1.0).abs() < 1e-3, "{constant:e}");
     }
 
-    /// `vehicle.md`: static deflections 57 / 75 / 91 / 106 µm and linearised stiffnesses
-    /// 1.31 / 1.50 / 1.65 / 1.78 GN/m at 50 / 75 / 100 / 125 kN with C_H = 1.153e11.
+    /// `docs/models/vehicle.md`: static deflections 57 / 75 / 91 / 106 µm and linearised
+    /// stiffnesses 1.31 / 1.50 / 1.65 / 1.78 GN/m at 50 / 75 / 100 / 125 kN with C_H = 1.153e11.
     #[test]
-    fn hertz_static_deflection_and_stiffness_match_the_notes() {
+    fn hertz_static_deflection_and_stiffness_match_the_documented_values() {
         let law = ContactLaw::Hertz { constant: 1.153e11 };
         for (load, deflection, stiffness) in [
             (50e3, 57e-6, 1.31e9),

@@ -156,7 +156,7 @@ pub fn fft_receptance(
 
 /// Frequency `(2 / dt) tan(w dt / 2) / 2 pi` [Hz] at which the semi-discrete model responds in a
 /// Newmark average-acceleration (trapezoidal) run with time step `dt` [s] at `frequency_hz`
-/// (physics notes, "Time-domain facts worth knowing").
+/// (`docs/models/physics.md`, "Time domain: facts worth knowing").
 pub fn trapezoidal_warped_frequency(frequency_hz: f64, time_step: f64) -> f64 {
     let omega = 2.0 * std::f64::consts::PI * frequency_hz;
     (2.0 / time_step) * (omega * time_step / 2.0).tan() / (2.0 * std::f64::consts::PI)

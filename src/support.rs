@@ -3,7 +3,8 @@
 //!
 //! The pad (complex stiffness `k_p*(w)` from its law, [`crate::pad`]) is in series with its
 //! seat: the sleeper's share of mass `m_s` on the ballast's share (`k_b`, `c_b`, `eta_b`), or a
-//! seat that does not move. With time dependence `exp(+i w t)` (paper eq. 2.7, physics notes):
+//! seat that does not move. With time dependence `exp(+i w t)` (paper eq. 2.7,
+//! `docs/models/physics.md`, "Conventions"):
 //!
 //! ```text
 //! Delta(w) = k_p*(w) (k_b* - w^2 m_s + i w c_b) / (k_p*(w) + k_b* - w^2 m_s + i w c_b)
@@ -208,10 +209,10 @@ mod tests {
     use super::*;
     use crate::track::Track;
 
-    /// Per-rail values of the physics notes: m_s = 144.998 kg, k_b = 1.7995e8 N/m,
-    /// c_b = 8.201e4 N s/m.
+    /// Per-rail values of `docs/models/physics.md` ("The model"): m_s = 144.998 kg,
+    /// k_b = 1.7995e8 N/m, c_b = 8.201e4 N s/m.
     #[test]
-    fn half_track_support_matches_physics_notes() {
+    fn half_track_support_is_half_the_sleeper_on_half_its_ballast() {
         let Seat::Sprung {
             mass,
             ballast_stiffness,
@@ -235,7 +236,7 @@ mod tests {
         assert_eq!(d.im, 0.0);
     }
 
-    /// 277.2 Hz: sqrt((k_b + k_p)/m_s)/2pi, physics notes.
+    /// 277.2 Hz: sqrt((k_b + k_p)/m_s)/2pi (`docs/models/physics.md`; the paper prints 277.0).
     #[test]
     fn sleeper_resonance_is_277_2_hz() {
         let f = Track::paper_table1()

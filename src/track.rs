@@ -3,9 +3,9 @@
 //! With one rail ([`Rails::One`]) the model is the paper's half-track: one rail on discrete
 //! supports, each support a pad in series with **half** a sleeper resting on **half** the
 //! sleeper's ballast bed (the two rails share each sleeper symmetrically;
-//! `../shared/notes/physics.md`, "The model"). With two rails ([`Rails::Two`]) both rails rest on
-//! whole sleepers that bounce and roll (`two_rails.md`); for equal rails the track splits into
-//! a symmetric and an antisymmetric motion, each a one-rail periodic problem
+//! `docs/models/physics.md`, "The model"). With two rails ([`Rails::Two`]) both rails rest on
+//! whole sleepers that bounce and roll (`docs/models/two_rails.md`); for equal rails the track
+//! splits into a symmetric and an antisymmetric motion, each a one-rail periodic problem
 //! ([`Track::families`]). The fields of [`Sleeper`] and [`Ballast`] describe the **whole**
 //! sleeper, as a user measures it; the per-rail values are derived by [`Track::support`] and
 //! [`Track::antisymmetric_support`].
@@ -35,7 +35,8 @@ pub enum BeamTheory {
     Timoshenko {
         /// Shear modulus `G` [Pa].
         shear_modulus: f64,
-        /// Shear coefficient `kappa` [-] (0.4 for vertical bending of UIC60 in the notes).
+        /// Shear coefficient `kappa` [-] (0.4 for vertical bending of UIC60,
+        /// `docs/models/physics.md`).
         shear_coefficient: f64,
         /// Cross-section area `A` [m^2]; the rail's density is `mass_per_length / area`.
         area: f64,
@@ -117,7 +118,8 @@ impl Rail {
     }
 
     /// Frequency of the first pinned-pinned mode of an Euler-Bernoulli span of length
-    /// `span` [m]: `(pi / l)^2 sqrt(EI / mu) / (2 pi)` [Hz] (physics notes, 1422.4 Hz).
+    /// `span` [m]: `(pi / l)^2 sqrt(EI / mu) / (2 pi)` [Hz] (1422.4 Hz for Table 1,
+    /// `docs/models/physics.md`).
     pub fn euler_pinned_pinned_hz(&self, span: f64) -> f64 {
         let pi = std::f64::consts::PI;
         (pi / span).powi(2) * (self.bending_stiffness() / self.mass_per_length).sqrt() / (2.0 * pi)
@@ -377,7 +379,8 @@ impl Track {
     }
 
     /// Table 1 with both rails on whole sleepers that bounce and roll (`l_P = 1.435 m`, roll
-    /// inertia `m l_S^2 / 12`, ballast a Winkler bed along the sleeper; `two_rails.md`).
+    /// inertia `m l_S^2 / 12`, ballast a Winkler bed along the sleeper;
+    /// `docs/models/two_rails.md`).
     pub fn paper_table1_two_rails() -> Self {
         let mut track = Self::paper_table1();
         track.rails = Rails::Two;
@@ -385,7 +388,7 @@ impl Track {
     }
 
     /// Table 1 with the rail as a Timoshenko beam: UIC60 steel, density 7850 kg/m^3,
-    /// `G = 8.1e10 Pa`, `kappa = 0.4` (physics notes).
+    /// `G = 8.1e10 Pa`, `kappa = 0.4` (`docs/models/physics.md`, "The model").
     pub fn paper_table1_timoshenko() -> Self {
         let mut track = Self::paper_table1();
         track.rail.beam = BeamTheory::Timoshenko {
@@ -436,10 +439,11 @@ impl Track {
         }
     }
 
-    /// The per-rail support of the antisymmetric motion of a two-rail track (`two_rails.md`):
-    /// the seat moves `a theta` (`a = l_P / 2`), so per rail it carries the mass `J / (2 a^2)`
-    /// on `k_theta / (2 a^2)`, `c_theta / (2 a^2)`; a sleeper that cannot roll holds the seats
-    /// (a fixed seat). `None` when the roll data are missing (see [`Track::validate`]).
+    /// The per-rail support of the antisymmetric motion of a two-rail track
+    /// (`docs/models/two_rails.md`): the seat moves `a theta` (`a = l_P / 2`), so per rail it
+    /// carries the mass `J / (2 a^2)` on `k_theta / (2 a^2)`, `c_theta / (2 a^2)`; a sleeper that
+    /// cannot roll holds the seats (a fixed seat). `None` when the roll data are missing (see
+    /// [`Track::validate`]).
     pub fn antisymmetric_support(&self) -> Option<Support> {
         let seat = if self.sleeper.roll {
             let a = 0.5 * self.sleeper.rail_seat_distance;
@@ -471,7 +475,7 @@ impl Track {
 
     /// The wave families of the track: one ([`Motion::Single`]) for one rail; for two equal
     /// rails the symmetric and the antisymmetric motion, each a one-rail problem with its own
-    /// support (`two_rails.md`, "Decomposition").
+    /// support (`docs/models/two_rails.md`, "Decomposition").
     pub fn families(&self) -> Vec<Family> {
         match self.rails {
             Rails::One => vec![Family {

@@ -6,7 +6,8 @@
 //!
 //! Used to check receptances of the finite-element track against the Floquet solver, and to
 //! separate time-step error from mesh error: Newmark's trapezoidal rule reproduces this
-//! receptance at the warped frequency `w_d = (2 / dt) tan(w dt / 2)` (physics notes).
+//! receptance at the warped frequency `w_d = (2 / dt) tan(w dt / 2)`
+//! (`docs/models/physics.md`, "Time domain: facts worth knowing").
 //!
 //! A viscoelastic pad adds its Maxwell branches, `sum k_i i w tau_i / (1 + i w tau_i)`, between
 //! the rail and sleeper DOFs of every pad (the long-term spring and the dashpot are in `K` and

@@ -1,6 +1,6 @@
 //! The rail pad in the time domain: its law as a Prony series (`k_inf`, a parallel dashpot `c`
 //! and Maxwell branches `k_i`, `tau_i`), and the branch forces as internal forces of the
-//! Newmark step (`pads.md`, "Laws that work the same way in both solvers").
+//! Newmark step (`docs/models/pads.md`, "Laws that work the same way in both solvers").
 //!
 //! [`TimeDomainPad`] is the pad as a run integrates it: a Maxwell or Kelvin-Voigt pad is its own
 //! Prony series (at its temperature, `tau_i -> a_T tau_i`, and preload, every stiffness scaled by

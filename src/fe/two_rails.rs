@@ -1,4 +1,4 @@
-//! The assembled model of a two-rail track (`../shared/notes/two_rails.md`): both rails meshed
+//! The assembled model of a two-rail track (`docs/models/two_rails.md`): both rails meshed
 //! alike, each sleeper a rigid body that bounces and (unless `sleeper.roll = false`) rolls, the
 //! pads at the seats `y = -a` (left) and `y = +a` (right), `a = l_P / 2`.
 //!

@@ -2,7 +2,7 @@
 //!
 //! State vector `s = [w, phi, M, V]`: displacement, section rotation (Euler-Bernoulli:
 //! `phi = w'`), bending moment `M = EI phi'` and shear force (Timoshenko `V = K (w' - phi)`,
-//! Euler-Bernoulli `V = -EI w'''`), physics notes "Cell transfer matrix". With time
+//! Euler-Bernoulli `V = -EI w'''`), `docs/models/physics.md`, "Methods". With time
 //! dependence `exp(+i w t)`, `m(w) = mu w^2 - i w eta` (inertia and viscous damping per length)
 //! and `J(w) = rho I w^2` (rotary inertia), eq. (2.1) becomes the first-order system
 //!

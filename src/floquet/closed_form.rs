@@ -1,5 +1,6 @@
 //! The paper's closed-form dispersion relation (3.11) for an Euler-Bernoulli rail on discrete
-//! supports, in dimensional form with the misprints corrected (physics notes):
+//! supports, in dimensional form with the misprints corrected
+//! (`docs/models/physics.md`, "Misprints in the paper"):
 //!
 //! ```text
 //! k^4 = (mu w^2 - i w eta) / EI*,   D = Delta(w) / (4 EI* k^3)

@@ -1,6 +1,6 @@
 //! Steady state of a point load moving along the **infinite periodic track**: the exact
 //! Floquet-Bloch wavenumber superposition (Belotserkovskiy 1996; Sheng, Jones and Thompson,
-//! J. Sound Vib. 2005; `../shared/notes/moving_loads.md`).
+//! J. Sound Vib. 2005; `docs/models/moving_loads.md`).
 //!
 //! # The load and the conventions
 //! A downward point force `F cos(W t)` (`W = 2 pi f`, `f = 0`: a constant force) moves at speed

@@ -1,9 +1,9 @@
-//! Exact receptance of the **infinite** periodic track by the wave method (physics notes,
-//! "Exact receptance of the infinite track"): to the right of a unit force the rail's state is
-//! a combination of the two Floquet waves that decay towards `+x`, to its left of the two that
-//! decay towards `-x`; continuity of `w, phi, M` and the jump of `V` by the force give four
-//! equations for the four amplitudes. Sleeper `n` moves `T(w) w_rail(n l)` with the support's
-//! transmissibility `T`.
+//! Exact receptance of the **infinite** periodic track by the wave method
+//! (`docs/models/physics.md`, "Methods", "Exact receptance of the infinite track"): to the right of
+//! a unit force the rail's state is a combination of the two Floquet waves that decay towards `+x`,
+//! to its left of the two that decay towards `-x`; continuity of `w, phi, M` and the jump of `V` by
+//! the force give four equations for the four amplitudes. Sleeper `n` moves `T(w) w_rail(n l)` with
+//! the support's transmissibility `T`.
 //!
 //! Positions are absolute along the track, with sleepers at `x = n l` (n any integer).
 

@@ -1,6 +1,6 @@
 //! Pad studies: the track's dynamic stiffness and band edges as one pad property is varied —
 //! its stiffness (a Kelvin-Voigt pad, the paper's Fig. 4), its temperature or its preload
-//! (`pads.md`). Every variant is the scenario's track with one pad value changed.
+//! (`docs/models/pads.md`). Every variant is the scenario's track with one pad value changed.
 
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;

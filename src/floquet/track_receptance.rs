@@ -2,7 +2,7 @@
 //!
 //! A two-rail track with equal rails splits into a symmetric and an antisymmetric motion
 //! ([`Track::families`]), each a one-rail periodic problem with its own support
-//! (`../shared/notes/two_rails.md`, "Decomposition"). Forces `F_left`, `F_right` split into a
+//! (`docs/models/two_rails.md`, "Decomposition"). Forces `F_left`, `F_right` split into a
 //! symmetric part `s = (F_left + F_right) / 2` on both rails and an antisymmetric part
 //! `+-d`, `d = (F_left - F_right) / 2`; with `H`, `U` the rail and seat receptances of the
 //! one-rail problem of each family (unit force), the two-rail response is
@@ -92,8 +92,8 @@ pub struct TwoRailResponse<T> {
 }
 
 /// How much of each family's unit-force response a pair of rail forces excites
-/// (`two_rails.md`, "Decomposition"): the symmetric factor `(F_left + F_right) / 2` and the
-/// antisymmetric factor `(F_left - F_right) / 2` [N].
+/// (`docs/models/two_rails.md`, "Decomposition"): the symmetric factor `(F_left + F_right) / 2` and
+/// the antisymmetric factor `(F_left - F_right) / 2` [N].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FamilyWeights {
     /// Factor on the symmetric family's unit-force response [N].
@@ -440,7 +440,7 @@ mod tests {
     use super::*;
 
     /// The combination rule on numbers chosen by hand: a unit force on the left rail is half
-    /// a symmetric and half an antisymmetric unit load (two_rails.md).
+    /// a symmetric and half an antisymmetric unit load (docs/models/two_rails.md).
     #[test]
     fn left_load_is_half_symmetric_half_antisymmetric() {
         let w = FamilyWeights::of_load(RailLoad::Left);

@@ -1,7 +1,7 @@
 //! Dipped rail joints: a dip of depth `d` [m] at the joint `x_j`, reaching `half_width` `a`
 //! [m] on each side (total length `w = 2 a`).
 //!
-//! - Cosine (Kabo, Nielsen and Ekberg 2006; `vehicle.md`): with `xi = x - (x_j - a)`,
+//! - Cosine (Kabo, Nielsen and Ekberg 2006; `docs/models/vehicle.md`): with `xi = x - (x_j - a)`,
 //!   `r = -d (1 - cos(pi xi / w))` for `xi <= a` and `r = -d (1 + cos(pi xi / w))` for
 //!   `a < xi <= w`. It enters and leaves smoothly (zero slope) and has a kink of total angle
 //!   `2 pi d / w = pi d / a` at the joint (0.020 rad for `d` = 3.18 mm, `w` = 1 m).
@@ -127,10 +127,10 @@ impl DippedJoint {
 mod tests {
     use super::*;
 
-    /// `vehicle.md`: a cosine dip of depth 3.18 mm over 1 m has a kink of 0.020 rad at the
-    /// joint; checked by finite differences of the profile on both sides of the joint.
+    /// `docs/models/vehicle.md`: a cosine dip of depth 3.18 mm over 1 m has a kink of 0.020 rad at
+    /// the joint; checked by finite differences of the profile on both sides of the joint.
     #[test]
-    fn kabo_cosine_dip_has_the_kink_angle_of_the_notes() {
+    fn kabo_cosine_dip_has_the_kink_angle_2_pi_d_over_w() {
         let j = DippedJoint::with_depth(2.0, 0.5, 3.18e-3, DipShape::Cosine, "j").unwrap();
         assert!((j.angle() - 0.019981).abs() < 1e-5, "{}", j.angle());
         let h = 1e-7;

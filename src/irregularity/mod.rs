@@ -3,9 +3,9 @@
 //!
 //! **Sign**: a rail irregularity `r(x)` [m] is positive where it **raises** the rail surface,
 //! so it compresses the contact: the contact compression is
-//! `delta = z_wheel - w_rail(x) + r(x) - e(s)` (`vehicle.md`; displacements positive downward),
-//! where `e(s) >= 0` is the drop of the wheel centre over a wheel defect at the rolled distance
-//! `s` ([`wheel`]), which acts like a dip of the rail.
+//! `delta = z_wheel - w_rail(x) + r(x) - e(s)` (`docs/models/vehicle.md`; displacements positive
+//! downward), where `e(s) >= 0` is the drop of the wheel centre over a wheel defect at the rolled
+//! distance `s` ([`wheel`]), which acts like a dip of the rail.
 //!
 //! Rail irregularities ([`RailIrregularity`], summed by [`RailProfile`]):
 //! - a sinusoid between `from` and `to` (corrugation);

@@ -19,7 +19,7 @@
 //! the cosines vanish exactly: its mean square is `sum A_k^2 / 2 = sigma^2` (tested against
 //! an independent quadrature of `S`).
 //!
-//! ## Standards (`vehicle.md`)
+//! ## Standards (`docs/models/vehicle.md`)
 //! - `iso3095-limit`: the ISO 3095 rail roughness limit, one-third-octave band levels
 //!   `L_b` [dB re 1 µm] at wavelengths 40 cm ... 0.315 cm (band mean square
 //!   `(10^(L_b / 20) µm)^2`), taken as a density constant within each base-ten one-third-octave
@@ -34,7 +34,8 @@
 //!   fitted for 0.5–80 m.
 //!
 //! A wavelength range outside the standard's fitted range is refused: the track-geometry
-//! spectra mean nothing at millimetre wavelengths (a pitfall of public codes, `vehicle.md`).
+//! spectra mean nothing at millimetre wavelengths (a pitfall of public codes,
+//! `docs/models/vehicle.md`).
 
 use realfft::num_complex::Complex;
 use realfft::RealFftPlanner;
@@ -44,7 +45,7 @@ use crate::random::SplitMix64;
 
 use std::f64::consts::PI;
 
-/// ISO 3095 limit: (band index n, centre 10^(n/10) cm; level dB re 1 µm), `vehicle.md`.
+/// ISO 3095 limit: (band index n, centre 10^(n/10) cm; level dB re 1 µm), `docs/models/vehicle.md`.
 const ISO3095_LIMIT: [(i32, f64); 22] = [
     (16, 17.1),
     (15, 15.0),
@@ -489,7 +490,7 @@ mod tests {
     }
 
     /// One-third-octave band levels of a synthesised ISO 3095 profile, computed from the
-    /// FFT of its samples, are the standard's levels (`vehicle.md`) to 0.01 dB.
+    /// FFT of its samples, are the standard's levels (`docs/models/vehicle.md`) to 0.01 dB.
     #[test]
     fn iso3095_profile_has_the_standard_band_levels() {
         let (lo, hi) = Spectrum::Iso3095Limit.fitted_wavelengths();

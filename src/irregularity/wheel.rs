@@ -1,7 +1,7 @@
 //! Wheel defects: flats. A flat enters the contact as the drop `e(s) >= 0` [m] of the wheel
 //! centre below the path of a round wheel, as a function of the distance `s` [m] the wheel has
 //! rolled since t = 0; it acts on the contact like a dip of the rail
-//! (`delta = z_wheel - w_rail + r - e`, `vehicle.md`), repeated every revolution.
+//! (`delta = z_wheel - w_rail + r - e`, `docs/models/vehicle.md`), repeated every revolution.
 //!
 //! - **New flat** of chord `L` on a wheel of radius `R`: depth `d = R - sqrt(R^2 - L^2 / 4)`
 //!   (0.68 mm for 50 mm on R = 0.46 m). The wheel centre pivots about the flat's edges
@@ -124,8 +124,8 @@ impl WheelFlat {
 mod tests {
     use super::*;
 
-    /// `vehicle.md`: a new 50 mm flat on R = 0.46 m is 0.68 mm deep; the trajectory reaches
-    /// the depth at the flat's centre, is smooth at the edges, has a kink of about L / R in
+    /// `docs/models/vehicle.md`: a new 50 mm flat on R = 0.46 m is 0.68 mm deep; the trajectory
+    /// reaches the depth at the flat's centre, is smooth at the edges, has a kink of about L / R in
     /// the middle, and repeats every revolution.
     #[test]
     fn new_flat_pivots_about_its_edges() {

@@ -1,6 +1,6 @@
 //! The reference solver of the effective stiffness: faer's sparse Cholesky with AMD ordering
-//! (`../shared/notes/dependencies.md`: the identity ordering with both triangles stored gives
-//! wrong answers silently), with a solve that allocates nothing.
+//! (with faer 0.24, `SymmetricOrdering::Identity` with both triangles stored was seen to give
+//! a wrong solution without an error), with a solve that allocates nothing.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{

@@ -2,9 +2,9 @@
 //! where a pad law is evaluated. [`crate::support`] composes it into the support stiffness
 //! `Delta(w)` unchanged, whatever the law.
 //!
-//! Conventions (physics notes): time dependence `exp(+i w t)`, `k* = k' (1 + i eta)` with the
-//! storage stiffness `k'` and the loss factor `eta`. Models, parameter sets and numbers:
-//! `../shared/notes/pads.md`.
+//! Conventions (`docs/models/physics.md`): time dependence `exp(+i w t)`, `k* = k' (1 + i eta)`
+//! with the storage stiffness `k'` and the loss factor `eta`. Models, parameter sets and numbers:
+//! `docs/models/pads.md`.
 //!
 //! Laws ([`PadLaw`], `[pad] model`):
 //! - `"kelvin-voigt"`: a spring and a dashpot in parallel, with an optional hysteretic loss
@@ -216,8 +216,8 @@ impl Pad {
         }))
     }
 
-    /// Set A of `pads.md`: the EVA shape (storage modulus ~ f^0.0988, loss factor 0.15-0.16)
-    /// as a four-branch Prony series anchored at Table 1's 2.6e8 N/m at 100 Hz.
+    /// Set A of `docs/models/pads.md`: the EVA shape (storage modulus ~ f^0.0988, loss factor
+    /// 0.15-0.16) as a four-branch Prony series anchored at Table 1's 2.6e8 N/m at 100 Hz.
     pub fn eva_set_a() -> Self {
         Pad::maxwell(
             1.660e8,

@@ -1,5 +1,5 @@
 //! Preload of a pad: its static force-deflection curve and the scaling of the dynamic law
-//! (`pads.md`, "Preload").
+//! (`docs/models/pads.md`, "Preload").
 //!
 //! Grassie (1989): a pad's dynamic stiffness is at least its tangent stiffness on the static
 //! curve. The separable model used by both solvers is
@@ -384,10 +384,10 @@ mod tests {
         }
     }
 
-    /// `pads.md`: k0 = 2.667e7 N/m, F* = 10 kN gives a secant of 130 kN/mm between 18 and
-    /// 68 kN and tangent ratios 1.67, 2.33, 3.0 at 40, 60, 80 kN against 20 kN.
+    /// `docs/models/pads.md`: k0 = 2.667e7 N/m, F* = 10 kN gives a secant of 130 kN/mm between 18
+    /// and 68 kN and tangent ratios 1.67, 2.33, 3.0 at 40, 60, 80 kN against 20 kN.
     #[test]
-    fn exponential_curve_matches_the_notes() {
+    fn exponential_curve_matches_the_documented_secant_and_tangent_ratios() {
         let c = studded();
         let u = |f: f64| c.deflection(f, "f").unwrap();
         let secant = (68e3 - 18e3) / (u(68e3) - u(18e3));

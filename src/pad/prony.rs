@@ -156,9 +156,10 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     /// One relaxation time per decade (a flat loss factor needs about one term per decade,
-    /// `pads.md`), half a decade beyond each end, 20 samples per decade; the non-negative fit
-    /// keeps only the terms it needs. The fractional-Zener EVA pad fits over 3 Hz-5 kHz within
-    /// 0.44 % in `|k*|` and 0.28 degrees with 6 branches (2 per decade: 0.054 %, 10 branches).
+    /// `docs/models/pads.md`), half a decade beyond each end, 20 samples per decade; the
+    /// non-negative fit keeps only the terms it needs. The fractional-Zener EVA pad fits over
+    /// 3 Hz-5 kHz within 0.44 % in `|k*|` and 0.28 degrees with 6 branches (2 per decade:
+    /// 0.054 %, 10 branches).
     fn default() -> Self {
         FitOptions {
             terms_per_decade: 1.0,

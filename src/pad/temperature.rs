@@ -1,4 +1,5 @@
-//! Temperature of a viscoelastic pad: time-temperature superposition (`pads.md`, "Temperature").
+//! Temperature of a viscoelastic pad: time-temperature superposition (`docs/models/pads.md`,
+//! "Temperature").
 //!
 //! The law at temperature `T` is the reference law at the **reduced frequency** `a_T w`:
 //! `k*(w; T) = k*_ref(a_T w)`; for a Prony (generalised Maxwell) set this is `tau_i -> a_T tau_i`
@@ -139,10 +140,10 @@ mod tests {
         }
     }
 
-    /// `pads.md`: EVA (C1 = 8.86, C2 = 101.6 K at 20 °C) gives a_T = 3.49e-2 at +40 °C, 0.161
-    /// at +30, 9.27 at +10, 148 at 0 and 5.67e5 at -20 °C.
+    /// `docs/models/pads.md`: EVA (C1 = 8.86, C2 = 101.6 K at 20 °C) gives a_T = 3.49e-2 at +40 °C,
+    /// 0.161 at +30, 9.27 at +10, 148 at 0 and 5.67e5 at -20 °C.
     #[test]
-    fn wlf_shift_factors_of_eva_match_the_notes() {
+    fn wlf_shift_factors_of_eva_match_the_documented_values() {
         for (t, expected) in [
             (40.0, 3.49e-2),
             (30.0, 0.161),

@@ -14,10 +14,10 @@ fn kelvin_voigt_stiffness_is_spring_plus_dashpot() {
     assert_eq!(pad.static_stiffness(), 2.6e8);
 }
 
-/// `pads.md`, set A: storage stiffness and loss factor 2.066e8 / 0.157 at 10 Hz, 2.600e8 /
-/// 0.152 at 100 Hz, 3.257e8 / 0.155 at 1 kHz, 3.598e8 / 0.158 at 3 kHz.
+/// `docs/models/pads.md`, set A: storage stiffness and loss factor 2.066e8 / 0.157 at 10 Hz,
+/// 2.600e8 / 0.152 at 100 Hz, 3.257e8 / 0.155 at 1 kHz, 3.598e8 / 0.158 at 3 kHz.
 #[test]
-fn set_a_storage_stiffness_and_loss_factor_match_the_notes() {
+fn set_a_storage_stiffness_and_loss_factor_match_the_documented_values() {
     let pad = Pad::eva_set_a();
     pad.validate().unwrap();
     for (f, storage, eta) in [
@@ -33,8 +33,8 @@ fn set_a_storage_stiffness_and_loss_factor_match_the_notes() {
     assert_eq!(pad.static_stiffness(), 1.660e8);
 }
 
-/// Standard linear solid (one Maxwell branch), closed forms of `pads.md`: the Zener form
-/// `(k_inf + (k_inf + k_1) i w tau) / (1 + i w tau)`, and the loss peak
+/// Standard linear solid (one Maxwell branch), closed forms of `docs/models/pads.md`: the Zener
+/// form `(k_inf + (k_inf + k_1) i w tau) / (1 + i w tau)`, and the loss peak
 /// `eta_max = k_1 / (2 sqrt(k_inf (k_inf + k_1)))` at `w = sqrt(k_inf / (k_inf + k_1)) / tau`.
 #[test]
 fn one_branch_maxwell_is_the_standard_linear_solid() {
@@ -74,8 +74,8 @@ fn fractional_zener_of_order_one_is_the_standard_linear_solid() {
     }
 }
 
-/// A power law `(i w)^n` has `eta = tan(n pi / 2)` (`pads.md`): a fractional-Zener pad far
-/// inside its transition (`k0 << |k| << k_hf`) has that loss factor.
+/// A power law `(i w)^n` has `eta = tan(n pi / 2)` (`docs/models/pads.md`): a fractional-Zener pad
+/// far inside its transition (`k0 << |k| << k_hf`) has that loss factor.
 #[test]
 fn fractional_zener_in_its_transition_has_the_power_law_loss_factor() {
     let n = 0.0988;
@@ -121,7 +121,8 @@ fn temperature_shift_of_a_prony_pad_scales_its_relaxation_times() {
 }
 
 /// Preload: at the reference preload the scaling is the identity; the law is scaled by the
-/// tangent ratio elsewhere (3.0 at 80 kN against 20 kN for the exponential law of `pads.md`).
+/// tangent ratio elsewhere (3.0 at 80 kN against 20 kN for the exponential law of
+/// `docs/models/pads.md`).
 #[test]
 fn preload_scaling_is_the_identity_at_the_reference() {
     let mut pad = Pad::eva_set_a();

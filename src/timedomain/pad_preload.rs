@@ -1,4 +1,4 @@
-//! A run's pads linearised about their own static state (issue 10, item 4; `pads.md`,
+//! A run's pads linearised about their own static state (issue 10, item 4; `docs/models/pads.md`,
 //! "Preload").
 //!
 //! A pad with a static force-deflection curve `F(u)` (`[pad.preload]`) has the dynamic law

@@ -1,4 +1,5 @@
-//! The Maxwell branches of a viscoelastic pad on a two-rail track (issue 8 with `pads.md`).
+//! The Maxwell branches of a viscoelastic pad on a two-rail track (issue 8 with
+//! `docs/models/pads.md`).
 //!
 //! Each pad's compression is `d_left = w_left - (z + a theta)`, `d_right = w_right - (z - a
 //! theta)`, which involves the sleeper's roll, so it is no (rail, sleeper) pair of DOFs. In the

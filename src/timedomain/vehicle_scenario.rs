@@ -66,7 +66,7 @@ use crate::timedomain::interaction::VehicleSetup;
 use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 use crate::vehicle::{Car, QuarterCar, Vehicle, VehicleKind, STANDARD_GRAVITY};
 
-/// Wheel radius [m] of the default Hertz constant (`vehicle.md`: 1.153e11 N/m^1.5).
+/// Wheel radius [m] of the default Hertz constant (`docs/models/vehicle.md`: 1.153e11 N/m^1.5).
 pub const DEFAULT_WHEEL_RADIUS: f64 = 0.46;
 
 /// Vehicle kind names of `[[vehicle]] kind`.
@@ -1039,7 +1039,7 @@ mod tests {
         )
         .unwrap();
         match spec.vehicles[0].contact {
-            // vehicle.md: C_H = 1.153e11 N/m^1.5 for R = 0.46 m.
+            // docs/models/vehicle.md: C_H = 1.153e11 N/m^1.5 for R = 0.46 m.
             ContactLaw::Hertz { constant } => assert!((constant / 1.153e11 - 1.0).abs() < 1e-3),
             other => panic!("{other:?}"),
         }

@@ -1,9 +1,9 @@
-//! Checks of the two-rail track in the frequency domain (`../shared/notes/two_rails.md`): the
+//! Checks of the two-rail track in the frequency domain (`docs/models/two_rails.md`): the
 //! band edges of the antisymmetric (roll) family against the paper's bracketed Table 3 values
 //! (`validation/two_rails.toml`), the receptances of the loaded and the other rail against the
-//! notes' reference numbers, and the special cases that must hold to round-off: the same force
-//! on both rails is the one-rail model, and a sleeper that cannot roll gives the pad on a fixed
-//! seat as the antisymmetric support.
+//! independent reference numbers of `docs/models/two_rails.md`, and the special cases that must
+//! hold to round-off: the same force on both rails is the one-rail model, and a sleeper that cannot
+//! roll gives the pad on a fixed seat as the antisymmetric support.
 
 use super::{band_checks, CheckRow};
 use crate::error::{Error, Result};
@@ -17,15 +17,17 @@ pub const TWO_RAIL_CHECKS_TOML: &str = include_str!("../../validation/two_rails.
 /// Relative difference allowed where two computations must agree to round-off.
 pub const ROUND_OFF: f64 = 1e-12;
 
-/// The receptance numbers of two_rails.md at 100 Hz, a unit force above a sleeper on the left
-/// rail, Table 1 damping: (beam, |left| [m/N], |right| [m/N]).
-pub const NOTES_100_HZ: [(&str, f64, f64); 2] = [
+/// The reference receptances at 100 Hz, a unit force above a sleeper on the left rail, Table 1
+/// damping (computed independently of trackdyn: `docs/models/two_rails.md`, "Numbers"): (beam,
+/// |left| [m/N], |right| [m/N]).
+pub const REFERENCE_100_HZ: [(&str, f64, f64); 2] = [
     ("Euler-Bernoulli", 5.67e-9, 1.63e-10),
     ("Timoshenko", 6.02e-9, 1.69e-10),
 ];
 
-/// The notes print three digits: half a unit of the last one is up to 0.3 %; 0.5 % allowed.
-pub const NOTES_RELATIVE_TOLERANCE: f64 = 5e-3;
+/// The reference is printed to three digits: half a unit of the last one is up to 0.3 %; 0.5 %
+/// allowed.
+pub const REFERENCE_RELATIVE_TOLERANCE: f64 = 5e-3;
 
 /// The Table 1 track on two rails with an Euler-Bernoulli (`timoshenko = false`) or
 /// Timoshenko rail.
@@ -75,11 +77,11 @@ fn round_off_row(name: &str, worst: f64, note: &str) -> CheckRow {
     }
 }
 
-/// The receptance checks: the notes' numbers at 100 Hz and the two identities, over
+/// The receptance checks: the reference numbers at 100 Hz and the two identities, over
 /// `frequencies_hz`, above a sleeper and at mid-span, both beams.
 pub fn receptance_checks(frequencies_hz: &[f64]) -> Result<Vec<CheckRow>> {
     let mut rows = Vec::new();
-    for (timoshenko, (beam, left, right)) in [false, true].into_iter().zip(NOTES_100_HZ) {
+    for (timoshenko, (beam, left, right)) in [false, true].into_iter().zip(REFERENCE_100_HZ) {
         let track = table1_two_rails(timoshenko);
         let r = TrackReceptance::new(&track)?.at(100.0, 0.0, 0.0, 0, RailLoad::Left)?;
         let other = r.other_rail.unwrap_or_default();
@@ -95,9 +97,10 @@ pub fn receptance_checks(frequencies_hz: &[f64]) -> Result<Vec<CheckRow>> {
                 expected: format!("{expected:.3e} m/N"),
                 computed: format!("{computed:.4e} m/N"),
                 deviation: format!("{:+.2} %", 100.0 * deviation),
-                tolerance: format!("{:.1} %", 100.0 * NOTES_RELATIVE_TOLERANCE),
-                passed: deviation.abs() <= NOTES_RELATIVE_TOLERANCE,
-                note: "two_rails.md (independent reference computation, three digits)".into(),
+                tolerance: format!("{:.1} %", 100.0 * REFERENCE_RELATIVE_TOLERANCE),
+                passed: deviation.abs() <= REFERENCE_RELATIVE_TOLERANCE,
+                note: "docs/models/two_rails.md (independent reference computation, three digits)"
+                    .into(),
             });
         }
     }
@@ -163,7 +166,7 @@ pub fn receptance_checks(frequencies_hz: &[f64]) -> Result<Vec<CheckRow>> {
         worst_fixed,
         &format!(
             "a sleeper that cannot roll holds its seats in the antisymmetric motion, whose support \
-             is then the pad alone (two_rails.md); both beams, above a sleeper and at mid-span, \
+             is then the pad alone (docs/models/two_rails.md); both beams, above a sleeper and at mid-span, \
              {range}"
         ),
     ));

@@ -1,5 +1,5 @@
 //! Time-domain moving-load runs against the exact steady state of the infinite periodic track
-//! (issue 9, `../shared/notes/moving_loads.md`): the finite-element simulator (finite track,
+//! (issue 9, `docs/models/moving_loads.md`): the finite-element simulator (finite track,
 //! absorbing ends, Newmark) and [`crate::floquet::moving`] (Floquet-Bloch superposition) are
 //! independent, so their agreement over the steady part of the record checks both. Every check
 //! yields [`CheckRow`]s; the tolerances are fixed in [`Tolerances`] with their reasons.

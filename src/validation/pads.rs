@@ -1,10 +1,10 @@
-//! Pad-law checks (`pads.md`): the seed-anchored EVA pad (set A) against the numbers of the
-//! notes, the closed form of the standard linear solid, the Prony fit of a fractional-Zener pad
-//! against the exact law, the temperature shift of a Prony pad against the pad with scaled
-//! relaxation times, and the preload scaling at the reference preload.
+//! Pad-law checks (`docs/models/pads.md`): the EVA pad anchored at Table 1 (set A) against its
+//! reference numbers, the closed form of the standard linear solid, the Prony fit of a
+//! fractional-Zener pad against the exact law, the temperature shift of a Prony pad against the pad
+//! with scaled relaxation times, and the preload scaling at the reference preload.
 //!
 //! The shipped scenario files are the pads checked (compiled in), so a change to them that
-//! breaks a number of the notes fails here.
+//! breaks a reference number of `docs/models/pads.md` fails here.
 
 use std::path::Path;
 
@@ -32,28 +32,29 @@ pub const STUDDED_SCENARIO: &str =
 pub struct Tolerances;
 
 impl Tolerances {
-    /// Numbers of the notes are printed to 4 significant figures (storage stiffness): half a
-    /// unit of the last digit, relative, rounded up.
-    pub const NOTES_STIFFNESS_RELATIVE: f64 = 5e-4;
-    /// Loss factors of the notes are printed to 3 decimals, not always rounded to nearest
+    /// The reference numbers of `docs/models/pads.md` are printed to 4 significant figures (storage
+    /// stiffness): half a unit of the last digit, relative, rounded up.
+    pub const REFERENCE_STIFFNESS_RELATIVE: f64 = 5e-4;
+    /// Its loss factors are printed to 3 decimals, not always rounded to nearest
     /// (set A's 0.157502 at 10 Hz is printed 0.157): one unit of the last digit.
-    pub const NOTES_LOSS_FACTOR: f64 = 1e-3;
-    /// Band edges of the notes are printed to 0.1 Hz: half a unit.
-    pub const NOTES_EDGE_HZ: f64 = 0.05;
+    pub const REFERENCE_LOSS_FACTOR: f64 = 1e-3;
+    /// Its band edges are printed to 0.1 Hz: half a unit.
+    pub const REFERENCE_EDGE_HZ: f64 = 0.05;
     /// Two evaluations of one formula in two algebraic forms: rounding only.
     pub const SAME_LAW_RELATIVE: f64 = 1e-12;
-    /// `pads.md`: a fractional law fits within 2.4 % in `k'` over 3 Hz-5 kHz with 4-5 terms.
+    /// `docs/models/pads.md`: a fractional law fits within 2.4 % in `k'` over 3 Hz-5 kHz with 4-5
+    /// terms.
     pub const FIT_MAGNITUDE: f64 = 0.024;
     /// A phase error well below the 5-degree tolerance of the time-domain receptance checks.
     pub const FIT_PHASE_DEG: f64 = 1.0;
     /// The reported fit error against the error on a grid ten times finer than the one it
     /// was evaluated on (relative): the reported error must not hide a worse one in between.
     pub const FIT_ERROR_REPORTING: f64 = 0.02;
-    /// The secant and tangent ratios of the notes are printed to 3 significant figures.
-    pub const NOTES_RATIO_RELATIVE: f64 = 5e-3;
+    /// Its secant and tangent ratios are printed to 3 significant figures.
+    pub const REFERENCE_RATIO_RELATIVE: f64 = 5e-3;
 }
 
-/// Band of the Prony fit check [Hz] (`pads.md`: 3 Hz-5 kHz).
+/// Band of the Prony fit check [Hz] (`docs/models/pads.md`: 3 Hz-5 kHz).
 pub const FIT_BAND_HZ: (f64, f64) = (3.0, 5000.0);
 
 /// Frequencies [Hz] and temperatures [°C] of the temperature checks.
@@ -118,7 +119,7 @@ pub fn pad_checks() -> Result<Vec<CheckRow>> {
 }
 
 /// Set A: storage stiffness and loss factor at four frequencies, band edges at the reference
-/// temperature and the third edge at four temperatures (`pads.md`).
+/// temperature and the third edge at four temperatures (`docs/models/pads.md`).
 pub fn set_a_checks() -> Result<Vec<CheckRow>> {
     let mut rows = Vec::new();
     let track = eva_track(20.0)?;
@@ -135,9 +136,9 @@ pub fn set_a_checks() -> Result<Vec<CheckRow>> {
             format!("{storage:.4e} N/m"),
             format!("{:.4e} N/m", k.re),
             format!("{:+.2e}", rel),
-            format!("{:.0e} relative", Tolerances::NOTES_STIFFNESS_RELATIVE),
-            rel.abs() <= Tolerances::NOTES_STIFFNESS_RELATIVE,
-            "pads.md, set A (scenarios/pads/paper_table1_eva_pad.toml)",
+            format!("{:.0e} relative", Tolerances::REFERENCE_STIFFNESS_RELATIVE),
+            rel.abs() <= Tolerances::REFERENCE_STIFFNESS_RELATIVE,
+            "docs/models/pads.md, set A (scenarios/pads/paper_table1_eva_pad.toml)",
         ));
         let loss = k.im / k.re;
         rows.push(row(
@@ -145,9 +146,9 @@ pub fn set_a_checks() -> Result<Vec<CheckRow>> {
             format!("{eta:.3}"),
             format!("{loss:.4}"),
             format!("{:+.1e}", loss - eta),
-            format!("{:.0e}", Tolerances::NOTES_LOSS_FACTOR),
-            (loss - eta).abs() <= Tolerances::NOTES_LOSS_FACTOR,
-            "pads.md, set A",
+            format!("{:.0e}", Tolerances::REFERENCE_LOSS_FACTOR),
+            (loss - eta).abs() <= Tolerances::REFERENCE_LOSS_FACTOR,
+            "docs/models/pads.md, set A",
         ));
     }
     let edges = band_edges(&track)?;
@@ -159,9 +160,9 @@ pub fn set_a_checks() -> Result<Vec<CheckRow>> {
             format!("{e:.1} Hz"),
             format!("{found:.2} Hz"),
             format!("{:+.3} Hz", found - e),
-            format!("{} Hz", Tolerances::NOTES_EDGE_HZ),
-            (found - e).abs() <= Tolerances::NOTES_EDGE_HZ,
-            "pads.md: elastic Table 1 track (Euler-Bernoulli), pad storage stiffness Re k*(w) \
+            format!("{} Hz", Tolerances::REFERENCE_EDGE_HZ),
+            (found - e).abs() <= Tolerances::REFERENCE_EDGE_HZ,
+            "docs/models/pads.md: elastic Table 1 track (Euler-Bernoulli), pad storage stiffness Re k*(w) \
              at each frequency",
         ));
     }
@@ -175,9 +176,9 @@ pub fn set_a_checks() -> Result<Vec<CheckRow>> {
             format!("{e:.1} Hz"),
             format!("{found:.2} Hz"),
             format!("{:+.3} Hz", found - e),
-            format!("{} Hz", Tolerances::NOTES_EDGE_HZ),
-            (found - e).abs() <= Tolerances::NOTES_EDGE_HZ,
-            "pads.md: WLF (8.86, 101.6 K at 20 °C), tau_i -> a_T tau_i; Table 2 without the \
+            format!("{} Hz", Tolerances::REFERENCE_EDGE_HZ),
+            (found - e).abs() <= Tolerances::REFERENCE_EDGE_HZ,
+            "docs/models/pads.md: WLF (8.86, 101.6 K at 20 °C), tau_i -> a_T tau_i; Table 2 without the \
              EVA pad: 481.4 Hz",
         ));
     }
@@ -233,7 +234,7 @@ pub fn standard_linear_solid_checks() -> Vec<CheckRow> {
             format!("{worst:.1e} relative, worst over 0.01 Hz-1 MHz"),
             format!("{:.0e}", Tolerances::SAME_LAW_RELATIVE),
             worst <= Tolerances::SAME_LAW_RELATIVE,
-            "closed form (pads.md); k_inf, k_1, tau of set A's third branch",
+            "closed form (docs/models/pads.md); k_inf, k_1, tau of set A's third branch",
         ),
         row(
             "standard linear solid: peak loss factor".into(),
@@ -242,7 +243,7 @@ pub fn standard_linear_solid_checks() -> Vec<CheckRow> {
             format!("{:+.1e}", eta - eta_max),
             format!("{:.0e} relative", Tolerances::SAME_LAW_RELATIVE),
             ((eta - eta_max) / eta_max).abs() <= Tolerances::SAME_LAW_RELATIVE,
-            "closed form (pads.md)",
+            "closed form (docs/models/pads.md)",
         ),
         row(
             "standard linear solid: frequency of the loss peak".into(),
@@ -251,7 +252,7 @@ pub fn standard_linear_solid_checks() -> Vec<CheckRow> {
             format!("{:+.1e}", found_peak_hz / peak_hz - 1.0),
             "1e-6 relative (search precision)".into(),
             (found_peak_hz / peak_hz - 1.0).abs() <= 1e-6,
-            "closed form (pads.md)",
+            "closed form (docs/models/pads.md)",
         ),
     ]
 }
@@ -263,7 +264,7 @@ pub fn fit_checks() -> Result<Vec<CheckRow>> {
     let note = format!(
         "scenarios/pads/paper_table1_eva_fractional_zener.toml; non-negative least squares, {} \
          of {} relaxation times kept (1 per decade over {}-{} Hz and half a decade beyond); \
-         pads.md: a fractional law fits within 2.4 % with 4-5 terms",
+         docs/models/pads.md: a fractional law fits within 2.4 % with 4-5 terms",
         fit.series.branches.len(),
         prony::log_grid(
             FIT_BAND_HZ.0 / 10f64.sqrt(),
@@ -347,7 +348,7 @@ pub fn temperature_checks() -> Result<Vec<CheckRow>> {
             format!("{worst:.1e} relative"),
             format!("{:.0e}", Tolerances::SAME_LAW_RELATIVE),
             worst <= Tolerances::SAME_LAW_RELATIVE,
-            "-20, 0, 20, 40 °C; 1 Hz-2.5 kHz (time-temperature superposition, pads.md)",
+            "-20, 0, 20, 40 °C; 1 Hz-2.5 kHz (time-temperature superposition, docs/models/pads.md)",
         ),
         row(
             "temperature shift of a Prony pad: band edges".into(),
@@ -362,7 +363,7 @@ pub fn temperature_checks() -> Result<Vec<CheckRow>> {
 }
 
 /// Preload: the scaling at the reference preload is the identity (every law), and the
-/// exponential static curve of the notes.
+/// exponential static curve of `docs/models/pads.md`.
 pub fn preload_checks() -> Result<Vec<CheckRow>> {
     let studded = scenario(
         STUDDED_SCENARIO,
@@ -416,9 +417,9 @@ pub fn preload_checks() -> Result<Vec<CheckRow>> {
             "1.30e8 N/m (130 kN/mm)".into(),
             format!("{secant:.4e} N/m"),
             format!("{:+.2e} relative", secant / 1.30e8 - 1.0),
-            format!("{:.0e} relative", Tolerances::NOTES_RATIO_RELATIVE),
-            (secant / 1.30e8 - 1.0).abs() <= Tolerances::NOTES_RATIO_RELATIVE,
-            "pads.md: k0 = 2.667e7 N/m, F* = 10 kN (scenarios/pads/paper_table1_studded_pad_preload.toml)",
+            format!("{:.0e} relative", Tolerances::REFERENCE_RATIO_RELATIVE),
+            (secant / 1.30e8 - 1.0).abs() <= Tolerances::REFERENCE_RATIO_RELATIVE,
+            "docs/models/pads.md: k0 = 2.667e7 N/m, F* = 10 kN (scenarios/pads/paper_table1_studded_pad_preload.toml)",
         ),
     ];
     for (force, ratio) in [(40e3, 1.67), (60e3, 2.33), (80e3, 3.0)] {
@@ -431,9 +432,9 @@ pub fn preload_checks() -> Result<Vec<CheckRow>> {
             format!("{ratio}"),
             format!("{r:.4}"),
             format!("{:+.2e} relative", r / ratio - 1.0),
-            format!("{:.0e} relative", Tolerances::NOTES_RATIO_RELATIVE),
-            (r / ratio - 1.0).abs() <= Tolerances::NOTES_RATIO_RELATIVE,
-            "pads.md",
+            format!("{:.0e} relative", Tolerances::REFERENCE_RATIO_RELATIVE),
+            (r / ratio - 1.0).abs() <= Tolerances::REFERENCE_RATIO_RELATIVE,
+            "docs/models/pads.md",
         ));
     }
     Ok(rows)

@@ -1,14 +1,15 @@
-//! Checks of the two-rail finite-element model (issue 8, deliver 4; `two_rails.md`):
+//! Checks of the two-rail finite-element model (issue 8, deliver 4; `docs/models/two_rails.md`):
 //!
 //! - **Direct solve against the decomposition.** The assembled two-rail model (both rails
 //!   meshed, sleepers with bounce and roll, absorbing ends) solved directly in the frequency
 //!   domain (faer sparse LU of `K - w^2 M + i w C`, no decomposition) against the two one-rail
 //!   models of its wave families ([`crate::fe::two_rails::FamilyModels`]) solved alike and
-//!   combined as in the notes: `left = (H_s + H_a) / 2`, `right = (H_s - H_a) / 2`, bounce
-//!   `U_s / 2`, roll `U_a / (2 a)`. Both solve the same discretisation, so they agree to the
-//!   round-off of the LU ([`DIRECT_TOLERANCE`]). (The FE model against the continuous Floquet
-//!   rail differs by the mesh's dispersion error, some 1e-3 at 2.5 kHz with 6 elements per
-//!   span, so the issue's 1e-6 can only be asked of two solves of the same model.)
+//!   combined as in `docs/models/two_rails.md`: `left = (H_s + H_a) / 2`,
+//!   `right = (H_s - H_a) / 2`, bounce `U_s / 2`, roll `U_a / (2 a)`. Both solve the same
+//!   discretisation, so they agree to the round-off of the LU ([`DIRECT_TOLERANCE`]). (The FE model
+//!   against the continuous Floquet rail differs by the mesh's dispersion error, some 1e-3 at
+//!   2.5 kHz with 6 elements per span, so the issue's 1e-6 can only be asked of two solves of the
+//!   same model.)
 //! - **Hammer blow on one rail.** A half-sine blow on the left rail of the two-rail Table 1
 //!   track in the time domain (the one-rail cross-check's discretisation,
 //!   [`RunSettings::default`]), the FFT receptance of the loaded and of the other rail against
@@ -205,7 +206,7 @@ pub fn direct_row(c: &DirectComparison) -> CheckRow {
         note: format!(
             "faer LU of the assembled two-rail model ({DIRECT_SLEEPERS} sleepers, \
              {DIRECT_ELEMENTS_PER_SPAN} elements per span, 9 m absorbing zones) vs its symmetric \
-             and antisymmetric one-rail models combined as in two_rails.md; unit force on the \
+             and antisymmetric one-rail models combined as in docs/models/two_rails.md; unit force on the \
              left rail at x = {:?} m, {} frequencies in 5-2500 Hz; worst: {}",
             c.positions,
             c.frequencies,

@@ -1,6 +1,7 @@
-//! Vehicle–track interaction checks (`vehicle.md`, issue 12 item 5), on the shipped scenarios
-//! `scenarios/dipped_joint_100kmh.toml` and `scenarios/wheel_flat_50mm.toml` (compiled in; the
-//! track of the notes' reference model, Euler-Bernoulli UIC60 on 150 MN/m supports):
+//! Vehicle–track interaction checks (`docs/models/vehicle.md`, issue 12 item 5), on the shipped
+//! scenarios `scenarios/dipped_joint_100kmh.toml` and `scenarios/wheel_flat_50mm.toml` (compiled
+//! in; the reference track of `docs/models/vehicle.md`, Euler-Bernoulli UIC60 on 150 MN/m
+//! supports):
 //! - a wheel at low speed on a smooth rail carries its static load with the Hertz deflection
 //!   `(P0 / C_H)^(2/3)`;
 //! - small sinusoidal roughness with a linear contact against the linear receptance theory
@@ -39,15 +40,15 @@ impl Tolerances {
     /// `tests/contact_linear_theory.rs`), and the FE rail at 10 elements per span departs
     /// from the Floquet receptance by about 1 % at 400 Hz: 3 %.
     pub const LINEAR_THEORY_RELATIVE: f64 = 0.03;
-    /// The issue: Jenkins' P2 formula within 10 % (vehicle.md: a discrete-support FE model
-    /// of this track holds it within about 7 %).
+    /// The issue: Jenkins' P2 formula within 10 % (docs/models/vehicle.md: a discrete-support FE
+    /// model of this track holds it within about 7 %).
     pub const JENKINS_P2_RELATIVE: f64 = 0.10;
     /// The issue: halving the step or the element length changes the flat's peak force by
     /// less than 1 %.
     pub const CONVERGENCE_RELATIVE: f64 = 0.01;
 }
 
-/// The equivalent track of Jenkins' formula, per rail (vehicle.md, British practice):
+/// The equivalent track of Jenkins' formula, per rail (docs/models/vehicle.md, British practice):
 /// mass [kg], stiffness [N/m], damping [N s/m].
 pub const JENKINS_TRACK: (f64, f64, f64) = (245.0, 150e6, 55.4e3);
 
@@ -197,7 +198,7 @@ fn static_rows() -> Result<Vec<CheckRow>> {
             "µm",
             1e-6,
             t,
-            "Hertz deflection (P0 / C_H)^(2/3), C_H = 1.153e11 N/m^1.5 (vehicle.md: 91 µm at 100 kN)",
+            "Hertz deflection (P0 / C_H)^(2/3), C_H = 1.153e11 N/m^1.5 (docs/models/vehicle.md: 91 µm at 100 kN)",
         ),
     ])
 }
@@ -331,7 +332,7 @@ fn jenkins_rows(quick: bool) -> Result<Vec<CheckRow>> {
             "kN",
             1e3,
             Tolerances::JENKINS_P2_RELATIVE,
-            "Jenkins et al. (1974) with m_t 245 kg, K_t 150 MN/m, C_t 55.4 kN s/m (vehicle.md: \
+            "Jenkins et al. (1974) with m_t 245 kg, K_t 150 MN/m, C_t 55.4 kN s/m (docs/models/vehicle.md: \
              260 kN at 100 km/h); P2: first peak after the joint of the force low-passed at \
              250 Hz (zero-phase second-order Butterworth), which removes P1; a landing after a \
              loss of contact is not P2",
@@ -431,7 +432,7 @@ fn flat_rows() -> Result<Vec<CheckRow>> {
     let t = Tolerances::CONVERGENCE_RELATIVE;
     let note = format!(
         "new 50 mm flat, 98.1 kN, 900 kg, 100 km/h (scenarios/wheel_flat_50mm.toml: step {dt} \
-         s, {elements} elements per span); vehicle.md's reference model: about 400 kN"
+         s, {elements} elements per span); reference of docs/models/vehicle.md: about 400 kN"
     );
     Ok(vec![
         relative_row(
@@ -475,8 +476,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn jenkins_formula_gives_the_worked_numbers_of_the_notes() {
-        // vehicle.md: 179 / 260 / 331 / 422 kN at 50 / 100 / 144 / 200 km/h.
+    fn jenkins_formula_gives_the_documented_worked_numbers() {
+        // docs/models/vehicle.md: 179 / 260 / 331 / 422 kN at 50 / 100 / 144 / 200 km/h.
         for (kmh, expected) in [
             (50.0, 179e3),
             (100.0, 260e3),

@@ -369,8 +369,8 @@ impl VehicleModel {
 mod tests {
     use crate::vehicle::{Car, QuarterCar, Vehicle, VehicleKind, STANDARD_GRAVITY};
 
-    /// The Manchester benchmark vehicle (Iwnicki 1998, `vehicle.md`), per rail: half the body,
-    /// bogie and wheelset, one primary spring per wheel, one secondary per bogie side.
+    /// The Manchester benchmark vehicle (Iwnicki 1998, `docs/models/vehicle.md`), per rail: half
+    /// the body, bogie and wheelset, one primary spring per wheel, one secondary per bogie side.
     pub(crate) fn manchester_half_car() -> Car {
         Car {
             body_mass: 16_000.0,

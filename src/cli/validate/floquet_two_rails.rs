@@ -1,6 +1,6 @@
 //! The two-rail track in the frequency domain: the antisymmetric band edges against the
 //! paper's bracketed Table 3 values (`validation/two_rails.toml`), the receptances against
-//! `two_rails.md`, and the identities of the decomposition; plots of the bands of both
+//! `docs/models/two_rails.md`, and the identities of the decomposition; plots of the bands of both
 //! families and of the two-rail receptance.
 
 use super::{Context, Failure, Section};
@@ -12,9 +12,9 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
     let mut section = Section {
         intro: "Two-rail checks (frequency domain): the Table 1 track with both rails on whole \
                 sleepers that bounce and roll (`scenarios/paper_table1_two_rails.toml`), split \
-                into its symmetric and antisymmetric families (`two_rails.md`); the \
+                into its symmetric and antisymmetric families (`docs/models/two_rails.md`); the \
                 antisymmetric band edges against the values the paper's Table 3 prints in \
-                brackets (`validation/two_rails.toml`), the receptances against the notes, and \
+                brackets (`validation/two_rails.toml`), the receptances against the independent reference numbers, and \
                 the identities of the decomposition (`src/validation/floquet_two_rails.rs`)."
             .into(),
         rows: checks::two_rail_checks(context.quick)?,

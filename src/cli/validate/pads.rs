@@ -1,6 +1,6 @@
-//! Pad laws (`pads.md`): set A against the notes, the standard linear solid, the Prony fit of a
-//! fractional-Zener pad, temperature shift and preload scaling; plots of the EVA temperature
-//! study and of the Prony fit.
+//! Pad laws (`docs/models/pads.md`): set A against its reference numbers, the standard linear
+//! solid, the Prony fit of a fractional-Zener pad, temperature shift and preload scaling; plots of
+//! the EVA temperature study and of the Prony fit.
 
 use super::{Context, Failure, Section};
 use trackdyn::floquet::{self, PadVariable};
@@ -9,8 +9,8 @@ use trackdyn::validation::{pads, pads_time};
 
 pub fn section(context: &Context) -> Result<Section, Failure> {
     let mut section = Section {
-        intro: "Pad checks: the seed-anchored EVA pad (set A of `pads.md`, \
-                `scenarios/pads/paper_table1_eva_pad.toml`) against the numbers of the notes, a \
+        intro: "Pad checks: the EVA pad anchored at Table 1 (set A of `docs/models/pads.md`, \
+                `scenarios/pads/paper_table1_eva_pad.toml`) against its reference numbers, a \
                 one-branch Maxwell pad against the closed-form standard linear solid, the Prony \
                 fit of the fractional-Zener EVA pad against the exact law, the temperature shift \
                 of a Prony pad against the pad with scaled relaxation times, and the preload \

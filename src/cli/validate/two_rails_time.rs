@@ -15,7 +15,7 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
             "Two-rail checks (finite elements): the assembled two-rail Table 1 track solved \
              directly in the frequency domain (faer LU, both rails and the sleepers' bounce and \
              roll, no decomposition) against its symmetric and antisymmetric one-rail models \
-             combined as in `two_rails.md` ({} sleepers, {} elements per span; the same \
+             combined as in `docs/models/two_rails.md` ({} sleepers, {} elements per span; the same \
              discretisation, so round-off only); and a hammer blow on the left rail in the time \
              domain ({} sleepers, {} elements per span, time step {:.0e} s, as the one-rail \
              cross-checks; Euler-Bernoulli rails at {:.0e} s, whose sharp pinned-pinned \
