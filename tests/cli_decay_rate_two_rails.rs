@@ -2,8 +2,8 @@
 //! `scenarios/decay_rate_hammer.toml` on the two-rail Table 1 track with the blow on the
 //! RIGHT rail: the rate is the loaded (right) rail's, the document says so (`loaded_rail`),
 //! and it agrees with the Floquet rate of the same load processed the same way (the
-//! decomposition of `two_rails.md`) in every one-third-octave band 100-2500 Hz within the
-//! one-rail test's bounds (`tests/cli_decay_rate.rs`: 1 dB/m and 10 %). The same result file's
+//! decomposition of `docs/models/two_rails.md`) in every one-third-octave band 100-2500 Hz within
+//! the one-rail test's bounds (`tests/cli_decay_rate.rs`: 1 dB/m and 10 %). The same result file's
 //! envelope plot titles the ballast force the whole sleeper's (not "per rail").
 
 mod common;

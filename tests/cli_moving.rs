@@ -82,7 +82,7 @@ fn critical_speed_writes_the_keys_of_the_issue_and_plots() {
     let v = j["critical_speed_m_s"].as_f64().unwrap();
     assert!(
         (v - 402.0).abs() < 2.0,
-        "{v} (moving_loads.md: about 402 m/s)"
+        "{v} (docs/models/moving_loads.md: about 402 m/s)"
     );
     assert!(plots.join("s_critical_speed.png").exists());
     assert!(plots.join("s_critical_speed.svg").exists());

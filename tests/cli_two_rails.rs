@@ -149,7 +149,7 @@ fn two_rail_receptance_has_the_issue_keys_and_both_equals_one_rail() {
         );
         re.hypot(im)
     };
-    // two_rails.md at 100 Hz: 5.67e-9 and 1.63e-10 m/N
+    // docs/models/two_rails.md at 100 Hz: 5.67e-9 and 1.63e-10 m/N
     assert!((magnitude(&left, "rail", 1) / 5.67e-9 - 1.0).abs() < 5e-3);
     assert!((magnitude(&left, "other_rail", 1) / 1.63e-10 - 1.0).abs() < 5e-3);
     let mut both_args = args.clone();

@@ -1,7 +1,7 @@
 //! A wheel on sinusoidal roughness against the linear theory of wheel–rail interaction
-//! (`vehicle.md`, Thompson 2009): `dF = r / (alpha_W + alpha_C + alpha_R)` with the wheel's
-//! receptance `-1 / (m w^2)`, the contact's `1 / k_H` and the rail's point receptance from the
-//! Floquet solver (the infinite track), which varies over a sleeper bay.
+//! (`docs/models/vehicle.md`, Thompson 2009): `dF = r / (alpha_W + alpha_C + alpha_R)` with the
+//! wheel's receptance `-1 / (m w^2)`, the contact's `1 / k_H` and the rail's point receptance from
+//! the Floquet solver (the infinite track), which varies over a sleeper bay.
 //!
 //! - With a linear contact, the amplitude of the force at the roughness frequency (least
 //!   squares over whole sleeper bays, so that the sleeper-passing sidebands drop out) equals

@@ -37,7 +37,8 @@ fn hammer_on_the_left_rail_matches_the_floquet_two_rail_receptance() {
             c.label
         );
     }
-    // The other rail is some 30 dB below the loaded one (two_rails.md): the check holds there.
+    // The other rail is some 30 dB below the loaded one (docs/models/two_rails.md): the check holds
+    // there.
     let k = comparisons[0]
         .frequency_hz
         .iter()

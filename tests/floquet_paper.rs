@@ -1,7 +1,7 @@
 //! The paper's numbers (Tables 2 and 3, 277.2 Hz, 1422.4 Hz) from the shipped scenario
 //! `scenarios/paper_table1.toml`. Expected values, tolerances and their reasons are in
-//! `validation/paper.toml` (physics notes, "Numbers to reproduce"); `trackdyn validate` runs the
-//! same checks.
+//! `validation/paper.toml` (`docs/models/physics.md`, "Numbers to reproduce"); `trackdyn validate`
+//! runs the same checks.
 
 use std::path::Path;
 
@@ -69,7 +69,8 @@ fn bands_alternate_and_cover_the_range() {
 }
 
 /// The checks can fail: with the whole sleeper and its whole ballast under one rail (the
-/// paper's printed m_S = mu_S l_S, q = q_B l_S), Table 2 is not reproduced (physics notes).
+/// paper's printed m_S = mu_S l_S, q = q_B l_S), Table 2 is not reproduced
+/// (`docs/models/physics.md`, "Misprints in the paper").
 #[test]
 fn whole_sleeper_model_fails_table2() {
     let mut track = paper_track();

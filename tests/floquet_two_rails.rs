@@ -1,6 +1,6 @@
 //! The two-rail track in the frequency domain, from its symmetric and antisymmetric families
-//! (`../shared/notes/two_rails.md`): the receptances of the loaded and of the other rail
-//! against the notes' independent reference numbers, and the special cases (`--rail both`
+//! (`docs/models/two_rails.md`): the receptances of the loaded and of the other rail
+//! against the independent reference numbers there, and the special cases (`--rail both`
 //! is the one-rail model, `roll = false` is the antisymmetric motion on fixed seats).
 
 use trackdyn::floquet::{RailLoad, Receptance, TrackReceptance};
@@ -13,12 +13,13 @@ fn timoshenko_two_rails() -> Track {
     t
 }
 
-/// two_rails.md, "Numbers": a unit force above a sleeper on the left rail at 100 Hz, Table 1
-/// damping: |left| = 5.67e-9, |right| = 1.63e-10 m/N (Euler-Bernoulli), 6.02e-9 and
-/// 1.69e-10 m/N (Timoshenko). The notes give three digits: within 0.5 % (half a unit of the
-/// last digit is 0.1-0.3 %).
+/// `docs/models/two_rails.md`, "Numbers" (an independent computation, reproduced by the
+/// script there): a unit force above a sleeper on the left rail at 100 Hz, Table 1 damping:
+/// |left| = 5.67e-9, |right| = 1.63e-10 m/N (Euler-Bernoulli), 6.02e-9 and 1.69e-10 m/N
+/// (Timoshenko). The reference gives three digits: within 0.5 % (half a unit of the last digit
+/// is 0.1-0.3 %).
 #[test]
-fn left_rail_force_at_100_hz_matches_two_rails_notes() {
+fn left_rail_force_at_100_hz_matches_the_independent_reference() {
     for (track, left, right) in [
         (Track::paper_table1_two_rails(), 5.67e-9, 1.63e-10),
         (timoshenko_two_rails(), 6.02e-9, 1.69e-10),
@@ -31,7 +32,7 @@ fn left_rail_force_at_100_hz_matches_two_rails_notes() {
         println!("{:?}: |left| {l:.4e}, |right| {o:.4e} m/N", track.rail.beam);
         assert!((l / left - 1.0).abs() < 5e-3, "{l:e} vs {left:e}");
         assert!((o / right - 1.0).abs() < 5e-3, "{o:e} vs {right:e}");
-        // the other rail is about 30 dB below the loaded one (notes)
+        // the other rail is about 30 dB below the loaded one (docs/models/two_rails.md)
         let db = 20.0 * (l / o).log10();
         assert!((29.0..32.0).contains(&db), "{db} dB");
     }
@@ -75,8 +76,8 @@ fn same_force_on_both_rails_equals_one_rail_model() {
     }
 }
 
-/// `roll = false`: the antisymmetric family is the pad on a fixed seat (two_rails.md), so a
-/// left-rail force gives `left - right = H_a` of that one-rail problem, the roll is zero and
+/// `roll = false`: the antisymmetric family is the pad on a fixed seat (docs/models/two_rails.md),
+/// so a left-rail force gives `left - right = H_a` of that one-rail problem, the roll is zero and
 /// the sleeper seat is half the symmetric seat (bounce only).
 #[test]
 fn sleeper_without_roll_gives_fixed_seat_antisymmetric_support() {
@@ -110,8 +111,8 @@ fn sleeper_without_roll_gives_fixed_seat_antisymmetric_support() {
 }
 
 /// The roll is the difference of the seats over the rail-seat distance, the bounce their
-/// mean (two_rails.md: `u_left = z + a theta`, `u_right = z - a theta`); the seat under the
-/// right rail is found from the reversed load (the right rail loaded is the mirror image).
+/// mean (docs/models/two_rails.md: `u_left = z + a theta`, `u_right = z - a theta`); the seat under
+/// the right rail is found from the reversed load (the right rail loaded is the mirror image).
 #[test]
 fn roll_and_bounce_are_the_seat_kinematics() {
     let track = Track::paper_table1_two_rails();
@@ -163,10 +164,10 @@ fn two_rail_track_without_roll_data_is_refused() {
 
 /// The antisymmetric band edges of the two-rail Table 1 track: every check of
 /// `validation/two_rails.toml` (the paper's bracketed Table 3 values within 0.1 Hz, with
-/// Table 3's mode classification) passes, and the edges are the notes' values to 0.01 Hz
-/// (two_rails.md: 154.37, 271.65, 487.00, 1422.41, 1547.31 Hz).
+/// Table 3's mode classification) passes, and the edges are the independent reference values to
+/// 0.01 Hz (`docs/models/two_rails.md`, "Numbers": 154.37, 271.65, 487.00, 1422.41, 1547.31 Hz).
 #[test]
-fn antisymmetric_band_edges_match_table3_brackets_and_notes() {
+fn antisymmetric_band_edges_match_table3_brackets_and_the_independent_reference() {
     use trackdyn::validation::floquet_two_rails as checks;
     let track = checks::table1_two_rails(false);
     for row in checks::antisymmetric_band_checks(&track).unwrap() {
@@ -179,9 +180,9 @@ fn antisymmetric_band_edges_match_table3_brackets_and_notes() {
     let problem = checks::family(&track, trackdyn::track::Motion::Antisymmetric).unwrap();
     let bands = trackdyn::floquet::bands(&problem, 2000.0).unwrap();
     let found: Vec<f64> = bands.band_edges.iter().map(|e| e.frequency_hz).collect();
-    let notes = [154.37, 271.65, 487.00, 1422.41, 1547.31];
-    assert_eq!(found.len(), notes.len(), "{found:?}");
-    for (f, n) in found.iter().zip(notes) {
+    let reference = [154.37, 271.65, 487.00, 1422.41, 1547.31];
+    assert_eq!(found.len(), reference.len(), "{found:?}");
+    for (f, n) in found.iter().zip(reference) {
         assert!((f - n).abs() < 0.01, "{f} vs {n}");
     }
 }
@@ -201,7 +202,7 @@ fn antisymmetric_checks_fail_with_a_wrong_roll_inertia() {
     assert!(failed >= 2, "{failed}");
 }
 
-/// The receptance checks of `trackdyn validate` (the notes' numbers and the identities) pass
+/// The receptance checks of `trackdyn validate` (the reference numbers and the identities) pass
 /// on a coarse grid.
 #[test]
 fn two_rail_receptance_checks_pass() {

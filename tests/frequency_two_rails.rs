@@ -1,7 +1,7 @@
 //! Issue 8, "Done when": the two-rail receptance (the decomposition into wave families)
 //! against a direct solve of the assembled two-rail FE model (both rails meshed, sleepers
 //! with bounce and roll; faer sparse LU of `K - w^2 M + i w C`, no decomposition), the two
-//! family FE solves combined as in `two_rails.md` (`left = (H_s + H_a) / 2`,
+//! family FE solves combined as in `docs/models/two_rails.md` (`left = (H_s + H_a) / 2`,
 //! `right = (H_s - H_a) / 2`, bounce `U_s / 2`, roll `U_a / (2 a)`). Both solve the same
 //! discretisation, so they must agree to the round-off of the LU
 //! ([`two_rails_fe::DIRECT_TOLERANCE`], 1e-9 relative), Euler-Bernoulli and Timoshenko, above a

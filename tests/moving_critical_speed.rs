@@ -1,4 +1,4 @@
-//! The critical speed of the Table 1 track (`../shared/notes/moving_loads.md`: about 402 m/s
+//! The critical speed of the Table 1 track (`docs/models/moving_loads.md`: about 402 m/s
 //! Euler-Bernoulli, 382 m/s Timoshenko, dynamic amplification about 1.11) does not move by more
 //! than 0.5 m/s when the quadrature is refined (window and cut-off doubled: four times the
 //! points).

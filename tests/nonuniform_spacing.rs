@@ -249,9 +249,10 @@ fn bad_spacing_lists_are_clear_errors_with_exit_code_2() {
 }
 
 /// Uneven spacing on two rails: with the same moving load on both rails (`load.rail =
-/// "both"`) the sleepers do not roll and each rail is the one-rail model (physics notes:
-/// the one-rail model is the symmetric family), so the two-rail run on the uneven mesh gives
-/// the one-rail run's rail displacement on both rails, to round-off (1e-12 of the peak).
+/// "both"`) the sleepers do not roll and each rail is the one-rail model
+/// (`docs/models/two_rails.md`: the one-rail model is the symmetric family), so the two-rail
+/// run on the uneven mesh gives the one-rail run's rail displacement on both rails, to
+/// round-off (1e-12 of the peak).
 #[test]
 fn two_rails_on_an_uneven_mesh_under_equal_loads_equal_the_one_rail_model() {
     let run = r#"

@@ -70,8 +70,8 @@ seed = 11
 }
 
 /// The assembled support of each sleeper is the per-rail half of its whole-sleeper values
-/// (the one-rail model of `physics.md`): a zone's 9e7 N/m ballast and 400 kg sleeper appear
-/// as 4.5e7 N/m and 200 kg; the pad (per rail seat) as given.
+/// (the one-rail model of `docs/models/physics.md`): a zone's 9e7 N/m ballast and 400 kg sleeper
+/// appear as 4.5e7 N/m and 200 kg; the pad (per rail seat) as given.
 #[test]
 fn zone_values_are_whole_sleeper_values_halved_per_rail() {
     let scenario = euler(
@@ -151,8 +151,8 @@ at = 0.0
 /// On a non-uniform track (a soft patch of 7 sleepers with a quarter of the ballast stiffness
 /// beside the load, and scatter of cov 0.2) the FFT receptance of a time-domain impulse run
 /// equals `fe-receptance` of the same meshed track evaluated at the trapezoidal rule's warped
-/// frequency `(2 / dt) tan(w dt / 2)` (physics notes), 30-2500 Hz: the trapezoidal rule's
-/// transfer function is exactly the model's receptance at the warped frequency, so only the
+/// frequency `(2 / dt) tan(w dt / 2)` (`docs/models/physics.md`), 30-2500 Hz: the trapezoidal
+/// rule's transfer function is exactly the model's receptance at the warped frequency, so only the
 /// record's truncation and round-off remain (measured 1e-10 dB); asserted to 1e-6 dB and 1e-5
 /// degrees. The two solvers of the finite-element model check each other where Floquet cannot.
 #[test]

@@ -67,8 +67,8 @@ fn table_pad_outside_its_band_is_a_clear_error() {
     assert_rejected(&o, &["`pad.frequency`"]);
 }
 
-/// `pad-study --temperature` on the EVA scenario: the curves, the band edges of the notes,
-/// and a warning for the temperatures where set A saturates.
+/// `pad-study --temperature` on the EVA scenario: the curves, the band edges of
+/// `docs/models/pads.md`, and a warning for the temperatures where set A saturates.
 #[test]
 fn temperature_study_of_the_eva_scenario() {
     let o = cli::run(

@@ -1,7 +1,7 @@
-//! Pad laws in the frequency-domain solver (`pads.md`): the seed-anchored EVA pad (set A) on
-//! the paper's Table 1 track, its band edges at the reference temperature and their shifts with
-//! temperature, the pad checks of `trackdyn validate`, and pad studies against temperature and
-//! preload.
+//! Pad laws in the frequency-domain solver (`docs/models/pads.md`): the EVA pad anchored at Table 1
+//! (set A) on the paper's Table 1 track, its band edges at the reference temperature and their
+//! shifts with temperature, the pad checks of `trackdyn validate`, and pad studies against
+//! temperature and preload.
 
 use trackdyn::floquet::{self, PadVariable};
 use trackdyn::pad::{Pad, ShiftLaw, Temperature};
@@ -28,8 +28,8 @@ fn edges(track: &Track) -> Vec<f64> {
     pads::band_edges(track).unwrap()
 }
 
-/// `pads.md`: set A gives a storage stiffness of 2.60e8 N/m and a loss factor of 0.152 at
-/// 100 Hz.
+/// `docs/models/pads.md`: set A gives a storage stiffness of 2.60e8 N/m and a loss factor of 0.152
+/// at 100 Hz.
 #[test]
 fn set_a_at_100_hz_is_table_1_stiffness_with_loss_factor_0_152() {
     let k = eva_track(20.0)
@@ -39,10 +39,10 @@ fn set_a_at_100_hz_is_table_1_stiffness_with_loss_factor_0_152() {
     assert!((k.im / k.re - 0.152).abs() < 5e-4, "{}", k.im / k.re);
 }
 
-/// `pads.md`: band edges of the elastic Table 1 track with set A (storage stiffness only):
-/// 156.3, 268.8, 517.4, 1422.4, 1583.6 Hz at the reference temperature.
+/// `docs/models/pads.md`: band edges of the elastic Table 1 track with set A (storage stiffness
+/// only): 156.3, 268.8, 517.4, 1422.4, 1583.6 Hz at the reference temperature.
 #[test]
-fn set_a_band_edges_at_the_reference_temperature_match_the_notes() {
+fn set_a_band_edges_at_the_reference_temperature_match_the_documented_values() {
     let found = edges(&eva_track(20.0));
     let expected = [156.3, 268.8, 517.4, 1422.4, 1583.6];
     assert_eq!(found.len(), expected.len(), "{found:?}");
@@ -51,10 +51,10 @@ fn set_a_band_edges_at_the_reference_temperature_match_the_notes() {
     }
 }
 
-/// `pads.md`: the third band edge (481.4 Hz in Table 2) with set A at +40 / +30 / +20 / +10 °C
-/// is 439.7 / 475.2 / 517.4 / 583.4 Hz; at 0 °C and below set A saturates near 621 Hz.
+/// `docs/models/pads.md`: the third band edge (481.4 Hz in Table 2) with set A at +40 / +30 / +20 /
+/// +10 °C is 439.7 / 475.2 / 517.4 / 583.4 Hz; at 0 °C and below set A saturates near 621 Hz.
 #[test]
-fn set_a_third_band_edge_follows_temperature_as_the_notes_list() {
+fn set_a_third_band_edge_follows_temperature_as_documented() {
     for (t, expected) in [(40.0, 439.7), (30.0, 475.2), (20.0, 517.4), (10.0, 583.4)] {
         let found = edges(&eva_track(t));
         assert!(
@@ -69,7 +69,8 @@ fn set_a_third_band_edge_follows_temperature_as_the_notes_list() {
     }
 }
 
-/// Every pad check of `trackdyn validate` passes (closed forms, notes, fit error, identities).
+/// Every pad check of `trackdyn validate` passes (closed forms, reference numbers, fit error,
+/// identities).
 #[test]
 fn validate_pad_checks_all_pass() {
     let rows = pads::pad_checks().unwrap();

@@ -5,8 +5,8 @@
 //!
 //! The pad is the studded rubber pad of `scenarios/pads/paper_table1_studded_pad_preload.toml`
 //! (Table 1's 2.6e8 N/m, 6.3e4 N s/m at 20 kN; exponential static curve `k0` = 2.667e7 N/m,
-//! `F*` = 10 kN: `F(u) = F* (exp(u k0 / F*) - 1)`, `k_t = k0 (1 + F / F*)`, pads.md), clamped
-//! at rest with 20 kN (`value`).
+//! `F*` = 10 kN: `F(u) = F* (exp(u k0 / F*) - 1)`, `k_t = k0 (1 + F / F*)`, docs/models/pads.md),
+//! clamped at rest with 20 kN (`value`).
 
 mod common;
 
@@ -97,8 +97,8 @@ fn model_of(text: &str) -> TrackModel {
 /// Closed form: an equal force `P` above every sleeper of a free-free rail moves it down
 /// without bending, so every pad carries `F_rest + P` and is compressed by
 /// `u(F_rest + P) - u(F_rest)` on the curve, every sleeper sinks by `P / k_b` (the per-rail
-/// ballast), and every pad's tangent is `k0 (1 + (F_rest + P) / F*)` (pads.md's law). The
-/// Newton solve on the assembled model reproduces this to round-off.
+/// ballast), and every pad's tangent is `k0 (1 + (F_rest + P) / F*)` (the law of
+/// `docs/models/pads.md`). The Newton solve on the assembled model reproduces this to round-off.
 #[test]
 fn static_state_under_equal_sleeper_loads_is_the_closed_form_of_the_curve() {
     let model = model_of(&studded());

@@ -5,11 +5,11 @@
 //!    hammer blow on the meshed track equals the semi-discrete frequency-domain receptance of the
 //!    same model (`(K - w^2 M + i w C + pad branches) U = F`) at the warped frequency
 //!    `w_d = (2 / dt) tan(w dt / 2)`, exactly: to 1e-9 relative, the size of the tail the record
-//!    leaves (physics and pad notes; the one-mass check of `src/signal.rs` for a spring-dashpot).
-//!    Checked with the Maxwell pad of set A, whose slowest branch (28 ms) has died out in the
-//!    1 s record; a fitted series runs through the same code, but its slowest branch relaxes
-//!    over about half the run (the fit covers the run's band down to `1 / duration`), so its
-//!    record never dies out to 1e-9.
+//!    leaves (`docs/models/physics.md`, `docs/models/pads.md`; the one-mass check of
+//!    `src/signal.rs` for a spring-dashpot). Checked with the Maxwell pad of set A, whose slowest
+//!    branch (28 ms) has died out in the 1 s record; a fitted series runs through the same code,
+//!    but its slowest branch relaxes over about half the run (the fit covers the run's band down to
+//!    `1 / duration`), so its record never dies out to 1e-9.
 //! 2. Against the Floquet receptance of the infinite track with the same pad law (issue 4's
 //!    cross-check tolerances: 0.5 dB / 5 degrees over 30-2500 Hz): the EVA pad (set A) as a
 //!    Maxwell pad, and the fractional-Zener EVA pad within its fit error plus that.

@@ -23,7 +23,7 @@ use trackdyn::scenario::Scenario;
 use trackdyn::timedomain::Simulation;
 use trackdyn::vehicle::{Vehicle, VehicleKind, VehicleModel, STANDARD_GRAVITY};
 
-/// Hertz constant of the wheel (vehicle.md's worked examples) [N/m^1.5].
+/// Hertz constant of the wheel (the worked examples of `docs/models/vehicle.md`) [N/m^1.5].
 const HERTZ: f64 = 1.153e11;
 
 fn eva_track() -> String {

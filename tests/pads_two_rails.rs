@@ -125,7 +125,7 @@ fn maxwell_pad_two_rail_run_equals_the_semi_discrete_receptance_at_the_warped_fr
 /// (`FamilyPadBranches::instantaneous_physical`), which is what the family chains factor. A
 /// symmetric car (Hertz wheels, 50 µm at 0.5 m on both rails) on the EVA pad of set A under
 /// both rails must then equal its half on the one-rail track with the same pad (the symmetric
-/// family is the one-rail model, `two_rails.md`; the one-rail contacts see the branches
+/// family is the one-rail model, `docs/models/two_rails.md`; the one-rail contacts see the branches
 /// through `Interaction::with_stiffness`), to the round-off floor of the vehicles' integration
 /// (1e-8, as for a Kelvin-Voigt pad in `tests/vehicle_two_rails.rs`). Without the branches'
 /// stiffness in the two-rail contacts' flexibility the wheels would see a pad some 40 % softer

@@ -2,8 +2,8 @@
 //! the 100 kN wheel load of the left rail placed at x = 0, above the middle sleeper).
 //!
 //! - The loaded and the other rail's static deflection, the bounce and the roll equal the
-//!   Floquet two-rail receptance at 0 Hz (the decomposition of `two_rails.md`, infinite track)
-//!   to 1e-9: the Hermite elements are the exact static solution between the supports, and
+//!   Floquet two-rail receptance at 0 Hz (the decomposition of `docs/models/two_rails.md`, infinite
+//!   track) to 1e-9: the Hermite elements are the exact static solution between the supports, and
 //!   the static deflection of the 120 m track has died out long before its ends, so only
 //!   round-off remains (6e-15 to 3e-14 measured; the one-rail cross-check allows 0.5 %,
 //!   `Tolerances::STATIC_RELATIVE`, for its shorter meshes).

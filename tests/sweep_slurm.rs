@@ -1,6 +1,6 @@
 //! A sweep on a real Slurm cluster: the test starts a throwaway single-node cluster (munged,
-//! slurmctld and slurmd in a temporary folder, on free ports, as in the shared notes'
-//! `slurm.md` recipe), writes the job scripts with `trackdyn sweep slurm`, submits them with
+//! slurmctld and slurmd in a temporary folder, on free ports; why it is set up so:
+//! `docs/models/slurm.md`), writes the job scripts with `trackdyn sweep slurm`, submits them with
 //! the generated `submit.sh` (a job array and a merge job with `--dependency=afterok`), waits
 //! for both to leave the queue, and compares the merged summary with a local run of the same
 //! sweep: identical bytes.

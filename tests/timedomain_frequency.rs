@@ -4,8 +4,8 @@
 //! 2. the steady state of a Newmark (trapezoidal) run under a harmonic force of frequency `f`
 //!    is exactly the frequency-domain response at the warped frequency
 //!    `w_d = (2 / dt) tan(w dt / 2)` (the trapezoidal rule maps `s` to `(2/dt)(z - 1)/(z + 1)`;
-//!    physics notes, "Time-domain facts"), so the fitted amplitude and phase must match to the
-//!    size of the remaining start-up transient.
+//!    `docs/models/physics.md`, "Time domain: facts worth knowing"), so the fitted amplitude and
+//!    phase must match to the size of the remaining start-up transient.
 
 mod common;
 

@@ -1,12 +1,13 @@
 //! The time-domain model of two rails on sleepers that bounce and roll (issue 8, item 3;
-//! `../shared/notes/two_rails.md`):
+//! `docs/models/two_rails.md`):
 //! - the fast family solver (symmetric and antisymmetric one-rail chains) gives the same Newmark
 //!   history as faer's Cholesky of the full physical two-rail model, to 1e-10 of the peak
 //!   (both exact; only round-off differs), with roll, without roll, Euler-Bernoulli and
 //!   Timoshenko;
 //! - the same force on both rails (`rail = "both"`) gives the one-rail model to round-off
 //!   (1e-11 of the peak over 1,500 steps; the
-//!   symmetric motion is the one-rail model; the notes' "Checks that are independent");
+//!   symmetric motion is the one-rail model; `docs/models/two_rails.md`, "Checks that are
+//!   independent");
 //! - a blow on the left rail rolls the sleepers (positive roll: left seat down) and the right
 //!   rail responds much less; a blow on the right rail is its mirror image;
 //! - a load's `rail` on a one-rail track is refused, naming the key.

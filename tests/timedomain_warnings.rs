@@ -40,7 +40,8 @@ fn warnings_of(run_tables: &str) -> Vec<String> {
 
 /// Period error of the trapezoidal rule at `frequency` [Hz], step `dt` [s], in closed form:
 /// one step advances the phase by `2 atan(w dt / 2)` (the inverse of the frequency warp
-/// `w = (2 / dt) tan(w_num dt / 2)` of the notes), so `T_num / T = (w dt / 2) / atan(w dt / 2)`.
+/// `w = (2 / dt) tan(w_num dt / 2)` of `docs/models/physics.md`), so
+/// `T_num / T = (w dt / 2) / atan(w dt / 2)`.
 fn trapezoidal_period_error(frequency: f64, dt: f64) -> f64 {
     let half = std::f64::consts::PI * frequency * dt;
     half / half.atan() - 1.0

@@ -9,7 +9,8 @@ use std::path::Path;
 
 use trackdyn::output::hdf5_vehicle::read_vehicles;
 
-/// A 900 kg wheel with a 98.1 kN static load (vehicle.md's worked examples) at `speed` m/s.
+/// A 900 kg wheel with a 98.1 kN static load (the worked examples of `docs/models/vehicle.md`) at
+/// `speed` m/s.
 fn wheel_run(speed: f64, duration: f64, extra: &str) -> String {
     format!(
         r#"
@@ -42,8 +43,8 @@ probes = [0.0]
 /// A wheel rolling at 1 m/s on a smooth Euler-Bernoulli rail from the static start: its
 /// contact force stays at the static load (the wheel follows the rail's deflection under it,
 /// which varies by about 50 µm over half a bay: `m v^2 w''` is of order 1 N) and its
-/// compression at the Hertz deflection `(P0 / C_H)^(2/3)` = 89.8 µm (vehicle.md: 91 µm at
-/// 100 kN). (On the Timoshenko rail the point compliance has a slope kink over every sleeper,
+/// compression at the Hertz deflection `(P0 / C_H)^(2/3)` = 89.8 µm (docs/models/vehicle.md: 91 µm
+/// at 100 kN). (On the Timoshenko rail the point compliance has a slope kink over every sleeper,
 /// a property of a shear-deformable beam on point supports, which rings the wheel with some
 /// 200 N at this speed: `tests/contact_timoshenko.rs`.)
 #[test]

@@ -4,7 +4,8 @@
 //!
 //! - A symmetric car on equal rails with the same irregularity on both equals the one-rail
 //!   half vehicle on the one-rail track (the symmetric family of the two-rail track is the
-//!   one-rail model, `two_rails.md`), to round-off: contact forces, wheel and body DOFs.
+//!   one-rail model, `docs/models/two_rails.md`), to round-off: contact forces, wheel and body
+//!   DOFs.
 //! - An antisymmetric irregularity (`+r` on the left rail, `-r` on the right) with a linear
 //!   contact (the system is then linear) excites only roll: the left and right force
 //!   variations are opposite, the wheelsets' bounce and the body's and bogies' DOFs stay at

@@ -16,7 +16,7 @@ use trackdyn::timedomain::interaction::{Interaction, SupportSetup, VehicleSetup}
 use trackdyn::track::Track;
 use trackdyn::vehicle::{Car, Vehicle, VehicleKind, VehicleModel, STANDARD_GRAVITY};
 
-/// A 900 kg wheel with 98.1 kN (`vehicle.md`'s worked examples).
+/// A 900 kg wheel with 98.1 kN (the worked examples of `docs/models/vehicle.md`).
 pub fn wheel(speed: f64, start: f64) -> Vehicle {
     Vehicle {
         kind: VehicleKind::Wheel {
