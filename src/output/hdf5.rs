@@ -2,62 +2,21 @@
 //! [`read_run`].
 //!
 //! # Layout
-//! All values in SI units; force and displacement positive downward (into the track), pad and
-//! ballast forces positive in compression. `rows` is the number of recorded instants, `loads`,
-//! `probes` and `snapshots` the counts of loads, probes and snapshots, `rail nodes` and
-//! `sleepers` the counts of the mesh.
-//!
-//! | path | shape | units |
-//! | --- | --- | --- |
-//! | `/time` | rows | s |
-//! | `/load/force` | rows x loads | N |
-//! | `/load/position` | rows x loads | m |
-//! | `/probes/x` | probes | m |
-//! | `/probes/rail_displacement` | rows x probes | m |
-//! | `/probes/rail_velocity` | rows x probes | m/s |
-//! | `/probes/sleeper_displacement` | rows x probes (nearest sleeper) | m |
-//! | `/probes/pad_force` | rows x probes | N |
-//! | `/probes/ballast_force` | rows x probes | N |
-//! | `/snapshots/time` | snapshots | s |
-//! | `/snapshots/x_rail` | rail nodes | m |
-//! | `/snapshots/rail_displacement` | snapshots x rail nodes | m |
-//! | `/snapshots/x_sleeper` | sleepers | m |
-//! | `/snapshots/sleeper_displacement` | snapshots x sleepers | m |
-//! | `/vehicle/...` | runs with vehicles | see [`crate::output::hdf5_vehicle`] |
-//! | `/envelopes/...`, `/supports/...` | sleepers | per sleeper: see [`crate::output::hdf5_envelopes`] |
-//! | `/pads/x`, `/pads/static_force`, `/pads/tangent_stiffness`, `/pads/factor` | sleepers | m, N, N/m, - |
+//! Every dataset and attribute of a result file is described once, in the tables of
+//! [`crate::output::layout`] ([`layout::DATASETS`], [`layout::ATTRIBUTES`]): the writer creates
+//! the datasets from them, the reader finds them and their shapes through them, and the page
+//! `docs/reference/result-layout.md` is generated from them. All values in SI units; force and
+//! displacement positive downward (into the track), pad and ballast forces positive in
+//! compression. On a two-rail track (`[track] rails = 2`) the rail quantities gain a last
+//! axis of 2 (left, right; a `rails` attribute `["left", "right"]` on each says so), the
+//! sleeper displacement is the bounce, the ballast force that of the whole sleeper, and the
+//! roll is added (positive when the left seat moves down).
 //!
 //! `/pads` is written when the run linearised each pad about its static state under the loads
 //! at t = 0 ([`crate::timedomain::pad_preload`]: a pad with a static curve, a run from the static
 //! state): each pad's static force (its rest force, attribute `at_rest` [N], included), the
 //! tangent stiffness `k_t(F)` of the static curve there and the factor `k_t(F) / k_t(F_rest)` on
 //! its dynamic law.
-//!
-//! On a two-rail track (`[track] rails = 2`) the rail quantities gain a last axis of 2 (left,
-//! right; a `rails` attribute `["left", "right"]` on each says so), the sleeper displacement is
-//! the bounce, the ballast force that of the whole sleeper, and the roll is added:
-//!
-//! | path | shape | units |
-//! | --- | --- | --- |
-//! | `/probes/rail_displacement` | rows x probes x 2 | m |
-//! | `/probes/rail_velocity` | rows x probes x 2 | m/s |
-//! | `/probes/pad_force` | rows x probes x 2 | N |
-//! | `/probes/sleeper_displacement` | rows x probes (bounce) | m |
-//! | `/probes/sleeper_roll` | rows x probes | rad |
-//! | `/snapshots/rail_displacement` | snapshots x rail nodes x 2 | m |
-//! | `/snapshots/sleeper_roll` | snapshots x sleepers | rad |
-//!
-//! Roll is positive when the left seat moves down. One-rail files are as in the first table.
-//!
-//! Every dataset has a `units` attribute (variable-length UTF-8 string) and a `description`.
-//! `/probes/sleeper_displacement`, `/probes/pad_force` and `/probes/ballast_force` carry
-//! `sleeper_x` [m], the position of the sleeper used for each probe. The root carries
-//! `program` (`trackdyn`), `program_version`, `scenario` (the scenario file's text),
-//! `time_step` [s], `sign_convention`, `units`, `warnings` (a 1-D array of strings, possibly
-//! empty: what is legal but unwise in the run and what it costs), `pad` (how the pad is
-//! integrated) and, for a pad law carried by a fitted Prony series, its fit error over the
-//! run's band, `pad_fit_error_magnitude` [-] (largest relative `|k*|` error) and
-//! `pad_fit_error_phase_deg` [deg]; and, written when the run finishes, `steps`, `wall_time` [s] and `max_rail_displacement` [m].
 //!
 //! # Streaming and atomicity
 //! The recorder writes into a temporary file beside the final one (see
@@ -70,15 +29,14 @@
 use std::path::{Path, PathBuf};
 
 use hdf5::types::VarLenUnicode;
-use hdf5::{Dataset, Extent, File, Group, SimpleExtents};
+use hdf5::{Dataset, File};
 
 use crate::error::{Error, Result};
 use crate::output::atomic;
 pub use crate::output::hdf5_attrs::CHUNK_ROWS;
-use crate::output::hdf5_attrs::{
-    describe_dataset as describe, h5err, string_attr, string_list_attr, write_scalar_attr,
-};
+use crate::output::hdf5_attrs::{h5err, string_attr, string_list_attr, write_scalar_attr};
 use crate::output::hdf5_vehicle::VehicleSets;
+use crate::output::layout::{self, AxisSizes, ChunkLengths};
 use crate::timedomain::{
     ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot, VehicleLayout, VehicleRow,
 };
@@ -91,62 +49,94 @@ pub const SIGN_CONVENTION: &str =
     "force, displacement and velocity positive downward (into the track); \
 pad and ballast forces positive in compression";
 
-/// The probe quantities, in the order of the buffers: (dataset name, units, description).
-const PROBE_SETS: [(&str, &str, &str); 5] = [
-    ("rail_displacement", "m", "rail displacement at each probe, positive downward"),
-    ("rail_velocity", "m/s", "rail velocity at each probe, positive downward"),
-    (
-        "sleeper_displacement",
-        "m",
-        "displacement of the sleeper nearest each probe (see attribute sleeper_x), positive downward",
-    ),
-    (
-        "pad_force",
-        "N",
-        "force in the pad of the sleeper nearest each probe, positive in compression",
-    ),
-    (
-        "ballast_force",
-        "N",
-        "force in the ballast under the sleeper nearest each probe, positive in compression",
-    ),
+/// The probe quantities of `/probes`, in the order of the buffers and of [`ProbeRow`]'s
+/// fields (each described in [`layout::DATASETS`]).
+const PROBE_SETS: [&str; 5] = [
+    "probes/rail_displacement",
+    "probes/rail_velocity",
+    "probes/sleeper_displacement",
+    "probes/pad_force",
+    "probes/ballast_force",
 ];
 
-/// Descriptions of the probe quantities of a two-rail run (same order as [`PROBE_SETS`]).
-const TWO_RAIL_DESCRIPTIONS: [&str; 5] = [
-    "rail displacement at each probe on each rail (last axis: left, right; attribute rails), \
-     positive downward",
-    "rail velocity at each probe on each rail (last axis: left, right; attribute rails), \
-     positive downward",
-    "bounce of the sleeper nearest each probe (see attribute sleeper_x), positive downward",
-    "force in the pad under each rail at the sleeper nearest each probe (last axis: left, \
-     right; attribute rails), positive in compression",
-    "vertical force in the ballast under the whole sleeper nearest each probe, positive in \
-     compression",
-];
+/// One open streamed dataset: its table entry and the shape of one row (its axes after the
+/// first).
+struct Stream {
+    set: Dataset,
+    spec: &'static layout::DatasetSpec,
+    row_shape: Vec<usize>,
+    /// Values per row (the product of `row_shape`).
+    width: usize,
+}
 
-/// True for the probe quantities that have one value per rail.
-fn per_rail(name: &str) -> bool {
-    matches!(name, "rail_displacement" | "rail_velocity" | "pad_force")
+impl Stream {
+    /// Creates the streamed dataset at `path` of the table for a track of `rails` rails.
+    fn create(
+        file: &File,
+        path: &str,
+        rails: usize,
+        sizes: &AxisSizes,
+        chunks: &ChunkLengths,
+    ) -> Result<Self> {
+        let spec = layout::dataset(path, rails)?;
+        let set = layout::create_streamed(file, spec, sizes, chunks)?;
+        let row_shape: Vec<usize> = spec.axes[1..].iter().map(|&a| sizes.of(a)).collect();
+        Ok(Stream {
+            set,
+            spec,
+            width: row_shape.iter().product(),
+            row_shape,
+        })
+    }
+
+    /// Appends `rows` rows of `values` from row `start` on.
+    fn append(&self, values: &[f64], start: usize, rows: usize) -> Result<()> {
+        layout::append_rows(
+            &self.set,
+            values,
+            start,
+            rows,
+            &self.row_shape,
+            self.spec.name,
+        )
+    }
+
+    /// Checks that one row of `values` has this dataset's width.
+    fn check_row(&self, what: &str, values: &[f64]) -> Result<()> {
+        check_len(
+            what,
+            values.len(),
+            self.width,
+            &format!(
+                "per row ({})",
+                self.spec.axes[1..]
+                    .iter()
+                    .map(|a| a.name())
+                    .collect::<Vec<_>>()
+                    .join(" x ")
+            ),
+        )
+    }
 }
 
 /// Open datasets of a file being written.
 struct Datasets {
-    time: Dataset,
-    load_force: Dataset,
-    load_position: Dataset,
+    time: Stream,
+    load_force: Stream,
+    load_position: Stream,
     /// In the order of [`PROBE_SETS`].
-    probes: [Dataset; 5],
+    probes: [Stream; 5],
     /// `/probes/sleeper_roll` (two rails).
-    probe_roll: Option<Dataset>,
-    snapshot_time: Dataset,
-    snapshot_rail: Dataset,
-    snapshot_sleeper: Dataset,
+    probe_roll: Option<Stream>,
+    snapshot_time: Stream,
+    snapshot_rail: Stream,
+    snapshot_sleeper: Stream,
     /// `/snapshots/sleeper_roll` (two rails).
-    snapshot_roll: Option<Dataset>,
+    snapshot_roll: Option<Stream>,
 }
 
 /// Bounded in-memory buffer of probe rows (row-major), allocated once in `begin`.
+#[derive(Default)]
 struct RowBuffer {
     rows: usize,
     time: Vec<f64>,
@@ -159,17 +149,16 @@ struct RowBuffer {
 }
 
 impl RowBuffer {
-    fn new(loads: usize, probes: usize, rails: usize) -> Self {
+    /// A buffer of [`CHUNK_ROWS`] rows of the datasets `sets`.
+    fn for_sets(sets: &Datasets) -> Self {
         let with = |width: usize| Vec::with_capacity(CHUNK_ROWS * width);
         RowBuffer {
             rows: 0,
             time: with(1),
-            load_force: with(loads),
-            load_position: with(loads),
-            probes: std::array::from_fn(|k| {
-                with(probes * if per_rail(PROBE_SETS[k].0) { rails } else { 1 })
-            }),
-            roll: with(if rails == 2 { probes } else { 0 }),
+            load_force: with(sets.load_force.width),
+            load_position: with(sets.load_position.width),
+            probes: std::array::from_fn(|k| with(sets.probes[k].width)),
+            roll: with(sets.probe_roll.as_ref().map_or(0, |s| s.width)),
         }
     }
 
@@ -181,17 +170,6 @@ impl RowBuffer {
         self.probes.iter_mut().for_each(Vec::clear);
         self.roll.clear();
     }
-}
-
-/// Shape of what `begin` announced, used to check every row.
-#[derive(Debug, Clone, Copy)]
-struct Widths {
-    loads: usize,
-    probes: usize,
-    rail_nodes: usize,
-    sleepers: usize,
-    /// 1, or 2 (a last axis of 2 on the rail quantities, and the roll).
-    rails: usize,
 }
 
 /// A [`Recorder`] that streams a run into an HDF5 file (layout in the [module docs](self)).
@@ -206,7 +184,6 @@ pub struct Hdf5Recorder {
     file: Option<File>,
     sets: Option<Datasets>,
     buffer: RowBuffer,
-    widths: Option<Widths>,
     rows_written: usize,
     snapshots_written: usize,
     finished: bool,
@@ -246,8 +223,7 @@ impl Hdf5Recorder {
             force,
             file: Some(file),
             sets: None,
-            buffer: RowBuffer::new(0, 0, 1),
-            widths: None,
+            buffer: RowBuffer::default(),
             rows_written: 0,
             snapshots_written: 0,
             finished: false,
@@ -286,9 +262,9 @@ impl Hdf5Recorder {
         })
     }
 
-    fn sets_and_widths(&self, call: &str) -> Result<(&Datasets, Widths)> {
-        match (&self.sets, self.widths) {
-            (Some(s), Some(w)) if self.file.is_some() => Ok((s, w)),
+    fn sets(&self, call: &str) -> Result<&Datasets> {
+        match &self.sets {
+            Some(s) if self.file.is_some() => Ok(s),
             _ => Err(Error::Output(format!(
                 "HDF5 recorder: `{call}` called before `begin` or after `finish`"
             ))),
@@ -301,35 +277,17 @@ impl Hdf5Recorder {
         if k == 0 {
             return Ok(());
         }
-        let (sets, w) = self.sets_and_widths("probe_row")?;
+        let sets = self.sets("probe_row")?;
         let (start, end) = (self.rows_written, self.rows_written + k);
         let b = &self.buffer;
-        append_1d(&sets.time, &b.time, start, "/time")?;
-        append_2d(
-            &sets.load_force,
-            &b.load_force,
-            start,
-            k,
-            w.loads,
-            "/load/force",
-        )?;
-        append_2d(
-            &sets.load_position,
-            &b.load_position,
-            start,
-            k,
-            w.loads,
-            "/load/position",
-        )?;
-        for ((set, values), (name, _, _)) in sets.probes.iter().zip(&b.probes).zip(PROBE_SETS) {
-            if w.rails == 2 && per_rail(name) {
-                append_3d(set, values, start, k, w.probes, 2, name)?;
-            } else {
-                append_2d(set, values, start, k, w.probes, name)?;
-            }
+        sets.time.append(&b.time, start, k)?;
+        sets.load_force.append(&b.load_force, start, k)?;
+        sets.load_position.append(&b.load_position, start, k)?;
+        for (set, values) in sets.probes.iter().zip(&b.probes) {
+            set.append(values, start, k)?;
         }
         if let Some(set) = &sets.probe_roll {
-            append_2d(set, &b.roll, start, k, w.probes, "sleeper_roll")?;
+            set.append(&b.roll, start, k)?;
         }
         self.rows_written = end;
         self.buffer.clear();
@@ -388,143 +346,6 @@ impl Drop for Hdf5Recorder {
     }
 }
 
-/// A fixed 1-D dataset holding `values`.
-fn fixed_1d(
-    group: &Group,
-    name: &str,
-    values: &[f64],
-    units: &str,
-    description: &str,
-) -> Result<Dataset> {
-    let set = group
-        .new_dataset_builder()
-        .with_data(values)
-        .create(name)
-        .map_err(h5err(name))?;
-    describe(&set, units, description)?;
-    Ok(set)
-}
-
-/// An empty 1-D dataset growing along its only axis.
-fn growing_1d(
-    group: &Group,
-    name: &str,
-    chunk: usize,
-    units: &str,
-    description: &str,
-) -> Result<Dataset> {
-    let set = group
-        .new_dataset::<f64>()
-        .chunk((chunk.max(1),))
-        .shape(SimpleExtents::from_vec(vec![Extent::resizable(0)]))
-        .create(name)
-        .map_err(h5err(name))?;
-    describe(&set, units, description)?;
-    Ok(set)
-}
-
-/// An empty 2-D dataset of `columns` columns growing along its rows.
-fn growing_2d(
-    group: &Group,
-    name: &str,
-    chunk_rows: usize,
-    columns: usize,
-    units: &str,
-    description: &str,
-) -> Result<Dataset> {
-    // HDF5 chunks cannot be empty; a zero-width dataset gets an unlimited (empty) column axis.
-    let column_extent = if columns > 0 {
-        Extent::fixed(columns)
-    } else {
-        Extent::resizable(0)
-    };
-    let set = group
-        .new_dataset::<f64>()
-        .chunk((chunk_rows.max(1), columns.max(1)))
-        .shape(SimpleExtents::from_vec(vec![
-            Extent::resizable(0),
-            column_extent,
-        ]))
-        .create(name)
-        .map_err(h5err(name))?;
-    describe(&set, units, description)?;
-    Ok(set)
-}
-
-fn append_1d(set: &Dataset, values: &[f64], start: usize, name: &str) -> Result<()> {
-    let end = start + values.len();
-    set.resize((end,)).map_err(h5err(name))?;
-    set.write_slice(values, start..end).map_err(h5err(name))
-}
-
-fn append_2d(
-    set: &Dataset,
-    values: &[f64],
-    start: usize,
-    rows: usize,
-    columns: usize,
-    name: &str,
-) -> Result<()> {
-    let end = start + rows;
-    set.resize((end, columns)).map_err(h5err(name))?;
-    if columns == 0 {
-        return Ok(());
-    }
-    let view = ndarray::ArrayView2::from_shape((rows, columns), values)
-        .map_err(|e| Error::Output(format!("HDF5: {name}: {e}")))?;
-    set.write_slice(view, (start..end, ..)).map_err(h5err(name))
-}
-
-/// An empty 3-D dataset of `columns x depth` values per row, growing along its rows.
-fn growing_3d(
-    group: &Group,
-    name: &str,
-    chunk_rows: usize,
-    columns: usize,
-    depth: usize,
-    units: &str,
-    description: &str,
-) -> Result<Dataset> {
-    let column_extent = if columns > 0 {
-        Extent::fixed(columns)
-    } else {
-        Extent::resizable(0)
-    };
-    let set = group
-        .new_dataset::<f64>()
-        .chunk((chunk_rows.max(1), columns.max(1), depth))
-        .shape(SimpleExtents::from_vec(vec![
-            Extent::resizable(0),
-            column_extent,
-            Extent::fixed(depth),
-        ]))
-        .create(name)
-        .map_err(h5err(name))?;
-    describe(&set, units, description)?;
-    string_list_attr(&set, "rails", &["left".to_string(), "right".to_string()])?;
-    Ok(set)
-}
-
-fn append_3d(
-    set: &Dataset,
-    values: &[f64],
-    start: usize,
-    rows: usize,
-    columns: usize,
-    depth: usize,
-    name: &str,
-) -> Result<()> {
-    let end = start + rows;
-    set.resize((end, columns, depth)).map_err(h5err(name))?;
-    if columns == 0 {
-        return Ok(());
-    }
-    let view = ndarray::ArrayView3::from_shape((rows, columns, depth), values)
-        .map_err(|e| Error::Output(format!("HDF5: {name}: {e}")))?;
-    set.write_slice(view, (start..end, .., ..))
-        .map_err(h5err(name))
-}
-
 fn check_len(what: &str, got: usize, expected: usize, of: &str) -> Result<()> {
     if got == expected {
         Ok(())
@@ -535,9 +356,27 @@ fn check_len(what: &str, got: usize, expected: usize, of: &str) -> Result<()> {
     }
 }
 
+/// Writes the fixed 1-D dataset at `path` of the table.
+fn fixed(file: &File, path: &str, rails: usize, values: &[f64]) -> Result<Dataset> {
+    layout::write_fixed(file, layout::dataset(path, rails)?, values)
+}
+
+/// Writes the attribute `sleeper_x` on `stream` when the table gives it one.
+fn sleeper_x_attr(stream: &Stream, sleeper_x: &[f64]) -> Result<()> {
+    if layout::carries(&stream.spec.path(), "sleeper_x") {
+        stream
+            .set
+            .new_attr_builder()
+            .with_data(sleeper_x)
+            .create("sleeper_x")
+            .map_err(h5err("sleeper_x"))?;
+    }
+    Ok(())
+}
+
 impl Recorder for Hdf5Recorder {
     fn begin(&mut self, layout: &RecordLayout) -> Result<()> {
-        if self.widths.is_some() {
+        if self.sets.is_some() {
             return Err(Error::Output("HDF5 recorder: `begin` called twice".into()));
         }
         check_len(
@@ -546,24 +385,21 @@ impl Recorder for Hdf5Recorder {
             layout.probe_x.len(),
             "probes",
         )?;
-        let widths = Widths {
+        let rails = layout.rails.max(1);
+        if rails > 2 {
+            return Err(Error::Output(format!(
+                "HDF5 recorder: {rails} rails; a track has 1 or 2"
+            )));
+        }
+        let sizes = AxisSizes {
             loads: layout.load_count,
             probes: layout.probe_x.len(),
             rail_nodes: layout.rail_x.len(),
             sleepers: layout.sleeper_x.len(),
-            rails: layout.rails.max(1),
+            ..AxisSizes::default()
         };
-        if widths.rails > 2 {
-            return Err(Error::Output(format!(
-                "HDF5 recorder: {} rails; a track has 1 or 2",
-                widths.rails
-            )));
-        }
         // Small runs get small chunks; an unknown row count (0) the full chunk length.
-        let chunk_rows = match layout.expected_rows {
-            0 => CHUNK_ROWS,
-            n => n.min(CHUNK_ROWS),
-        };
+        let chunks = ChunkLengths::of_run(layout.expected_rows, layout.expected_snapshots);
         let file = self.file()?;
 
         string_attr(file, "program", PROGRAM)?;
@@ -587,210 +423,66 @@ impl Recorder for Hdf5Recorder {
         if let Some(p) = &layout.pad_preload {
             let pads = file.create_group("pads").map_err(h5err("pads"))?;
             write_scalar_attr(&pads, "at_rest", &p.at_rest)?;
-            fixed_1d(
-                &pads,
-                "x",
-                &layout.sleeper_x,
-                "m",
-                "sleeper (pad) positions",
-            )?;
-            fixed_1d(
-                &pads,
-                "static_force",
-                &p.static_force,
-                "N",
-                "static force of each pad under the loads at t = 0, compression positive, its \
-                 force at rest (attribute at_rest) included, on the pad's static curve",
-            )?;
-            fixed_1d(
-                &pads,
-                "tangent_stiffness",
-                &p.tangent_stiffness,
-                "N/m",
-                "tangent stiffness dF/du of the pad's static curve at its static force",
-            )?;
-            fixed_1d(
-                &pads,
-                "factor",
-                &p.factor,
-                "-",
-                "factor k_t(F) / k_t(F_rest) on each pad's dynamic law (its linearisation)",
-            )?;
+            fixed(file, "pads/x", rails, &layout.sleeper_x)?;
+            fixed(file, "pads/static_force", rails, &p.static_force)?;
+            fixed(file, "pads/tangent_stiffness", rails, &p.tangent_stiffness)?;
+            fixed(file, "pads/factor", rails, &p.factor)?;
         }
 
-        let group = |name: &str| file.create_group(name).map_err(h5err(name));
-        let root: &Group = file;
-        let load = group("load")?;
-        let probes = group("probes")?;
-        let snapshots = group("snapshots")?;
-
-        let time = growing_1d(root, "time", chunk_rows, "s", "time of each recorded row")?;
-        let load_force = growing_2d(
-            &load,
-            "force",
-            chunk_rows,
-            widths.loads,
-            "N",
-            "force of each load, positive downward",
-        )?;
-        let load_position = growing_2d(
-            &load,
-            "position",
-            chunk_rows,
-            widths.loads,
-            "m",
-            "position of each load along the rail (x = 0 at the middle sleeper)",
-        )?;
-        fixed_1d(
-            &probes,
-            "x",
-            &layout.probe_x,
-            "m",
-            "probe positions along the rail (x = 0 at the middle sleeper)",
-        )?;
-        let mut probe_sets = Vec::with_capacity(PROBE_SETS.len());
-        for (k, (name, units, description)) in PROBE_SETS.into_iter().enumerate() {
-            let set = if widths.rails == 2 && per_rail(name) {
-                growing_3d(
-                    &probes,
-                    name,
-                    chunk_rows,
-                    widths.probes,
-                    2,
-                    units,
-                    TWO_RAIL_DESCRIPTIONS[k],
-                )?
-            } else if widths.rails == 2 {
-                growing_2d(
-                    &probes,
-                    name,
-                    chunk_rows,
-                    widths.probes,
-                    units,
-                    TWO_RAIL_DESCRIPTIONS[k],
-                )?
+        let stream = |path: &str| Stream::create(file, path, rails, &sizes, &chunks);
+        let two_rails = |path: &str| {
+            if rails == 2 {
+                stream(path).map(Some)
             } else {
-                growing_2d(&probes, name, chunk_rows, widths.probes, units, description)?
-            };
-            if matches!(name, "sleeper_displacement" | "pad_force" | "ballast_force") {
-                set.new_attr_builder()
-                    .with_data(layout.probe_sleeper_x.as_slice())
-                    .create("sleeper_x")
-                    .map_err(h5err("sleeper_x"))?;
+                Ok(None)
             }
+        };
+        let time = stream("time")?;
+        let load_force = stream("load/force")?;
+        let load_position = stream("load/position")?;
+        fixed(file, "probes/x", rails, &layout.probe_x)?;
+        let mut probe_sets = Vec::with_capacity(PROBE_SETS.len());
+        for path in PROBE_SETS {
+            let set = stream(path)?;
+            sleeper_x_attr(&set, &layout.probe_sleeper_x)?;
             probe_sets.push(set);
         }
-        let probe_sets: [Dataset; 5] = probe_sets
+        let probes: [Stream; 5] = probe_sets
             .try_into()
             .map_err(|_| Error::Output("HDF5 recorder: probe datasets".into()))?;
-        let probe_roll = if widths.rails == 2 {
-            let set = growing_2d(
-                &probes,
-                "sleeper_roll",
-                chunk_rows,
-                widths.probes,
-                "rad",
-                "roll of the sleeper nearest each probe (see attribute sleeper_x), positive when \
-                 the left seat moves down",
-            )?;
-            set.new_attr_builder()
-                .with_data(layout.probe_sleeper_x.as_slice())
-                .create("sleeper_x")
-                .map_err(h5err("sleeper_x"))?;
-            Some(set)
-        } else {
-            None
-        };
+        let probe_roll = two_rails("probes/sleeper_roll")?;
+        if let Some(set) = &probe_roll {
+            sleeper_x_attr(set, &layout.probe_sleeper_x)?;
+        }
 
-        let snapshot_chunk = layout.expected_snapshots.clamp(1, 64);
-        let snapshot_time = growing_1d(
-            &snapshots,
-            "time",
-            snapshot_chunk,
-            "s",
-            "time of each snapshot",
-        )?;
-        fixed_1d(
-            &snapshots,
-            "x_rail",
-            &layout.rail_x,
-            "m",
-            "rail node positions",
-        )?;
-        let snapshot_rail = if widths.rails == 2 {
-            growing_3d(
-                &snapshots,
-                "rail_displacement",
-                1,
-                widths.rail_nodes,
-                2,
-                "m",
-                "rail displacement at every rail node on each rail (last axis: left, right; \
-                 attribute rails), one row per snapshot, positive downward",
-            )?
-        } else {
-            growing_2d(
-                &snapshots,
-                "rail_displacement",
-                1,
-                widths.rail_nodes,
-                "m",
-                "rail displacement at every rail node, one row per snapshot, positive downward",
-            )?
-        };
-        fixed_1d(
-            &snapshots,
-            "x_sleeper",
-            &layout.sleeper_x,
-            "m",
-            "sleeper positions",
-        )?;
-        let snapshot_sleeper = growing_2d(
-            &snapshots,
-            "sleeper_displacement",
-            1,
-            widths.sleepers,
-            "m",
-            if widths.rails == 2 {
-                "bounce of every sleeper, one row per snapshot, positive downward"
-            } else {
-                "displacement of every sleeper, one row per snapshot, positive downward"
-            },
-        )?;
-        let snapshot_roll = if widths.rails == 2 {
-            Some(growing_2d(
-                &snapshots,
-                "sleeper_roll",
-                1,
-                widths.sleepers,
-                "rad",
-                "roll of every sleeper, one row per snapshot, positive when the left seat moves \
-                 down",
-            )?)
-        } else {
-            None
-        };
+        let snapshot_time = stream("snapshots/time")?;
+        fixed(file, "snapshots/x_rail", rails, &layout.rail_x)?;
+        let snapshot_rail = stream("snapshots/rail_displacement")?;
+        fixed(file, "snapshots/x_sleeper", rails, &layout.sleeper_x)?;
+        let snapshot_sleeper = stream("snapshots/sleeper_displacement")?;
+        let snapshot_roll = two_rails("snapshots/sleeper_roll")?;
 
-        self.sets = Some(Datasets {
+        let sets = Datasets {
             time,
             load_force,
             load_position,
-            probes: probe_sets,
+            probes,
+            probe_roll,
             snapshot_time,
             snapshot_rail,
             snapshot_sleeper,
-            probe_roll,
             snapshot_roll,
-        });
-        self.buffer = RowBuffer::new(widths.loads, widths.probes, widths.rails);
-        self.widths = Some(widths);
+        };
+        self.buffer = RowBuffer::for_sets(&sets);
+        self.sets = Some(sets);
         Ok(())
     }
 
     fn probe_row(&mut self, row: &ProbeRow<'_>) -> Result<()> {
-        let (_, w) = self.sets_and_widths("probe_row")?;
-        check_len("load_force", row.load_force.len(), w.loads, "loads")?;
-        check_len("load_position", row.load_position.len(), w.loads, "loads")?;
+        let sets = self.sets("probe_row")?;
+        sets.load_force.check_row("load_force", row.load_force)?;
+        sets.load_position
+            .check_row("load_position", row.load_position)?;
         let quantities = [
             row.rail_displacement,
             row.rail_velocity,
@@ -798,21 +490,18 @@ impl Recorder for Hdf5Recorder {
             row.pad_force,
             row.ballast_force,
         ];
-        for (values, (name, _, _)) in quantities.iter().zip(PROBE_SETS) {
-            let width = if per_rail(name) {
-                w.probes * w.rails
-            } else {
-                w.probes
-            };
-            check_len(name, values.len(), width, "probes x rails")?;
+        for (set, values) in sets.probes.iter().zip(quantities) {
+            set.check_row(set.spec.name, values)?;
         }
-        let roll_width = if w.rails == 2 { w.probes } else { 0 };
-        check_len(
-            "sleeper_roll",
-            row.sleeper_roll.len(),
-            roll_width,
-            "probes (two rails)",
-        )?;
+        match &sets.probe_roll {
+            Some(set) => set.check_row("sleeper_roll", row.sleeper_roll)?,
+            None => check_len(
+                "sleeper_roll",
+                row.sleeper_roll.len(),
+                0,
+                "probes (two rails)",
+            )?,
+        }
         let b = &mut self.buffer;
         b.time.push(row.time);
         b.load_force.extend_from_slice(row.load_force);
@@ -829,76 +518,42 @@ impl Recorder for Hdf5Recorder {
     }
 
     fn snapshot(&mut self, snapshot: &Snapshot<'_>) -> Result<()> {
-        let (sets, w) = self.sets_and_widths("snapshot")?;
-        check_len(
-            "snapshot rail_displacement",
-            snapshot.rail_displacement.len(),
-            w.rail_nodes * w.rails,
-            "rail nodes x rails",
-        )?;
-        check_len(
-            "snapshot sleeper_roll",
-            snapshot.sleeper_roll.len(),
-            if w.rails == 2 { w.sleepers } else { 0 },
-            "sleepers (two rails)",
-        )?;
-        check_len(
+        let sets = self.sets("snapshot")?;
+        sets.snapshot_rail
+            .check_row("snapshot rail_displacement", snapshot.rail_displacement)?;
+        match &sets.snapshot_roll {
+            Some(set) => set.check_row("snapshot sleeper_roll", snapshot.sleeper_roll)?,
+            None => check_len(
+                "snapshot sleeper_roll",
+                snapshot.sleeper_roll.len(),
+                0,
+                "sleepers (two rails)",
+            )?,
+        }
+        sets.snapshot_sleeper.check_row(
             "snapshot sleeper_displacement",
-            snapshot.sleeper_displacement.len(),
-            w.sleepers,
-            "sleepers",
+            snapshot.sleeper_displacement,
         )?;
         let n = self.snapshots_written;
-        append_1d(&sets.snapshot_time, &[snapshot.time], n, "/snapshots/time")?;
-        if w.rails == 2 {
-            append_3d(
-                &sets.snapshot_rail,
-                snapshot.rail_displacement,
-                n,
-                1,
-                w.rail_nodes,
-                2,
-                "/snapshots/rail_displacement",
-            )?;
-        } else {
-            append_2d(
-                &sets.snapshot_rail,
-                snapshot.rail_displacement,
-                n,
-                1,
-                w.rail_nodes,
-                "/snapshots/rail_displacement",
-            )?;
-        }
+        sets.snapshot_time.append(&[snapshot.time], n, 1)?;
+        sets.snapshot_rail
+            .append(snapshot.rail_displacement, n, 1)?;
         if let Some(set) = &sets.snapshot_roll {
-            append_2d(
-                set,
-                snapshot.sleeper_roll,
-                n,
-                1,
-                w.sleepers,
-                "/snapshots/sleeper_roll",
-            )?;
+            set.append(snapshot.sleeper_roll, n, 1)?;
         }
-        append_2d(
-            &sets.snapshot_sleeper,
-            snapshot.sleeper_displacement,
-            n,
-            1,
-            w.sleepers,
-            "/snapshots/sleeper_displacement",
-        )?;
+        sets.snapshot_sleeper
+            .append(snapshot.sleeper_displacement, n, 1)?;
         self.snapshots_written += 1;
         Ok(())
     }
 
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
-        self.sets_and_widths("finish")?;
+        self.sets("finish")?;
         self.complete(summary)
     }
 
     fn begin_vehicles(&mut self, layout: &VehicleLayout) -> Result<()> {
-        self.sets_and_widths("begin_vehicles")?;
+        self.sets("begin_vehicles")?;
         if self.vehicles.is_some() {
             return Err(Error::Output(
                 "HDF5 recorder: `begin_vehicles` called twice".into(),
@@ -918,7 +573,7 @@ impl Recorder for Hdf5Recorder {
     }
 
     fn envelopes(&mut self, envelopes: &crate::timedomain::envelope::Envelopes) -> Result<()> {
-        self.sets_and_widths("envelopes")?;
+        self.sets("envelopes")?;
         crate::output::hdf5_envelopes::write_envelopes(self.file()?, envelopes)
     }
 }

@@ -9,6 +9,7 @@ pub mod hdf5;
 pub mod hdf5_attrs;
 pub mod hdf5_envelopes;
 pub mod hdf5_vehicle;
+pub mod layout;
 pub mod moving_report;
 pub mod plot;
 pub mod run_file;
