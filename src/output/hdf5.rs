@@ -743,67 +743,52 @@ impl Reader<'_> {
         Error::Output(format!("HDF5: {}: {what}: {e}", self.path.display()))
     }
 
-    fn dataset(&self, name: &str) -> Result<Dataset> {
-        self.file.dataset(name).map_err(|e| self.err(name, e))
+    /// The entry of the table at `path` for a file of `rails` rails.
+    fn spec(&self, path: &str, rails: usize) -> Result<&'static layout::DatasetSpec> {
+        layout::dataset(path, rails).map_err(|e| self.err(path, e))
     }
 
-    fn vector(&self, name: &str) -> Result<Vec<f64>> {
-        let set = self.dataset(name)?;
-        if set.ndim() != 1 {
-            return Err(self.err(
-                name,
-                format!("expected 1 dimension, found shape {:?}", set.shape()),
-            ));
-        }
-        set.read_raw::<f64>().map_err(|e| self.err(name, e))
+    /// The values of the dataset at `path`, of the shape the table gives it for `sizes`.
+    fn values(&self, path: &str, rails: usize, sizes: &AxisSizes) -> Result<Vec<f64>> {
+        layout::read_values(&self.file, self.spec(path, rails)?, sizes)
     }
 
-    fn table(&self, name: &str, rows: usize, columns: usize) -> Result<Table> {
-        let set = self.dataset(name)?;
-        let shape = set.shape();
-        if shape != [rows, columns] {
-            return Err(self.err(
-                name,
-                format!("expected shape [{rows}, {columns}], found {shape:?}"),
-            ));
-        }
-        let values = if rows * columns == 0 {
-            Vec::new()
-        } else {
-            set.read_raw::<f64>().map_err(|e| self.err(name, e))?
+    /// The length of the dataset at `path`'s first axis (an axis size of the file).
+    fn length(&self, path: &str) -> Result<usize> {
+        layout::leading_length(&self.file, path)
+    }
+
+    /// A 2-D dataset (its table entry's axes sized by `sizes`) as a [`Table`].
+    fn table(&self, path: &str, rails: usize, sizes: &AxisSizes) -> Result<Table> {
+        let spec = self.spec(path, rails)?;
+        let shape = sizes.shape(spec);
+        let [rows, columns] = shape[..] else {
+            return Err(self.err(path, "the table gives it no 2-D shape"));
         };
         Ok(Table {
             rows,
             columns,
-            values,
+            values: layout::read_values(&self.file, spec, sizes)?,
         })
     }
 
-    /// A per-rail dataset: `rows x columns` on one rail, `rows x columns x 2` on two rails,
-    /// split into the left (or only) and the right rail.
+    /// A per-rail dataset: `rows x columns` on one rail, `rows x columns x 2` on two rails
+    /// (as the table says), split into the left (or only) and the right rail.
     fn rail_tables(
         &self,
-        name: &str,
-        rows: usize,
-        columns: usize,
+        path: &str,
         rails: usize,
+        sizes: &AxisSizes,
     ) -> Result<(Table, Option<Table>)> {
         if rails == 1 {
-            return Ok((self.table(name, rows, columns)?, None));
+            return Ok((self.table(path, rails, sizes)?, None));
         }
-        let set = self.dataset(name)?;
-        let shape = set.shape();
-        if shape != [rows, columns, 2] {
-            return Err(self.err(
-                name,
-                format!("expected shape [{rows}, {columns}, 2], found {shape:?}"),
-            ));
-        }
-        let values = if rows * columns == 0 {
-            Vec::new()
-        } else {
-            set.read_raw::<f64>().map_err(|e| self.err(name, e))?
+        let spec = self.spec(path, rails)?;
+        let shape = sizes.shape(spec);
+        let [rows, columns, 2] = shape[..] else {
+            return Err(self.err(path, "the table gives it no rows x columns x rails shape"));
         };
+        let values = layout::read_values::<f64>(&self.file, spec, sizes)?;
         let side = |r: usize| Table {
             rows,
             columns,
@@ -854,8 +839,9 @@ impl Reader<'_> {
     fn sleeper_x(&self, probes: usize) -> Result<Vec<f64>> {
         let name = "probes/sleeper_displacement";
         let a = self
-            .dataset(name)?
-            .attr("sleeper_x")
+            .file
+            .dataset(name)
+            .and_then(|set| set.attr("sleeper_x"))
             .map_err(|e| self.err("probes/sleeper_displacement@sleeper_x", e))?;
         let v = if probes == 0 {
             Vec::new()
@@ -880,30 +866,42 @@ fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
     let file = File::open(path)
         .map_err(|e| Error::Output(format!("HDF5: cannot open {}: {e}", path.display())))?;
     let r = Reader { file, path };
-    let time = r.vector("time")?;
-    let rows = time.len();
+    // The axis sizes of the file, from the datasets that span each axis alone.
+    let rows = r.length("time")?;
+    let probe_count = r.length("probes/x")?;
     let loads = r
-        .dataset("load/force")?
+        .file
+        .dataset("load/force")
+        .map_err(|e| r.err("load/force", e))?
         .shape()
         .get(1)
         .copied()
         .unwrap_or(0);
-    let x = r.vector("probes/x")?;
-    let probes = x.len();
+    let rails = match r.file.dataset("probes/rail_displacement") {
+        Ok(set) if set.ndim() == 3 => 2,
+        Ok(_) => 1,
+        Err(e) => return Err(r.err("probes/rail_displacement", e)),
+    };
+    let sizes = AxisSizes {
+        rows,
+        loads,
+        probes: probe_count,
+        snapshots: r.length("snapshots/time")?,
+        rail_nodes: r.length("snapshots/x_rail")?,
+        sleepers: r.length("snapshots/x_sleeper")?,
+        ..AxisSizes::default()
+    };
+    let time = r.values("time", rails, &sizes)?;
+    let x = r.values("probes/x", rails, &sizes)?;
     let load = LoadHistory {
-        force: r.table("load/force", rows, loads)?,
-        position: r.table("load/position", rows, loads)?,
+        force: r.table("load/force", rails, &sizes)?,
+        position: r.table("load/position", rails, &sizes)?,
     };
-    let rails = if r.dataset("probes/rail_displacement")?.ndim() == 3 {
-        2
-    } else {
-        1
-    };
-    let probe_table = |name: &str| r.table(&format!("probes/{name}"), rows, probes);
-    let rail_table = |name: &str| r.rail_tables(&format!("probes/{name}"), rows, probes, rails);
-    let (rail_displacement, right_displacement) = rail_table("rail_displacement")?;
-    let (rail_velocity, right_velocity) = rail_table("rail_velocity")?;
-    let (pad_force, right_pad) = rail_table("pad_force")?;
+    let probe_table = |path: &str| r.table(path, rails, &sizes);
+    let rail_table = |path: &str| r.rail_tables(path, rails, &sizes);
+    let (rail_displacement, right_displacement) = rail_table("probes/rail_displacement")?;
+    let (rail_velocity, right_velocity) = rail_table("probes/rail_velocity")?;
+    let (pad_force, right_pad) = rail_table("probes/pad_force")?;
     let right = match (right_displacement, right_velocity, right_pad) {
         (Some(rail_displacement), Some(rail_velocity), Some(pad_force)) => Some(RailHistory {
             rail_displacement,
@@ -913,47 +911,36 @@ fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
         _ => None,
     };
     let probes = ProbeHistory {
-        sleeper_x: r.sleeper_x(probes)?,
+        sleeper_x: r.sleeper_x(probe_count)?,
         x,
         rail_displacement,
         rail_velocity,
-        sleeper_displacement: probe_table("sleeper_displacement")?,
+        sleeper_displacement: probe_table("probes/sleeper_displacement")?,
         pad_force,
-        ballast_force: probe_table("ballast_force")?,
+        ballast_force: probe_table("probes/ballast_force")?,
         rails,
         right,
         sleeper_roll: if rails == 2 {
-            probe_table("sleeper_roll")?
+            probe_table("probes/sleeper_roll")?
         } else {
             Table::default()
         },
     };
     let snapshots = if with_snapshots {
-        let time = r.vector("snapshots/time")?;
-        let x_rail = r.vector("snapshots/x_rail")?;
-        let x_sleeper = r.vector("snapshots/x_sleeper")?;
-        let (rail_displacement, right_rail_displacement) = r.rail_tables(
-            "snapshots/rail_displacement",
-            time.len(),
-            x_rail.len(),
-            rails,
-        )?;
+        let (rail_displacement, right_rail_displacement) =
+            r.rail_tables("snapshots/rail_displacement", rails, &sizes)?;
         SnapshotSet {
             rail_displacement,
             right_rail_displacement,
             sleeper_roll: if rails == 2 {
-                r.table("snapshots/sleeper_roll", time.len(), x_sleeper.len())?
+                r.table("snapshots/sleeper_roll", rails, &sizes)?
             } else {
                 Table::default()
             },
-            sleeper_displacement: r.table(
-                "snapshots/sleeper_displacement",
-                time.len(),
-                x_sleeper.len(),
-            )?,
-            time,
-            x_rail,
-            x_sleeper,
+            sleeper_displacement: r.table("snapshots/sleeper_displacement", rails, &sizes)?,
+            time: r.values("snapshots/time", rails, &sizes)?,
+            x_rail: r.values("snapshots/x_rail", rails, &sizes)?,
+            x_sleeper: r.values("snapshots/x_sleeper", rails, &sizes)?,
         }
     } else {
         SnapshotSet::default()
@@ -985,9 +972,9 @@ fn read(path: &Path, with_snapshots: bool) -> Result<RunData> {
                     .and_then(|g| g.attr("at_rest"))
                     .and_then(|a| a.read_scalar::<f64>())
                     .map_err(|e| r.err("pads/at_rest", e))?,
-                static_force: r.vector("pads/static_force")?,
-                tangent_stiffness: r.vector("pads/tangent_stiffness")?,
-                factor: r.vector("pads/factor")?,
+                static_force: r.values("pads/static_force", rails, &sizes)?,
+                tangent_stiffness: r.values("pads/tangent_stiffness", rails, &sizes)?,
+                factor: r.values("pads/factor", rails, &sizes)?,
             })
         } else {
             None

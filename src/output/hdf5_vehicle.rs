@@ -1,27 +1,12 @@
 //! The `/vehicle` group of a result file (a run with vehicles or unilateral supports): written
 //! by [`VehicleSets`] for the [`super::hdf5::Hdf5Recorder`], read back by [`read_vehicles`].
 //!
-//! `rows` is the number of recorded instants (as `/time`), `wheels` the number of wheels of
-//! all vehicles (leading wheel of each vehicle first, vehicles in the order of their tables),
-//! `dofs` the number of DOFs of all vehicles, `supports` the number of unilateral supports.
-//! Displacements and forces positive downward, contact forces positive in compression.
-//!
-//! | path | shape | units |
-//! | --- | --- | --- |
-//! | `/vehicle/position` | rows x wheels | m |
-//! | `/vehicle/contact_force` | rows x wheels | N |
-//! | `/vehicle/compression` | rows x wheels | m |
-//! | `/vehicle/wheel_displacement` | rows x wheels | m |
-//! | `/vehicle/rail_displacement` | rows x wheels | m |
-//! | `/vehicle/irregularity` | rows x wheels | m |
-//! | `/vehicle/in_contact` | rows x wheels | - (uint8: 1 in contact, 0 not) |
-//! | `/vehicle/dofs` | rows x dofs | m or rad (attribute `dof_units`) |
-//! | `/vehicle/support_force` | rows x supports | N |
-//! | `/vehicle/support_compression` | rows x supports | m (sleeper displacement - gap) |
-//! | `/vehicle/support_in_contact` | rows x supports | - (uint8: 1 closed, 0 open) |
-//! | `/vehicle/static_wheel_load` | wheels | N |
-//! | `/vehicle/profile/x`, `/vehicle/profile/r` | samples | m |
-//! | `/vehicle/profile_right/x`, `/vehicle/profile_right/r` (two rails) | samples | m |
+//! Every dataset of the group, its shape, unit and description is an entry of
+//! [`crate::output::layout::DATASETS`] (page `docs/reference/result-layout.md`): per-wheel
+//! histories (rows x wheels), the vehicles' DOFs (rows x dofs), the unilateral supports'
+//! histories (rows x supports), the static wheel loads, the rails' profiles and the sleeper
+//! positions. Displacements and forces positive downward, contact forces positive in
+//! compression.
 //!
 //! The group carries `wheels` (a label per wheel, e.g. `vehicle[0] wheel 1`), `wheel_vehicle`
 //! (the vehicle of each wheel), `supports` (a label per support); `/vehicle/dofs` carries
@@ -33,86 +18,38 @@
 use std::path::Path;
 
 use hdf5::types::VarLenUnicode;
-use hdf5::{Dataset, Extent, File, Group, H5Type, SimpleExtents};
+use hdf5::{Dataset, File, H5Type};
 
 use crate::error::{Error, Result};
-use crate::output::hdf5_attrs::{h5err, string_attr, string_list_attr as list_attr, CHUNK_ROWS};
+use crate::output::hdf5_attrs::{h5err, string_list_attr as list_attr, CHUNK_ROWS};
+use crate::output::layout::{self, AxisSizes, ChunkLengths};
 use crate::timedomain::{VehicleLayout, VehicleRow};
 
-/// The per-wheel datasets, in the order of the buffers: (name, units, description).
-const WHEEL_SETS: [(&str, &str, &str); 6] = [
-    (
-        "position",
-        "m",
-        "position of each wheel along the rail (x = 0 at the middle sleeper)",
-    ),
-    (
-        "contact_force",
-        "N",
-        "wheel-rail contact force of each wheel, positive in compression (0: contact lost)",
-    ),
-    (
-        "compression",
-        "m",
-        "contact compression of each wheel, z_wheel - w_rail + r - e (negative: a gap)",
-    ),
-    (
-        "wheel_displacement",
-        "m",
-        "displacement of each wheel (its centre), positive downward",
-    ),
-    (
-        "rail_displacement",
-        "m",
-        "rail displacement under each wheel, positive downward",
-    ),
-    (
-        "irregularity",
-        "m",
-        "irregularity under each wheel, r(x) - e(s): rail profile (positive up) minus the drop \
-         of a wheel flat",
-    ),
+/// The per-wheel datasets, in the order of the buffers (each described in
+/// [`layout::DATASETS`]).
+const WHEEL_SETS: [&str; 6] = [
+    "vehicle/position",
+    "vehicle/contact_force",
+    "vehicle/compression",
+    "vehicle/wheel_displacement",
+    "vehicle/rail_displacement",
+    "vehicle/irregularity",
 ];
 
-fn describe(set: &Dataset, units: &str, description: &str) -> Result<()> {
-    string_attr(set, "units", units)?;
-    string_attr(set, "description", description)
+/// The empty streamed dataset at `path` of the table (rows x its column axis).
+fn growing(file: &File, path: &str, sizes: &AxisSizes) -> Result<Dataset> {
+    // The vehicle datasets have chunks of CHUNK_ROWS rows whatever the run's length.
+    let chunks = ChunkLengths::of_run(0, 0);
+    layout::create_streamed(file, layout::dataset(path, 1)?, sizes, &chunks)
 }
 
-fn growing<T: H5Type>(
-    group: &Group,
-    name: &str,
-    columns: usize,
-    units: &str,
-    description: &str,
-) -> Result<Dataset> {
-    let column_extent = if columns > 0 {
-        Extent::fixed(columns)
-    } else {
-        Extent::resizable(0)
-    };
-    let set = group
-        .new_dataset::<T>()
-        .chunk((CHUNK_ROWS, columns.max(1)))
-        .shape(SimpleExtents::from_vec(vec![
-            Extent::resizable(0),
-            column_extent,
-        ]))
-        .create(name)
-        .map_err(h5err(name))?;
-    describe(&set, units, description)?;
-    Ok(set)
+/// The fixed 1-D dataset at `path` of the table (on a track of `rails` rails) holding
+/// `values`.
+fn fixed(file: &File, path: &str, rails: usize, values: &[f64]) -> Result<()> {
+    layout::write_fixed(file, layout::dataset(path, rails)?, values).map(drop)
 }
 
-fn fixed(group: &Group, name: &str, values: &[f64], units: &str, description: &str) -> Result<()> {
-    let set = group
-        .new_dataset_builder()
-        .with_data(values)
-        .create(name)
-        .map_err(h5err(name))?;
-    describe(&set, units, description)
-}
-
+/// Appends `rows` rows of `columns` values to `set`.
 fn append<T: H5Type>(
     set: &Dataset,
     values: &[T],
@@ -121,14 +58,7 @@ fn append<T: H5Type>(
     columns: usize,
     name: &str,
 ) -> Result<()> {
-    let end = start + rows;
-    set.resize((end, columns)).map_err(h5err(name))?;
-    if columns == 0 || rows == 0 {
-        return Ok(());
-    }
-    let view = ndarray::ArrayView2::from_shape((rows, columns), values)
-        .map_err(|e| Error::Output(format!("HDF5: {name}: {e}")))?;
-    set.write_slice(view, (start..end, ..)).map_err(h5err(name))
+    layout::append_rows(set, values, start, rows, &[columns], name)
 }
 
 /// The open `/vehicle` datasets of a file being written, with their row buffer (at most
@@ -171,29 +101,23 @@ impl VehicleSets {
                 .collect::<Vec<_>>(),
         )?;
         list_attr(&group, "supports", &layout.support_labels)?;
+        let sizes = AxisSizes {
+            wheels,
+            vehicle_dofs: dof_count,
+            supports,
+            ..AxisSizes::default()
+        };
+        // Only a two-rail run has the right rail's profile.
+        let rails = if layout.right_profile.is_some() { 2 } else { 1 };
         let mut sets = Vec::with_capacity(WHEEL_SETS.len());
-        for (name, units, description) in WHEEL_SETS {
-            sets.push(growing::<f64>(&group, name, wheels, units, description)?);
+        for path in WHEEL_SETS {
+            sets.push(growing(file, path, &sizes)?);
         }
         let wheel_sets: [Dataset; 6] = sets
             .try_into()
             .map_err(|_| Error::Output("HDF5 recorder: vehicle datasets".into()))?;
-        let in_contact = growing::<u8>(
-            &group,
-            "in_contact",
-            wheels,
-            "-",
-            "1 where the wheel is in contact with the rail (contact force > 0), else 0",
-        )?;
-        let dofs = growing::<f64>(
-            &group,
-            "dofs",
-            dof_count,
-            "m or rad (see attribute dof_units)",
-            "displacement of every vehicle DOF (bounce positive downward, pitch positive when \
-             the front moves down), vehicles one after the other (attributes dof_names, \
-             dof_units, dof_vehicle)",
-        )?;
+        let in_contact = growing(file, "vehicle/in_contact", &sizes)?;
+        let dofs = growing(file, "vehicle/dofs", &sizes)?;
         let (mut names, mut units, mut owner) = (Vec::new(), Vec::new(), Vec::new());
         for (v, list) in layout.vehicle_dofs.iter().enumerate() {
             for (name, unit) in list {
@@ -205,79 +129,22 @@ impl VehicleSets {
         list_attr(&dofs, "dof_names", &names)?;
         list_attr(&dofs, "dof_units", &units)?;
         list_attr(&dofs, "dof_vehicle", &owner)?;
-        let support_force = growing::<f64>(
-            &group,
-            "support_force",
-            supports,
-            "N",
-            "force of each unilateral support (hanging sleeper on its ballast), positive in \
-             compression (attribute supports of /vehicle names them)",
-        )?;
-        let support_compression = growing::<f64>(
-            &group,
-            "support_compression",
-            supports,
-            "m",
-            "compression of each unilateral support: the sleeper's displacement (down positive) \
-             minus its gap; negative while the gap is open",
-        )?;
-        let support_in_contact = growing::<u8>(
-            &group,
-            "support_in_contact",
-            supports,
-            "-",
-            "1 where the unilateral support is closed (compression > 0: the hanging sleeper is \
-             down on its ballast), else 0",
-        )?;
+        let support_force = growing(file, "vehicle/support_force", &sizes)?;
+        let support_compression = growing(file, "vehicle/support_compression", &sizes)?;
+        let support_in_contact = growing(file, "vehicle/support_in_contact", &sizes)?;
         fixed(
-            &group,
-            "static_wheel_load",
+            file,
+            "vehicle/static_wheel_load",
+            rails,
             &layout.static_wheel_load,
-            "N",
-            "static load of each wheel (contact force of the static equilibrium)",
         )?;
-        let profile = group.create_group("profile").map_err(h5err("profile"))?;
-        fixed(
-            &profile,
-            "x",
-            &layout.profile_x,
-            "m",
-            "positions of the samples of the rail's profile",
-        )?;
-        fixed(
-            &profile,
-            "r",
-            &layout.profile_r,
-            "m",
-            "the rail's profile r(x) (sum of the irregularities), positive up (raises the rail \
-             surface); empty for a smooth rail; on two rails the left rail's",
-        )?;
+        fixed(file, "vehicle/profile/x", rails, &layout.profile_x)?;
+        fixed(file, "vehicle/profile/r", rails, &layout.profile_r)?;
         if let Some((x, r)) = &layout.right_profile {
-            let right = group
-                .create_group("profile_right")
-                .map_err(h5err("profile_right"))?;
-            fixed(
-                &right,
-                "x",
-                x,
-                "m",
-                "positions of the samples of the right rail's profile (two rails)",
-            )?;
-            fixed(
-                &right,
-                "r",
-                r,
-                "m",
-                "the right rail's profile r(x), positive up; empty for a smooth right rail",
-            )?;
+            fixed(file, "vehicle/profile_right/x", rails, x)?;
+            fixed(file, "vehicle/profile_right/r", rails, r)?;
         }
-        fixed(
-            &group,
-            "sleeper_x",
-            &layout.sleeper_x,
-            "m",
-            "sleeper positions",
-        )?;
+        fixed(file, "vehicle/sleeper_x", rails, &layout.sleeper_x)?;
         let with = |w: usize| Vec::with_capacity(CHUNK_ROWS * w);
         Ok(VehicleSets {
             wheel_sets,
@@ -319,8 +186,8 @@ impl VehicleSets {
             row.rail_displacement,
             row.irregularity,
         ];
-        for (values, (name, _, _)) in quantities.iter().zip(WHEEL_SETS) {
-            check(name, values.len(), self.wheels)?;
+        for (values, path) in quantities.iter().zip(WHEEL_SETS) {
+            check(path, values.len(), self.wheels)?;
         }
         check("in_contact", row.in_contact.len(), self.wheels)?;
         check("dofs", row.vehicle_displacement.len(), self.dof_count)?;
@@ -359,10 +226,8 @@ impl VehicleSets {
             return Ok(());
         }
         let start = self.written;
-        for ((set, values), (name, _, _)) in
-            self.wheel_sets.iter().zip(&self.buffers).zip(WHEEL_SETS)
-        {
-            append(set, values, start, k, self.wheels, name)?;
+        for ((set, values), path) in self.wheel_sets.iter().zip(&self.buffers).zip(WHEEL_SETS) {
+            append(set, values, start, k, self.wheels, path)?;
         }
         append(
             &self.in_contact,
@@ -486,7 +351,8 @@ fn read_list(location: &hdf5::Location, name: &str, path: &Path) -> Result<Vec<S
     Ok(v.iter().map(|s| s.as_str().to_string()).collect())
 }
 
-/// Reads the `/vehicle` group of a result file; `None` when the run had no vehicles.
+/// Reads the `/vehicle` group of a result file; `None` when the run had no vehicles. Each
+/// dataset is found through [`layout::DATASETS`] and must have the shape the table gives it.
 pub fn read_vehicles(path: &Path) -> Result<Option<VehicleData>> {
     let file = File::open(path)
         .map_err(|e| Error::Output(format!("HDF5: cannot open {}: {e}", path.display())))?;
@@ -498,75 +364,71 @@ pub fn read_vehicles(path: &Path) -> Result<Option<VehicleData>> {
     };
     let group = file.group("vehicle").map_err(|e| err("", e))?;
     let wheels = read_list(&group, "wheels", path)?;
-    let raw = |name: &str| -> Result<Vec<f64>> {
-        let set = group.dataset(name).map_err(|e| err(name, e))?;
-        if set.size() == 0 {
-            return Ok(Vec::new());
-        }
-        set.read_raw::<f64>().map_err(|e| err(name, e))
-    };
-    let contact_set = group
-        .dataset("in_contact")
-        .map_err(|e| err("in_contact", e))?;
-    let rows = contact_set.shape().first().copied().unwrap_or(0);
-    let in_contact = if contact_set.size() == 0 {
-        Vec::new()
-    } else {
-        contact_set
-            .read_raw::<u8>()
-            .map_err(|e| err("in_contact", e))?
-    };
+    let supports = read_list(&group, "supports", path)?;
     let dofs_set = group.dataset("dofs").map_err(|e| err("dofs", e))?;
+    let dof_names = read_list(&dofs_set, "dof_names", path)?;
+    let right = file.link_exists("vehicle/profile_right");
+    let rails = if right { 2 } else { 1 };
+    let sizes = AxisSizes {
+        rows: layout::leading_length(&file, "vehicle/in_contact")?,
+        wheels: wheels.len(),
+        vehicle_dofs: dof_names.len(),
+        supports: supports.len(),
+        sleepers: layout::leading_length(&file, "vehicle/sleeper_x")?,
+        profile_samples: layout::leading_length(&file, "vehicle/profile/x")?,
+        right_profile_samples: if right {
+            layout::leading_length(&file, "vehicle/profile_right/x")?
+        } else {
+            0
+        },
+        ..AxisSizes::default()
+    };
+    let read = |name: &str| -> Result<Vec<f64>> {
+        layout::read_values(&file, layout::dataset(name, rails)?, &sizes)
+    };
+    let flags = |name: &str| -> Result<Vec<u8>> {
+        layout::read_values(&file, layout::dataset(name, rails)?, &sizes)
+    };
     // Files written before the contact state was recorded have no support_compression or
     // support_in_contact: read as empty.
-    let support_contact = match group.dataset("support_in_contact") {
-        Ok(set) if set.size() > 0 => set
-            .read_raw::<u8>()
-            .map_err(|e| err("support_in_contact", e))?,
-        _ => Vec::new(),
-    };
-    let support_compression = if group.link_exists("support_compression") {
-        raw("support_compression")?
+    let support_in_contact = if file.link_exists("vehicle/support_in_contact") {
+        flags("vehicle/support_in_contact")?
     } else {
         Vec::new()
     };
-    let samples = |group_name: &str, name: &str| -> Result<Vec<f64>> {
-        let profile = group.group(group_name).map_err(|e| err(group_name, e))?;
-        let set = profile.dataset(name).map_err(|e| err(name, e))?;
-        if set.size() == 0 {
-            return Ok(Vec::new());
-        }
-        set.read_raw::<f64>().map_err(|e| err(name, e))
+    let support_compression = if file.link_exists("vehicle/support_compression") {
+        read("vehicle/support_compression")?
+    } else {
+        Vec::new()
     };
-    let profile_raw = |name: &str| samples("profile", name);
-    let right_profile = if group.link_exists("profile_right") {
+    let right_profile = if right {
         Some((
-            samples("profile_right", "x")?,
-            samples("profile_right", "r")?,
+            read("vehicle/profile_right/x")?,
+            read("vehicle/profile_right/r")?,
         ))
     } else {
         None
     };
     Ok(Some(VehicleData {
-        rows,
-        position: raw("position")?,
-        contact_force: raw("contact_force")?,
-        wheel_displacement: raw("wheel_displacement")?,
-        rail_displacement: raw("rail_displacement")?,
-        irregularity: raw("irregularity")?,
-        in_contact,
-        dofs: raw("dofs")?,
-        dof_names: read_list(&dofs_set, "dof_names", path)?,
+        rows: sizes.rows,
+        position: read("vehicle/position")?,
+        contact_force: read("vehicle/contact_force")?,
+        wheel_displacement: read("vehicle/wheel_displacement")?,
+        rail_displacement: read("vehicle/rail_displacement")?,
+        irregularity: read("vehicle/irregularity")?,
+        in_contact: flags("vehicle/in_contact")?,
+        dofs: read("vehicle/dofs")?,
+        dof_names,
         dof_units: read_list(&dofs_set, "dof_units", path)?,
-        static_wheel_load: raw("static_wheel_load")?,
-        profile_x: profile_raw("x")?,
-        profile_r: profile_raw("r")?,
+        static_wheel_load: read("vehicle/static_wheel_load")?,
+        profile_x: read("vehicle/profile/x")?,
+        profile_r: read("vehicle/profile/r")?,
         right_profile,
-        sleeper_x: raw("sleeper_x")?,
-        supports: read_list(&group, "supports", path)?,
-        support_force: raw("support_force")?,
+        sleeper_x: read("vehicle/sleeper_x")?,
+        supports,
+        support_force: read("vehicle/support_force")?,
         support_compression,
-        support_in_contact: support_contact,
+        support_in_contact,
         wheels,
     }))
 }

@@ -1485,3 +1485,36 @@ pub fn carries(object: &str, name: &str) -> bool {
         .iter()
         .any(|a| a.object == object && a.name == name)
 }
+
+/// Reads the whole dataset `spec` of `file` (row-major), requiring the shape the table gives
+/// it in a file of `sizes`; an error names the file, the dataset and both shapes.
+pub fn read_values<T: hdf5::H5Type>(
+    file: &File,
+    spec: &DatasetSpec,
+    sizes: &AxisSizes,
+) -> Result<Vec<T>> {
+    let path = spec.path();
+    let err = |e: &dyn std::fmt::Display| {
+        Error::Output(format!("HDF5: {}: {path}: {e}", file.filename()))
+    };
+    let set = file.dataset(&path).map_err(|e| err(&e))?;
+    let (expected, found) = (sizes.shape(spec), set.shape());
+    if expected != found {
+        return Err(err(&format!(
+            "expected shape {expected:?} ({}), found {found:?}",
+            spec.shape_names()
+        )));
+    }
+    if set.size() == 0 {
+        return Ok(Vec::new());
+    }
+    set.read_raw::<T>().map_err(|e| err(&e))
+}
+
+/// The length of the first axis of the dataset at `path` of `file` (0 when it has none).
+pub fn leading_length(file: &File, path: &str) -> Result<usize> {
+    let set = file
+        .dataset(path)
+        .map_err(|e| Error::Output(format!("HDF5: {}: {path}: {e}", file.filename())))?;
+    Ok(set.shape().first().copied().unwrap_or(0))
+}
