@@ -172,7 +172,7 @@ impl RowBuffer {
     }
 }
 
-/// A [`Recorder`] that streams a run into an HDF5 file (layout in the [module docs](self)).
+/// A [`Recorder`] that streams a run into an HDF5 file (layout in [`layout::DATASETS`]).
 ///
 /// Life cycle: [`Hdf5Recorder::create`] opens the temporary file; the simulator calls
 /// `begin`, `probe_row`/`snapshot` and `finish`; `finish` renames the file to its final name.

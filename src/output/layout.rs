@@ -210,7 +210,8 @@ impl Dtype {
 /// How a dataset is stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Storage {
-    /// Written once, contiguous.
+    /// Written once, contiguous (an empty one is chunked by the HDF5 library, one element per
+    /// chunk).
     Fixed,
     /// Grows by rows during the run; chunks of `min(expected rows, CHUNK_ROWS)` rows
     /// ([`CHUNK_ROWS`] when the row count is not known).
