@@ -170,9 +170,12 @@ fn assert_file_is_the_table(text: &str, features: RunFeatures, sleepers: usize) 
     let expected: Vec<_> = layout::datasets_of(&features).collect();
     let expected_sets: BTreeSet<String> = expected.iter().map(|s| s.path()).collect();
     assert_eq!(expected_sets.len(), expected.len(), "one entry per path");
-    assert_eq!(
-        sets, expected_sets,
-        "datasets of the file against the table"
+    let missing: Vec<_> = expected_sets.difference(&sets).collect();
+    let unlisted: Vec<_> = sets.difference(&expected_sets).collect();
+    assert!(
+        missing.is_empty() && unlisted.is_empty(),
+        "datasets of the table missing from the file: {missing:?}; datasets of the file not \
+         in the table: {unlisted:?}"
     );
     let mut expected_groups = BTreeSet::new();
     for s in &expected {
