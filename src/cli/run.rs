@@ -1,6 +1,7 @@
-//! `trackdyn run SCENARIO [--out FILE] [--force] [--plot DIR] [--quiet]`: time-domain
-//! simulation of a run scenario into an HDF5 result file, with a progress bar on stderr,
-//! Ctrl-C handling, optional plots and a one-line summary on stdout.
+//! `trackdyn run SCENARIO [--out FILE] [--force] [--plot DIR] [--quiet] [--checkpoint-every N]
+//! [--resume]`: time-domain simulation of a run scenario into an HDF5 result file, with a
+//! progress bar on stderr, Ctrl-C handling, optional plots, checkpoints that let a killed run
+//! continue ([`trackdyn::output::checkpoint`]) and a one-line summary on stdout.
 //!
 //! The flow does not depend on the simulator except through [`simulate`], which turns the
 //! scenario file into a [`Prepared`] run; everything else (output file, plots, progress,
@@ -11,9 +12,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use trackdyn::output::checkpoint::{self, CheckpointPlan, CheckpointRecorder, Identity};
 use trackdyn::output::run_file::{self, Temporaries};
 use trackdyn::output::run_plots;
-use trackdyn::timedomain::{OutputSettings, Recorder, RunSummary};
+use trackdyn::timedomain::{OutputSettings, Recorder, RunSummary, Simulation};
 
 use super::{CliResult, Failure};
 
@@ -33,6 +35,27 @@ pub struct RunArgs {
     /// No progress bar (errors and the one-line summary are still printed).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Every N steps (N >= 1), write the whole state of the run beside the result file
+    /// (FILE.checkpoint, with the rows recorded so far in FILE.rows), so that a run that is
+    /// killed can be continued with --resume. Both are removed when the run is complete.
+    #[arg(long, value_name = "N", value_parser = checkpoint_interval)]
+    pub checkpoint_every: Option<usize>,
+    /// Continue a run that was stopped (killed, Ctrl-C, a crash) from its last checkpoint
+    /// beside the result file: the result file is the one the uninterrupted run would have
+    /// written. Refused when there is no checkpoint or it is of another scenario. Checkpoints
+    /// go on at the interrupted run's interval unless --checkpoint-every is given.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+/// `--checkpoint-every N`: a number of steps, at least 1.
+fn checkpoint_interval(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "`{text}` is not a number of steps of at least 1 (a checkpoint every N steps)"
+        )),
+    }
 }
 
 /// The simulation's run method: drives a recorder, reports progress (step, total steps) and
@@ -54,18 +77,27 @@ pub struct Prepared {
     pub load_count: usize,
     /// Whether a load moves (a deflection-bowl plot is written).
     pub moving_load: bool,
+    /// The checkpoints of the run (`--checkpoint-every`, `--resume`); `None`: none.
+    pub checkpoint: Option<CheckpointPlan>,
     /// Runs the simulation.
     pub run: RunFn,
 }
 
-/// Parses and checks the run scenario at `path` and builds the simulation (the library's
-/// [`run_file::simulation`], which sweeps use too). Input errors come back as
-/// `trackdyn::Error`s whose `is_input_error()` is true, so that they exit with code 2 before
-/// any file is created.
-fn simulate(path: &Path) -> Result<Prepared, Failure> {
-    let scenario = trackdyn::scenario::Scenario::from_file(path)?;
+/// Parses and checks the run scenario of `args` and builds the simulation (the library's
+/// [`run_file::simulation`], which sweeps use too); with `--resume`, reads its checkpoint.
+/// Input errors come back as `trackdyn::Error`s whose `is_input_error()` is true, so that they
+/// exit with code 2 before any file is created.
+fn simulate(args: &RunArgs) -> Result<Prepared, Failure> {
+    let scenario = trackdyn::scenario::Scenario::from_file(&args.scenario)?;
     let mut simulation = run_file::simulation(&scenario)?;
     let spec = simulation.spec().clone();
+    let file = args.out.clone().unwrap_or_else(|| spec.output.file.clone());
+    let mut plan = checkpoint_plan(args, &file, &simulation)?;
+    let every = plan.as_ref().map(|p| p.every);
+    let resume = plan
+        .as_mut()
+        .and_then(|p| p.resume.as_mut())
+        .map(|r| std::mem::take(&mut r.state));
     // What is legal but unwise: said before the run (the progress bar is not drawn yet), and
     // recorded in the result file by the simulation.
     for warning in simulation.warnings() {
@@ -78,8 +110,49 @@ fn simulate(path: &Path) -> Result<Prepared, Failure> {
         output: spec.output.clone(),
         load_count: spec.loads.len(),
         moving_load: spec.loads.iter().any(|l| l.travels()),
-        run: Box::new(move |recorder, progress, cancel| simulation.run(recorder, progress, cancel)),
+        checkpoint: plan,
+        run: Box::new(move |recorder, progress, cancel| {
+            simulation.run_resumable(resume.as_ref(), every, recorder, progress, cancel)
+        }),
     })
+}
+
+/// The checkpoints `args` ask of the run of `simulation` into `file`: `None` without
+/// `--checkpoint-every` and `--resume`. With `--resume`, the checkpoint read back and checked
+/// against the run; without, an existing checkpoint of `file` is refused unless `--force` (it
+/// would be replaced).
+fn checkpoint_plan(
+    args: &RunArgs,
+    file: &Path,
+    simulation: &Simulation,
+) -> Result<Option<CheckpointPlan>, Failure> {
+    if !args.resume && args.checkpoint_every.is_none() {
+        return Ok(None);
+    }
+    let identity = Identity::of(simulation);
+    let resume = if args.resume {
+        Some(checkpoint::read_checkpoint(file, &identity)?)
+    } else {
+        let existing = checkpoint::checkpoint_path(file);
+        if existing.exists() && !args.force {
+            return Err(Failure::input(format!(
+                "a checkpoint {} of an interrupted run exists: continue that run with --resume, \
+                 or pass --force to start over (the checkpoint is replaced)",
+                existing.display()
+            )));
+        }
+        None
+    };
+    let every = args
+        .checkpoint_every
+        .or(resume.as_ref().map(|r| r.every))
+        .unwrap_or(1);
+    Ok(Some(CheckpointPlan {
+        result: file.to_path_buf(),
+        identity,
+        every,
+        resume,
+    }))
 }
 
 /// State shared with the Ctrl-C handler.
@@ -113,7 +186,7 @@ pub fn install_interrupt(interrupt: &Arc<Interrupt>, what: &'static str) -> CliR
 /// `trackdyn run`: builds the simulation, installs the Ctrl-C handler, runs and prints the
 /// summary line on stdout.
 pub fn execute(args: RunArgs) -> CliResult {
-    let prepared = simulate(&args.scenario)?;
+    let prepared = simulate(&args)?;
     let interrupt = Arc::new(Interrupt::default());
     install_interrupt(&interrupt, "run")?;
     let summary = run_prepared(&args, prepared, &interrupt)?;
@@ -135,6 +208,7 @@ pub fn run_prepared(
         output,
         load_count,
         moving_load,
+        checkpoint,
         run,
     } = prepared;
     let file = args.out.clone().unwrap_or_else(|| output.file.clone());
@@ -160,22 +234,43 @@ pub fn run_prepared(
             bar.set_position(step as u64);
         }
     };
-    let result = run_file::stream_to_file(&file, args.force, Some(&interrupt.temporaries), |r| {
-        run(r, &mut progress, cancel)
+    let temporaries = Some(&interrupt.temporaries);
+    let result = run_file::stream_to_temporary(&file, args.force, temporaries, |r, temporary| {
+        match &checkpoint {
+            Some(plan) => {
+                let mut recorder = CheckpointRecorder::new(r, plan, temporary)?;
+                run(&mut recorder, &mut progress, cancel)
+            }
+            None => run(r, &mut progress, cancel),
+        }
     });
     bar.finish_and_clear();
 
+    // A stopped run that left a checkpoint can be continued.
+    let resumable = checkpoint.is_some() && checkpoint::checkpoint_path(&file).exists();
     let summary = match result {
         Err(e) if cancel.load(Ordering::SeqCst) => {
             return Err(Failure {
                 message: format!(
-                    "interrupted (Ctrl-C): no result file written ({e}); {} was not created",
-                    file.display()
+                    "interrupted (Ctrl-C): no result file written ({e}); {} was not created{}",
+                    file.display(),
+                    if resumable {
+                        "; continue the run from its last checkpoint with --resume"
+                    } else {
+                        ""
+                    }
                 ),
                 code: 1,
             })
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => {
+            let mut f = Failure::from(e);
+            if resumable {
+                f.message
+                    .push_str(" (the run's last checkpoint is kept: --resume continues from it)");
+            }
+            return Err(f);
+        }
         Ok(summary) => summary,
     };
 
@@ -266,6 +361,7 @@ mod tests {
             output: settings(file, &run),
             load_count: run.loads,
             moving_load: true,
+            checkpoint: None,
             run: Box::new(move |recorder, progress, cancel| {
                 flag.set(true);
                 run.run(recorder, progress, cancel)
@@ -281,6 +377,8 @@ mod tests {
             force: false,
             plot: None,
             quiet: true,
+            checkpoint_every: None,
+            resume: false,
         }
     }
 
@@ -397,6 +495,7 @@ mod tests {
                 output: settings(&file, &run),
                 load_count: run.loads,
                 moving_load: true,
+                checkpoint: None,
                 run: Box::new(move |recorder, _, _| {
                     recorder.begin(&layout)?;
                     Err(error)
@@ -411,6 +510,7 @@ mod tests {
             output: settings(&file, &run),
             load_count: run.loads,
             moving_load: true,
+            checkpoint: None,
             run: Box::new(|_, _, _| {
                 Ok(RunSummary {
                     steps: 0,

@@ -396,6 +396,27 @@ impl PadBranches {
     pub fn forces(&self) -> &[f64] {
         &self.total
     }
+
+    /// Copies the evolving state (branch forces, compressions, totals) into `into`
+    /// (allocation-free once `into` has the lengths): for a checkpoint of the run.
+    pub fn save_state(&self, into: &mut crate::timedomain::state::BranchState) {
+        use crate::timedomain::state::copy_into;
+        copy_into(&mut into.force, &self.force);
+        copy_into(&mut into.compression, &self.compression);
+        copy_into(&mut into.total, &self.total);
+    }
+
+    /// Sets the state saved by [`PadBranches::save_state`] of the same pads; errors when a
+    /// vector's length is not theirs.
+    pub fn restore_state(
+        &mut self,
+        from: &crate::timedomain::state::BranchState,
+    ) -> crate::error::Result<()> {
+        use crate::timedomain::state::restore_into;
+        restore_into(&mut self.force, &from.force, "pad branch forces")?;
+        restore_into(&mut self.compression, &from.compression, "pad compressions")?;
+        restore_into(&mut self.total, &from.total, "pad branch totals")
+    }
 }
 
 /// `matrix` plus a spring of `values[p]` [N/m] (or a dashpot [N s/m]) between the DOFs

@@ -54,6 +54,7 @@ use crate::error::{Error, Result};
 use crate::linalg::kernels::Fused;
 use crate::linalg::kernels::{has_fma, MultiplyAdd, Plain};
 use crate::mesh::Mesh;
+use crate::timedomain::state::IntegratorState;
 
 pub use crate::linalg::{
     csc_mul_add, ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver, FaerCholesky,
@@ -678,6 +679,39 @@ impl Newmark {
         let at = |x: &[f64]| coordinates::physical_component(self.family_transform(), x, dof);
         at(&self.velocity) + dt * (1.0 - gamma) * at(&self.acceleration)
             - dt * gamma * at(&self.combined_mass)
+    }
+
+    /// Copies the evolving state (`u`, `v`, `a`, the combined `p`, `q`, in the solver's
+    /// coordinates, the families' physical displacement, the step count) into `into`
+    /// (allocation-free once `into` has the lengths): for a checkpoint of the run.
+    pub fn save_state(&self, into: &mut IntegratorState) {
+        use crate::timedomain::state::copy_into;
+        copy_into(&mut into.displacement, &self.displacement);
+        copy_into(&mut into.velocity, &self.velocity);
+        copy_into(&mut into.acceleration, &self.acceleration);
+        copy_into(&mut into.combined_mass, &self.combined_mass);
+        copy_into(&mut into.combined_damping, &self.combined_damping);
+        copy_into(&mut into.physical, &self.physical);
+        into.steps = self.steps;
+    }
+
+    /// Sets the state saved by [`Newmark::save_state`] of an integrator of the same model: the
+    /// next step is then bit for bit the one the saved integrator would have taken. Errors
+    /// when a vector's length is not this integrator's.
+    pub fn restore_state(&mut self, from: &IntegratorState) -> Result<()> {
+        use crate::timedomain::state::restore_into;
+        restore_into(&mut self.displacement, &from.displacement, "displacement")?;
+        restore_into(&mut self.velocity, &from.velocity, "velocity")?;
+        restore_into(&mut self.acceleration, &from.acceleration, "acceleration")?;
+        restore_into(&mut self.combined_mass, &from.combined_mass, "vector p")?;
+        restore_into(
+            &mut self.combined_damping,
+            &from.combined_damping,
+            "vector q",
+        )?;
+        restore_into(&mut self.physical, &from.physical, "physical displacement")?;
+        self.steps = from.steps;
+        Ok(())
     }
 
     /// Steps taken since the state was set.

@@ -2,6 +2,7 @@
 //! JSON/text tables and (time domain) HDF5. Solvers never call into this module.
 
 pub mod atomic;
+pub mod checkpoint;
 pub mod decay_report;
 pub mod envelope_plot;
 pub mod floquet_report;

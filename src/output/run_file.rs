@@ -79,12 +79,26 @@ pub fn stream_to_file<F>(
 where
     F: FnOnce(&mut dyn Recorder) -> Result<RunSummary>,
 {
+    stream_to_temporary(file, force, temporaries, |recorder, _| run(recorder))
+}
+
+/// As [`stream_to_file`], `run` also given the path of the temporary file being written (a
+/// checkpoint records it, [`crate::output::checkpoint`]).
+pub fn stream_to_temporary<F>(
+    file: &Path,
+    force: bool,
+    temporaries: Option<&Temporaries>,
+    run: F,
+) -> Result<RunSummary>
+where
+    F: FnOnce(&mut dyn Recorder, &Path) -> Result<RunSummary>,
+{
     let mut recorder = Hdf5Recorder::create(file, force)?;
     let temporary = recorder.temporary_path().to_path_buf();
     if let Some(t) = temporaries {
         t.add(&temporary);
     }
-    let result = run(&mut recorder);
+    let result = run(&mut recorder, &temporary);
     let finished = recorder.is_finished();
     // Dropping an unfinished recorder removes its temporary file.
     drop(recorder);

@@ -8,9 +8,11 @@
 //! pads of the sleeper (each on its seat `z +- a theta`), the ballast force is the whole
 //! sleeper's vertical one and the displacement its bounce.
 
+use crate::error::Result;
 use crate::fe::assemble::TrackModel;
 use crate::newmark::PhysicalState;
 use crate::support_line::{DrawnVariation, SleeperProperties};
+use crate::timedomain::state::{copy_into, restore_into, EnvelopeState};
 
 /// Envelopes per sleeper (left to right), in N and m.
 #[derive(Debug, Clone, PartialEq)]
@@ -170,5 +172,52 @@ impl EnvelopeTracker {
     /// The envelopes so far.
     pub fn envelopes(&self) -> &Envelopes {
         &self.envelopes
+    }
+
+    /// Copies the running extremes into `into` (allocation-free once `into` has the lengths):
+    /// for a checkpoint of the run.
+    pub fn save_state(&self, into: &mut EnvelopeState) {
+        let e = &self.envelopes;
+        copy_into(&mut into.pad_force[0], &e.pad_force_max);
+        copy_into(&mut into.pad_force[1], &e.pad_force_min);
+        copy_into(&mut into.ballast_force[0], &e.ballast_force_max);
+        copy_into(&mut into.ballast_force[1], &e.ballast_force_min);
+        copy_into(
+            &mut into.sleeper_displacement[0],
+            &e.sleeper_displacement_max,
+        );
+        copy_into(
+            &mut into.sleeper_displacement[1],
+            &e.sleeper_displacement_min,
+        );
+    }
+
+    /// Sets the running extremes saved by [`EnvelopeTracker::save_state`] of a tracker of the
+    /// same sleepers; errors when a vector's length is not theirs.
+    pub fn restore_state(&mut self, from: &EnvelopeState) -> Result<()> {
+        let e = &mut self.envelopes;
+        restore_into(
+            &mut e.pad_force_max,
+            &from.pad_force[0],
+            "pad force envelope",
+        )?;
+        restore_into(
+            &mut e.pad_force_min,
+            &from.pad_force[1],
+            "pad force envelope",
+        )?;
+        restore_into(
+            &mut e.ballast_force_max,
+            &from.ballast_force[0],
+            "ballast envelope",
+        )?;
+        restore_into(
+            &mut e.ballast_force_min,
+            &from.ballast_force[1],
+            "ballast envelope",
+        )?;
+        let (max, min) = (&from.sleeper_displacement[0], &from.sleeper_displacement[1]);
+        restore_into(&mut e.sleeper_displacement_max, max, "sleeper envelope")?;
+        restore_into(&mut e.sleeper_displacement_min, min, "sleeper envelope")
     }
 }

@@ -37,6 +37,7 @@ use crate::newmark::local::{LocalFailure, LocalSolver};
 use crate::newmark::{
     effective_stiffness, FaerCholesky, LoadVector, Newmark, NewmarkParameters, SolverKind,
 };
+use crate::timedomain::state::{copy_into, restore_into, ContactState, IntegratorState};
 use crate::vehicle::{Vehicle, VehicleModel};
 
 /// Most fixed-point iterations of the static wheel loads ([`Interaction::start`]).
@@ -870,6 +871,57 @@ impl Interaction {
     /// Newton iterations: (total since the start, most in one step).
     pub fn iteration_counts(&self) -> (usize, usize) {
         (self.iterations, self.max_iterations)
+    }
+
+    /// Copies the evolving state (contact forces and compressions, the rail under each wheel,
+    /// the time, the iteration counts, every vehicle's integrator) into `into`
+    /// (allocation-free once `into` has the lengths): for a checkpoint of the run.
+    pub fn save_state(&self, into: &mut ContactState) {
+        into.time = self.time;
+        copy_into(&mut into.force, &self.force);
+        copy_into(&mut into.compression, &self.compression);
+        into.rail_displacement.clear();
+        into.rail_displacement
+            .extend(self.wheels.iter().map(|w| w.rail_displacement));
+        into.iterations = [self.iterations, self.max_iterations];
+        into.vehicles
+            .resize_with(self.vehicles.len(), IntegratorState::default);
+        for (run, v) in self.vehicles.iter().zip(into.vehicles.iter_mut()) {
+            run.newmark.save_state(v);
+        }
+    }
+
+    /// Sets the state saved by [`Interaction::save_state`] of the same contacts (after
+    /// [`Interaction::start`]): the wheels are placed at the saved time. Errors when the state
+    /// is not of these contacts, or a wheel is off the track at that time.
+    pub fn restore_state(&mut self, from: &ContactState) -> Result<()> {
+        if from.rail_displacement.len() != self.wheels.len()
+            || from.vehicles.len() != self.vehicles.len()
+        {
+            return Err(Error::Numerical(format!(
+                "the run state has {} wheel(s) on {} vehicle(s), the run {} on {}",
+                from.rail_displacement.len(),
+                from.vehicles.len(),
+                self.wheels.len(),
+                self.vehicles.len()
+            )));
+        }
+        restore_into(&mut self.force, &from.force, "contact forces")?;
+        restore_into(
+            &mut self.compression,
+            &from.compression,
+            "contact compressions",
+        )?;
+        for (run, v) in self.vehicles.iter_mut().zip(&from.vehicles) {
+            run.newmark.restore_state(v)?;
+        }
+        self.time = from.time;
+        self.place_wheels(from.time)?;
+        for (w, r) in self.wheels.iter_mut().zip(&from.rail_displacement) {
+            w.rail_displacement = *r;
+        }
+        [self.iterations, self.max_iterations] = from.iterations;
+        Ok(())
     }
 }
 

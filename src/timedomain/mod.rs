@@ -12,6 +12,7 @@ pub mod interaction;
 pub mod pad_preload;
 pub mod scenario;
 pub mod simulation;
+pub mod state;
 pub mod static_state;
 pub mod time_step;
 pub mod two_rail_branches;
@@ -20,6 +21,7 @@ pub mod vehicle_scenario;
 
 pub use scenario::RunSpec;
 pub use simulation::Simulation;
+pub use state::RunState;
 pub use vehicle_record::{VehicleLayout, VehicleRow};
 
 /// What the user asked to record (`[output]` table of a run scenario).
@@ -149,6 +151,13 @@ pub trait Recorder {
     }
     /// Called once after the last step, with the run's summary.
     fn finish(&mut self, summary: &RunSummary) -> Result<()>;
+    /// Called every `N` steps of a run asked to keep checkpoints
+    /// ([`Simulation::run_resumable`]), after the rows and snapshots of that step, with the
+    /// whole state of the run: a checkpointing recorder
+    /// ([`crate::output::checkpoint::CheckpointRecorder`]) saves it. The default ignores it.
+    fn checkpoint(&mut self, _state: &RunState) -> Result<()> {
+        Ok(())
+    }
     /// Receives the per-sleeper envelopes of the whole run, once, just before
     /// [`Recorder::finish`]. The default ignores them.
     fn envelopes(&mut self, envelopes: &envelope::Envelopes) -> Result<()> {

@@ -12,6 +12,7 @@ use crate::timedomain::envelope::EnvelopeTracker;
 use crate::timedomain::interaction::{Interaction, SupportSetup};
 use crate::timedomain::pad_preload::PadPreload;
 use crate::timedomain::scenario::RunSpec;
+use crate::timedomain::state::{RecordPosition, RunState};
 use crate::timedomain::static_state::run_supports;
 use crate::timedomain::two_rail_branches::FamilyPadBranches;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
@@ -688,12 +689,84 @@ impl Simulation {
         })
     }
 
+    /// Copies the whole evolving state of the run (module [`crate::timedomain::state`]) into
+    /// `into`: the step, the track's integrator, the pads' branches, the contacts. The
+    /// envelopes and the recording's position belong to the run loop
+    /// ([`Simulation::run_resumable`] fills them in its checkpoints). Allocation-free once
+    /// `into` has the lengths.
+    pub fn capture_state(&self, into: &mut RunState) {
+        into.step = self.step;
+        self.newmark.save_state(&mut into.track);
+        self.pad_branches.save_state(&mut into.pad_branches);
+        match &self.family_branches {
+            Some(b) => b.save_state(into.family_branches.get_or_insert_with(Default::default)),
+            None => into.family_branches = None,
+        }
+        match &self.interaction {
+            Some(i) => i.save_state(into.contacts.get_or_insert_with(Default::default)),
+            None => into.contacts = None,
+        }
+    }
+
+    /// Sets the evolving state captured by [`Simulation::capture_state`] from a simulation of
+    /// the same run; errors when it is of another model (another number of DOFs, pads,
+    /// contacts) or past the run's last step.
+    fn restore_state(&mut self, from: &RunState) -> Result<()> {
+        let total = self.spec.step_count();
+        if from.step > total {
+            return Err(Error::Numerical(format!(
+                "the run state is at step {}, past the run's last step {total}",
+                from.step
+            )));
+        }
+        self.newmark.restore_state(&from.track)?;
+        self.pad_branches.restore_state(&from.pad_branches)?;
+        match (self.family_branches.as_mut(), &from.family_branches) {
+            (Some(b), Some(s)) => b.restore_state(s)?,
+            (None, None) => {}
+            _ => {
+                return Err(Error::Numerical(
+                    "the run state's two-rail pad branches do not match the run's".into(),
+                ))
+            }
+        }
+        match (self.interaction.as_mut(), &from.contacts) {
+            (Some(i), Some(s)) => i.restore_state(s)?,
+            (None, None) => {}
+            _ => {
+                return Err(Error::Numerical(
+                    "the run state's contacts do not match the run's".into(),
+                ))
+            }
+        }
+        self.step = from.step;
+        Ok(())
+    }
+
     /// Runs from t = 0 to the end: `recorder.begin`, a probe row at t = 0 and every
     /// `output.every`-th step, snapshots at the first step at or after each requested time,
     /// `recorder.finish`. `progress(done, total)` is called now and then (steps); setting
     /// `cancel` stops the run promptly with [`Error::Cancelled`].
     pub fn run(
         &mut self,
+        recorder: &mut dyn Recorder,
+        progress: &mut dyn FnMut(usize, usize),
+        cancel: &AtomicBool,
+    ) -> Result<RunSummary> {
+        self.run_resumable(None, None, recorder, progress, cancel)
+    }
+
+    /// As [`Simulation::run`], with checkpoints and resumption: every `checkpoint_every` steps
+    /// (not at the last one) the whole state of the run goes to [`Recorder::checkpoint`],
+    /// after that step's rows and snapshots; with `resume`, a state given there by a run of
+    /// the same scenario, the run continues after that state's step (`recorder.begin` is
+    /// called as for a fresh run, but no row or snapshot up to that step: a checkpointing
+    /// recorder replays them) and records exactly what the uninterrupted run would have, bit
+    /// for bit. The summary's wall time is that of the stepping summed over both runs.
+    pub fn run_resumable(
+        &mut self,
+        resume: Option<&RunState>,
+        checkpoint_every: Option<usize>,
         recorder: &mut dyn Recorder,
         progress: &mut dyn FnMut(usize, usize),
         cancel: &AtomicBool,
@@ -710,21 +783,48 @@ impl Simulation {
         let started = std::time::Instant::now();
         let mut max = 0.0f64;
         let mut next_snapshot = 0usize;
-        self.update_loads(0.0)?;
-        self.record_row(recorder, &mut max)?;
-        while next_snapshot < snapshot_steps.len() && snapshot_steps[next_snapshot] == 0 {
-            self.record_snapshot(recorder, &mut max)?;
-            next_snapshot += 1;
-        }
         let report_every = (total / 500).max(1);
         let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
-        envelopes.update_with_pad_branches(
-            &self.newmark.state(),
-            self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
-            self.branch_forces(),
-        );
-        progress(0, total);
-        for k in 1..=total {
+        let mut wall_before = 0.0;
+        match resume {
+            None => {
+                self.update_loads(0.0)?;
+                self.record_row(recorder, &mut max)?;
+                while next_snapshot < snapshot_steps.len() && snapshot_steps[next_snapshot] == 0 {
+                    self.record_snapshot(recorder, &mut max)?;
+                    next_snapshot += 1;
+                }
+                envelopes.update_with_pad_branches(
+                    &self.newmark.state(),
+                    self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
+                    self.branch_forces(),
+                );
+            }
+            Some(state) => {
+                self.restore_state(state)?;
+                envelopes.restore_state(&state.envelopes)?;
+                let position = &state.record;
+                let snapshots_due = snapshot_steps.iter().filter(|&&k| k <= state.step).count();
+                if position.rows != state.step / every + 1 || position.snapshots != snapshots_due {
+                    return Err(Error::Numerical(format!(
+                        "the run state at step {} has recorded {} row(s) and {} snapshot(s), \
+                         the run records {} and {} by then",
+                        state.step,
+                        position.rows,
+                        position.snapshots,
+                        state.step / every + 1,
+                        snapshots_due
+                    )));
+                }
+                max = position.max_rail_displacement;
+                next_snapshot = position.snapshots;
+                wall_before = position.wall_time;
+            }
+        }
+        let first = self.step + 1;
+        let mut saved = RunState::default();
+        progress(self.step, total);
+        for k in first..=total {
             if cancel.load(Ordering::Relaxed) {
                 return Err(Error::Cancelled {
                     step: self.step,
@@ -747,6 +847,17 @@ impl Simulation {
             if k % report_every == 0 || k == total {
                 progress(k, total);
             }
+            if checkpoint_every.is_some_and(|n| k % n == 0 && k < total) {
+                self.capture_state(&mut saved);
+                envelopes.save_state(&mut saved.envelopes);
+                saved.record = RecordPosition {
+                    rows: k / every + 1,
+                    snapshots: next_snapshot,
+                    max_rail_displacement: max,
+                    wall_time: wall_before + started.elapsed().as_secs_f64(),
+                };
+                recorder.checkpoint(&saved)?;
+            }
         }
         if !self.newmark.state().displacement_is_finite() {
             return Err(Error::Numerical(format!(
@@ -757,7 +868,7 @@ impl Simulation {
         }
         let summary = RunSummary {
             steps: total,
-            wall_time: started.elapsed().as_secs_f64(),
+            wall_time: wall_before + started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
         };
         recorder.envelopes(envelopes.envelopes())?;

@@ -24,6 +24,7 @@ use crate::fe::pad_branches::PadBranches;
 use crate::fe::two_rails::{FamilyModels, Matrices};
 use crate::newmark::{FamilyTransform, LoadVector, PhysicalState};
 use crate::pad::Prony;
+use crate::timedomain::state::{copy_into, restore_into, FamilyBranchState};
 
 /// `1 / sqrt 2`.
 const H: f64 = std::f64::consts::FRAC_1_SQRT_2;
@@ -171,6 +172,31 @@ impl FamilyPadBranches {
         for (t, h) in roll.iter_mut().zip(&a[rail..]) {
             *t += roll_scale * h;
         }
+    }
+
+    /// Copies the evolving state (both families' branches, the pads' family vectors, the
+    /// physical branch forces) into `into` (allocation-free once `into` has the lengths): for
+    /// a checkpoint of the run.
+    pub fn save_state(&self, into: &mut FamilyBranchState) {
+        for (b, s) in self.branches.iter().zip(into.branches.iter_mut()) {
+            b.save_state(s);
+        }
+        for (f, s) in self.family.iter().zip(into.family.iter_mut()) {
+            copy_into(s, f);
+        }
+        copy_into(&mut into.forces, &self.forces);
+    }
+
+    /// Sets the state saved by [`FamilyPadBranches::save_state`] of the same pads; errors when
+    /// a vector's length is not theirs.
+    pub fn restore_state(&mut self, from: &FamilyBranchState) -> Result<()> {
+        for (b, s) in self.branches.iter_mut().zip(&from.branches) {
+            b.restore_state(s)?;
+        }
+        for (f, s) in self.family.iter_mut().zip(&from.family) {
+            restore_into(f, s, "family pad vectors")?;
+        }
+        restore_into(&mut self.forces, &from.forces, "two-rail pad branch forces")
     }
 
     /// Advances every branch force to the new displacement of `state` (the step just solved).
