@@ -100,137 +100,35 @@ impl Simulation {
 
     /// As [`Simulation::new`] with a chosen solver of the effective stiffness.
     pub fn with_solver(track: &Track, spec: &RunSpec, solver: SolverKind) -> Result<Simulation> {
-        let mut warnings = spec.validate(track)?;
-        let mesh = spec.mesh(track)?;
-        let line = spec.support_line(track, &mesh)?;
-        let dt = spec.time.step;
-        let band = run_band_hz(dt, spec.time.duration);
-        let mut model =
-            TrackModel::for_run(track, mesh.clone(), spec.mesh.absorbing, &line, band, dt)?;
-        // Hanging sleepers: their ballast leaves K and C (before the factorisation) and
-        // becomes a unilateral contact of the Interaction.
-        let supports = run_supports(&mut model, spec)?;
-        warnings.extend(model.pad.warnings.iter().cloned());
-        // A pad with a static curve, in a run from the static state: each pad linearised about
-        // its own static force under the loads at t = 0 (its law scaled, its static offset).
-        let pad_preload =
-            PadPreload::for_run(track, spec, &mut model, !supports.is_empty(), &mut warnings)?;
-        // The pads' Maxwell branches: their instantaneous stiffness enters K_eff (factored
-        // once), their history the right-hand side of each step. On two rails they are
-        // carried in the family coordinates (`two_rail_branches`), the one-rail set is empty.
-        let series = model.pad.series().clone();
-        let family_branches = match &model.two_rails {
-            Some(_) => FamilyPadBranches::new(&model, &series, dt)?,
-            None => None,
-        };
-        // On two rails the one-rail set is empty (and the pads are not linearised per pad:
-        // `PadPreload::for_run` is `None` there).
-        let one_rail_pads = if model.two_rails.is_some() {
-            Vec::new()
-        } else {
-            model.pad_dofs()
-        };
-        let per_pad = pad_preload
-            .as_ref()
-            .map_or(Vec::new(), |p| p.series(&series));
-        let mut pad_branches =
-            PadBranches::new(&one_rail_pads, |p| per_pad.get(p).unwrap_or(&series), dt);
-        if let Some(p) = &pad_preload {
-            pad_branches.set_static_offset(&p.offset);
-        }
+        // The model, complete (hanging sleepers, pads about their static state): from here on
+        // it is only read.
+        let RunModel {
+            model,
+            supports,
+            pad_preload,
+            warnings,
+        } = RunModel::assemble(track, spec)?;
+        let (pad_branches, family_branches) =
+            pad_branch_sets(&model, pad_preload.as_ref(), spec.time.step)?;
         // Without branches K_eff is formed from the model's own stiffness (no copy of it).
         let with_branches = (!pad_branches.is_empty())
             .then(|| pad_branches.instantaneous_stiffness(&model.stiffness));
         let stiffness = with_branches.as_ref().unwrap_or(&model.stiffness);
-        if family_branches.is_some() && solver != SolverKind::BlockChain {
-            return Err(Error::invalid(
-                "solver",
-                "faer",
-                "a two-rail track with a pad law with relaxation runs on the family solver \
-                 (its branches' instantaneous stiffness is formed in the family chains)",
-            ));
-        }
-        let newmark = match (&model.two_rails, solver) {
-            (Some(two), SolverKind::BlockChain) => {
-                let with_branches = family_branches
-                    .as_ref()
-                    .map(|b| b.instantaneous_families(&two.families));
-                Newmark::with_families(
-                    &model.stiffness,
-                    with_branches.as_ref().unwrap_or(&two.families),
-                    &model.mesh,
-                    spec.time.newmark(),
-                )?
-            }
-            _ => Newmark::new(
-                &model.mass,
-                &model.damping,
-                stiffness,
-                spec.time.newmark(),
-                solver,
-                Some(&model.mesh),
-            )?,
-        };
-        // The contacts (vehicles' wheels, unilateral supports): their flexibility from the
-        // stiffness K_eff is formed from (with the branches' instantaneous stiffness), the
-        // branches' history in the loads of each step (`advance`).
-        // (On two rails every wheel is a wheelset of two contacts.)
+        let newmark = integrator(&model, stiffness, family_branches.as_ref(), spec, solver)?;
+        // The contacts (vehicles' wheels, unilateral supports), numbered wheels first (on two
+        // rails every wheel is a wheelset of two contacts), then the supports.
         let wheels = spec.interaction.wheel_count() * model.rail_count();
         let hanging: Vec<(usize, usize)> = supports
             .iter()
             .enumerate()
             .map(|(j, (s, _))| (*s, wheels + j))
             .collect();
-        let interaction = if spec.interaction.vehicles.is_empty() && supports.is_empty() {
-            None
-        } else {
-            // On two rails with branches: the physical stiffness with the physical pads'
-            // instantaneous branch stiffness (the family chains' K_eff, transformed back).
-            let physical_with_branches = family_branches
-                .as_ref()
-                .map(|b| b.instantaneous_physical(&model));
-            let stiffness = physical_with_branches.as_ref().unwrap_or(stiffness);
-            let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
-            // A surface per rail: the right rail's own when an irregularity names a rail.
-            let left = spec.interaction.profile.clone();
-            let profiles = match model.rail_count() {
-                1 => vec![left],
-                _ => {
-                    let right = spec.interaction.right_profile.clone();
-                    vec![left.clone(), right.unwrap_or(left)]
-                }
-            };
-            Some(Interaction::on_rails(
-                &model,
-                stiffness,
-                spec.time.newmark(),
-                &spec.interaction.vehicles,
-                &setups,
-                profiles,
-            )?)
-        };
+        let interaction = interaction(&model, stiffness, family_branches.as_ref(), spec, supports)?;
         drop(with_branches);
+        let probes = probes(&model, spec, &hanging, interaction.is_some())?;
+        let mesh = &model.mesh;
         let rails = model.rail_count();
-        let probes = spec
-            .output
-            .probes
-            .iter()
-            .map(|&x| {
-                let (dofs, weights) = consistent_load(&mesh, &model.section, x)?;
-                let sleeper = mesh.nearest_sleeper(x);
-                Ok(Probe {
-                    dofs,
-                    weights,
-                    rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
-                    sleeper_dof: model.bounce_dof(sleeper),
-                    roll_dof: model.roll_dof(sleeper),
-                    sleeper,
-                    contact: None,
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let n_probes = probes.len();
-        let n_loads = spec.loads.len();
+        let (n_probes, n_loads) = (probes.len(), spec.loads.len());
         let two_rails = model.two_rails.as_ref().map(|two| TwoRailProbe {
             right: model.rail_offset(1),
             half_seat_distance: two.half_seat_distance,
@@ -243,6 +141,14 @@ impl Simulation {
             snapshot_bounce: vec![0.0; mesh.sleepers],
             sleeper_roll: vec![0.0; roll_count],
             two_rails,
+            vehicle_buffers: interaction
+                .as_ref()
+                .map_or_else(VehicleBuffers::default, VehicleBuffers::new),
+            hanging: if interaction.is_some() {
+                hanging
+            } else {
+                Vec::new()
+            },
             model,
             spec: spec.clone(),
             newmark,
@@ -260,21 +166,9 @@ impl Simulation {
             ballast_force: vec![0.0; n_probes],
             step: 0,
             warnings,
-            interaction: None,
-            vehicle_buffers: VehicleBuffers::default(),
-            hanging: Vec::new(),
+            interaction,
         };
-        if let Some(interaction) = interaction {
-            for probe in simulation.probes.iter_mut() {
-                probe.contact = hanging
-                    .iter()
-                    .find(|(s, _)| *s == probe.sleeper)
-                    .map(|(_, c)| *c);
-            }
-            simulation.hanging = hanging;
-            simulation.vehicle_buffers = VehicleBuffers::new(&interaction);
-            simulation.interaction = Some(interaction);
-        } else if spec.time.start_from_static {
+        if simulation.interaction.is_none() && spec.time.start_from_static {
             let force = simulation.load_vector(0.0)?;
             let mut u = force.clone();
             simulation.model.stiffness.solve_positive_definite(&mut u)?;
@@ -875,6 +769,185 @@ impl Simulation {
         recorder.finish(&summary)?;
         Ok(summary)
     }
+}
+
+/// The assembled model of a run, complete before anything is factored: the track's model
+/// with its hanging sleepers' ballast taken out of `K` and `C` (they become unilateral
+/// contacts) and each pad linearised about its static state when the run asks for it. After
+/// [`RunModel::assemble`] the model is never changed.
+pub struct RunModel {
+    /// The model.
+    pub model: TrackModel,
+    /// The unilateral supports: (sleeper mesh index, its contact).
+    pub supports: Vec<(usize, SupportSetup)>,
+    /// The pads' linearisation about their static state (`None`: as assembled).
+    pub pad_preload: Option<PadPreload>,
+    /// The run's warnings ([`RunSpec::validate`]'s, the pad's, the linearisation's).
+    pub warnings: Vec<String>,
+}
+
+impl RunModel {
+    /// Assembles the model of `spec` on `track` (module docs of [`crate::fe::assemble`]),
+    /// with its hanging sleepers ([`run_supports`]) and its pads linearised about their static
+    /// state under the loads at t = 0 ([`PadPreload::for_run`]).
+    pub fn assemble(track: &Track, spec: &RunSpec) -> Result<RunModel> {
+        let mut warnings = spec.validate(track)?;
+        let mesh = spec.mesh(track)?;
+        let line = spec.support_line(track, &mesh)?;
+        let dt = spec.time.step;
+        let band = run_band_hz(dt, spec.time.duration);
+        let mut model = TrackModel::for_run(track, mesh, spec.mesh.absorbing, &line, band, dt)?;
+        // Hanging sleepers: their ballast leaves K and C (before the factorisation) and
+        // becomes a unilateral contact of the Interaction.
+        let supports = run_supports(&mut model, spec)?;
+        warnings.extend(model.pad.warnings.iter().cloned());
+        // A pad with a static curve, in a run from the static state: each pad linearised about
+        // its own static force under the loads at t = 0 (its law scaled, its static offset).
+        let pad_preload =
+            PadPreload::for_run(track, spec, &mut model, !supports.is_empty(), &mut warnings)?;
+        Ok(RunModel {
+            model,
+            supports,
+            pad_preload,
+            warnings,
+        })
+    }
+}
+
+/// The pads' Maxwell branches of a run on `model` with time step `dt` [s]: their instantaneous
+/// stiffness enters K_eff (factored once), their history the right-hand side of each step. On
+/// two rails they are carried in the family coordinates (`two_rail_branches`) and the one-rail
+/// set is empty (the pads are not linearised per pad there: `PadPreload::for_run` is `None`).
+fn pad_branch_sets(
+    model: &TrackModel,
+    pad_preload: Option<&PadPreload>,
+    dt: f64,
+) -> Result<(PadBranches, Option<FamilyPadBranches>)> {
+    let series = model.pad.series().clone();
+    let family_branches = match &model.two_rails {
+        Some(_) => FamilyPadBranches::new(model, &series, dt)?,
+        None => None,
+    };
+    let one_rail_pads = if model.two_rails.is_some() {
+        Vec::new()
+    } else {
+        model.pad_dofs()
+    };
+    let per_pad = pad_preload.map_or(Vec::new(), |p| p.series(&series));
+    let mut pad_branches =
+        PadBranches::new(&one_rail_pads, |p| per_pad.get(p).unwrap_or(&series), dt);
+    if let Some(p) = pad_preload {
+        pad_branches.set_static_offset(&p.offset);
+    }
+    Ok((pad_branches, family_branches))
+}
+
+/// The track's integrator: K_eff formed from `stiffness` (the model's, with the one-rail
+/// branches' instantaneous stiffness) or, on two rails with the family solver, from the family
+/// chains (with the family branches').
+fn integrator(
+    model: &TrackModel,
+    stiffness: &crate::fe::compact::AssembledMatrix,
+    family_branches: Option<&FamilyPadBranches>,
+    spec: &RunSpec,
+    solver: SolverKind,
+) -> Result<Newmark> {
+    if family_branches.is_some() && solver != SolverKind::BlockChain {
+        return Err(Error::invalid(
+            "solver",
+            "faer",
+            "a two-rail track with a pad law with relaxation runs on the family solver \
+             (its branches' instantaneous stiffness is formed in the family chains)",
+        ));
+    }
+    match (&model.two_rails, solver) {
+        (Some(two), SolverKind::BlockChain) => {
+            let with_branches = family_branches.map(|b| b.instantaneous_families(&two.families));
+            Newmark::with_families(
+                &model.stiffness,
+                with_branches.as_ref().unwrap_or(&two.families),
+                &model.mesh,
+                spec.time.newmark(),
+            )
+        }
+        _ => Newmark::new(
+            &model.mass,
+            &model.damping,
+            stiffness,
+            spec.time.newmark(),
+            solver,
+            Some(&model.mesh),
+        ),
+    }
+}
+
+/// The contacts of a run (vehicles' wheels, unilateral `supports`), `None` without: their
+/// flexibility from the stiffness K_eff is formed from (`stiffness`, with the branches'
+/// instantaneous stiffness; on two rails with branches the physical pads', the family chains'
+/// K_eff transformed back), the branches' history in the loads of each step.
+fn interaction(
+    model: &TrackModel,
+    stiffness: &crate::fe::compact::AssembledMatrix,
+    family_branches: Option<&FamilyPadBranches>,
+    spec: &RunSpec,
+    supports: Vec<(usize, SupportSetup)>,
+) -> Result<Option<Interaction>> {
+    if spec.interaction.vehicles.is_empty() && supports.is_empty() {
+        return Ok(None);
+    }
+    let physical_with_branches = family_branches.map(|b| b.instantaneous_physical(model));
+    let stiffness = physical_with_branches.as_ref().unwrap_or(stiffness);
+    let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
+    // A surface per rail: the right rail's own when an irregularity names a rail.
+    let left = spec.interaction.profile.clone();
+    let profiles = match model.rail_count() {
+        1 => vec![left],
+        _ => {
+            let right = spec.interaction.right_profile.clone();
+            vec![left.clone(), right.unwrap_or(left)]
+        }
+    };
+    Interaction::on_rails(
+        model,
+        stiffness,
+        spec.time.newmark(),
+        &spec.interaction.vehicles,
+        &setups,
+        profiles,
+    )
+    .map(Some)
+}
+
+/// The probes of `spec` on `model`; with contacts, a probe over a hanging sleeper reads its
+/// ballast force from the sleeper's contact (`hanging`: sleeper, contact index).
+fn probes(
+    model: &TrackModel,
+    spec: &RunSpec,
+    hanging: &[(usize, usize)],
+    contacts: bool,
+) -> Result<Vec<Probe>> {
+    let mesh = &model.mesh;
+    spec.output
+        .probes
+        .iter()
+        .map(|&x| {
+            let (dofs, weights) = consistent_load(mesh, &model.section, x)?;
+            let sleeper = mesh.nearest_sleeper(x);
+            let contact = hanging
+                .iter()
+                .find(|(s, _)| contacts && *s == sleeper)
+                .map(|(_, c)| *c);
+            Ok(Probe {
+                dofs,
+                weights,
+                rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
+                sleeper_dof: model.bounce_dof(sleeper),
+                roll_dof: model.roll_dof(sleeper),
+                sleeper,
+                contact,
+            })
+        })
+        .collect()
 }
 
 /// Static deflection of the rail [m] at `response_x` [m] under point forces `(x [m], F [N])`,
