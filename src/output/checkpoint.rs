@@ -261,8 +261,8 @@ impl<'r> CheckpointRecorder<'r> {
         let rows = rows_path(&plan.result);
         let (file, log_length, replay) = match &plan.resume {
             None => {
-                let file = File::create(&rows)
-                    .map_err(io(format!("cannot create the row log {}", rows.display())))?;
+                // The older checkpoint goes first: it must never count rows of a log that
+                // has been emptied.
                 match std::fs::remove_file(&checkpoint) {
                     Ok(()) => {}
                     Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
@@ -273,6 +273,8 @@ impl<'r> CheckpointRecorder<'r> {
                         })
                     }
                 }
+                let file = File::create(&rows)
+                    .map_err(io(format!("cannot create the row log {}", rows.display())))?;
                 (file, 0, None)
             }
             Some(resume) => {
