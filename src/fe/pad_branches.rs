@@ -399,8 +399,8 @@ impl PadBranches {
 
     /// Copies the evolving state (branch forces, compressions, totals) into `into`
     /// (allocation-free once `into` has the lengths): for a checkpoint of the run.
-    pub fn save_state(&self, into: &mut crate::timedomain::state::BranchState) {
-        use crate::timedomain::state::copy_into;
+    pub fn save_state(&self, into: &mut BranchState) {
+        use crate::linalg::copy_into;
         copy_into(&mut into.force, &self.force);
         copy_into(&mut into.compression, &self.compression);
         copy_into(&mut into.total, &self.total);
@@ -408,11 +408,8 @@ impl PadBranches {
 
     /// Sets the state saved by [`PadBranches::save_state`] of the same pads; errors when a
     /// vector's length is not theirs.
-    pub fn restore_state(
-        &mut self,
-        from: &crate::timedomain::state::BranchState,
-    ) -> crate::error::Result<()> {
-        use crate::timedomain::state::restore_into;
+    pub fn restore_state(&mut self, from: &BranchState) -> crate::error::Result<()> {
+        use crate::linalg::restore_into;
         restore_into(&mut self.force, &from.force, "pad branch forces")?;
         restore_into(&mut self.compression, &from.compression, "pad compressions")?;
         restore_into(&mut self.total, &from.total, "pad branch totals")
@@ -459,6 +456,17 @@ pub fn with_pad_springs(
         coo.push(s, r, -k);
     }
     AssembledMatrix::from(crate::linalg::symmetrized(&CscMatrix::from(&coo)))
+}
+
+/// The evolving part of a set of pads' Maxwell branches ([`crate::fe::PadBranches`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BranchState {
+    /// Branch forces `f_i` [N] (pad-major), positive in compression.
+    pub force: Vec<f64>,
+    /// Each pad's compression at the last committed step [m].
+    pub compression: Vec<f64>,
+    /// Each pad's sum of branch forces and static offset [N].
+    pub total: Vec<f64>,
 }
 
 #[cfg(test)]

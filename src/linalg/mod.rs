@@ -134,3 +134,23 @@ pub fn symmetrized(a: &CscMatrix<f64>) -> CscMatrix<f64> {
     }
     out
 }
+
+/// Copies `from` into `into` (allocation-free once `into` has the length).
+pub fn copy_into(into: &mut Vec<f64>, from: &[f64]) {
+    into.clear();
+    into.extend_from_slice(from);
+}
+
+/// Copies the saved `from` into the live `into`, which must have the same length: an error
+/// naming `what` otherwise (a state of another model).
+pub fn restore_into(into: &mut [f64], from: &[f64], what: &str) -> crate::Result<()> {
+    if into.len() != from.len() {
+        return Err(crate::Error::Numerical(format!(
+            "the run state's {what} has {} values, the run {}",
+            from.len(),
+            into.len()
+        )));
+    }
+    into.copy_from_slice(from);
+    Ok(())
+}

@@ -46,6 +46,7 @@ mod coordinates;
 pub mod families;
 pub mod flexibility;
 pub mod local;
+pub mod state;
 
 use nalgebra_sparse::CscMatrix;
 
@@ -54,7 +55,6 @@ use crate::error::{Error, Result};
 use crate::linalg::kernels::Fused;
 use crate::linalg::kernels::{has_fma, MultiplyAdd, Plain};
 use crate::mesh::Mesh;
-use crate::timedomain::state::IntegratorState;
 
 pub use crate::linalg::{
     csc_mul_add, ChainAssembly, ChainMatrix, ChainPairProduct, ChainSolver, FaerCholesky,
@@ -62,6 +62,7 @@ pub use crate::linalg::{
 };
 pub use coordinates::{LoadVector, PhysicalState};
 pub use families::{FamilySolver, FamilyTransform};
+pub use state::IntegratorState;
 
 /// Newmark parameters and time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -685,7 +686,7 @@ impl Newmark {
     /// coordinates, the families' physical displacement, the step count) into `into`
     /// (allocation-free once `into` has the lengths): for a checkpoint of the run.
     pub fn save_state(&self, into: &mut IntegratorState) {
-        use crate::timedomain::state::copy_into;
+        use crate::linalg::copy_into;
         copy_into(&mut into.displacement, &self.displacement);
         copy_into(&mut into.velocity, &self.velocity);
         copy_into(&mut into.acceleration, &self.acceleration);
@@ -699,7 +700,7 @@ impl Newmark {
     /// next step is then bit for bit the one the saved integrator would have taken. Errors
     /// when a vector's length is not this integrator's.
     pub fn restore_state(&mut self, from: &IntegratorState) -> Result<()> {
-        use crate::timedomain::state::restore_into;
+        use crate::linalg::restore_into;
         restore_into(&mut self.displacement, &from.displacement, "displacement")?;
         restore_into(&mut self.velocity, &from.velocity, "velocity")?;
         restore_into(&mut self.acceleration, &from.acceleration, "acceleration")?;

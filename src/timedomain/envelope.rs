@@ -10,9 +10,10 @@
 
 use crate::error::Result;
 use crate::fe::assemble::TrackModel;
+use crate::linalg::{copy_into, restore_into};
 use crate::newmark::PhysicalState;
 use crate::support_line::{DrawnVariation, SleeperProperties};
-use crate::timedomain::state::{copy_into, restore_into, EnvelopeState};
+use crate::timedomain::state::EnvelopeState;
 
 /// Envelopes per sleeper (left to right), in N and m.
 #[derive(Debug, Clone, PartialEq)]

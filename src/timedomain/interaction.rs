@@ -32,12 +32,13 @@ use crate::fe::assemble::TrackModel;
 use crate::fe::element::particular_compliance;
 use crate::fe::loads::consistent_load;
 use crate::irregularity::{RailProfile, WheelFlat};
+use crate::linalg::{copy_into, restore_into};
 use crate::newmark::flexibility::{ChainInverse, ChainLayout, Coupling, Response};
 use crate::newmark::local::{LocalFailure, LocalSolver};
 use crate::newmark::{
     effective_stiffness, FaerCholesky, LoadVector, Newmark, NewmarkParameters, SolverKind,
 };
-use crate::timedomain::state::{copy_into, restore_into, ContactState, IntegratorState};
+use crate::timedomain::state::{ContactState, IntegratorState};
 use crate::vehicle::{Vehicle, VehicleModel};
 
 /// Most fixed-point iterations of the static wheel loads ([`Interaction::start`]).

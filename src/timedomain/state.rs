@@ -11,37 +11,8 @@
 //! it had never stopped: the checkpoints of `trackdyn run --checkpoint-every N`
 //! ([`crate::output::checkpoint`]).
 
-/// The evolving vectors of one Newmark integrator ([`crate::newmark::Newmark`]), in its own
-/// coordinates (physical, or the families' `T x` on two rails).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct IntegratorState {
-    /// Displacement `u_n` [m, rad].
-    pub displacement: Vec<f64>,
-    /// Velocity `v_n` [m/s, rad/s].
-    pub velocity: Vec<f64>,
-    /// Acceleration `a_n` [m/s^2, rad/s^2].
-    pub acceleration: Vec<f64>,
-    /// The combined vector `p_n = a0 u_n + a2 v_n + a3 a_n` [m/s^2, rad/s^2] of the next
-    /// right-hand side (its product by `M`).
-    pub combined_mass: Vec<f64>,
-    /// The combined vector `q_n = a1 u_n + a4 v_n + a5 a_n` [m/s, rad/s] (its product by `C`).
-    pub combined_damping: Vec<f64>,
-    /// The family solver's physical displacement [m, rad] (empty for the physical solvers).
-    pub physical: Vec<f64>,
-    /// Steps taken since the state was set.
-    pub steps: usize,
-}
-
-/// The evolving part of a set of pads' Maxwell branches ([`crate::fe::PadBranches`]).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct BranchState {
-    /// Branch forces `f_i` [N] (pad-major), positive in compression.
-    pub force: Vec<f64>,
-    /// Each pad's compression at the last committed step [m].
-    pub compression: Vec<f64>,
-    /// Each pad's sum of branch forces and static offset [N].
-    pub total: Vec<f64>,
-}
+pub use crate::fe::pad_branches::BranchState;
+pub use crate::newmark::IntegratorState;
 
 /// The evolving part of the pads' branches of a two-rail track
 /// ([`crate::timedomain::two_rail_branches::FamilyPadBranches`]).
@@ -117,24 +88,4 @@ pub struct RunState {
     pub envelopes: EnvelopeState,
     /// How far the recording has got.
     pub record: RecordPosition,
-}
-
-/// Copies `from` into `into` (allocation-free once `into` has the length).
-pub(crate) fn copy_into(into: &mut Vec<f64>, from: &[f64]) {
-    into.clear();
-    into.extend_from_slice(from);
-}
-
-/// Copies the saved `from` into the live `into`, which must have the same length: an error
-/// naming `what` otherwise (a state of another model).
-pub(crate) fn restore_into(into: &mut [f64], from: &[f64], what: &str) -> crate::Result<()> {
-    if into.len() != from.len() {
-        return Err(crate::Error::Numerical(format!(
-            "the run state's {what} has {} values, the run {}",
-            from.len(),
-            into.len()
-        )));
-    }
-    into.copy_from_slice(from);
-    Ok(())
 }

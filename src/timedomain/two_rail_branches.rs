@@ -23,9 +23,10 @@ use crate::fe::assemble::TrackModel;
 use crate::fe::compact::AssembledMatrix;
 use crate::fe::pad_branches::PadBranches;
 use crate::fe::two_rails::{FamilyModels, Matrices};
+use crate::linalg::{copy_into, restore_into};
 use crate::newmark::{FamilyTransform, LoadVector, PhysicalState};
 use crate::pad::Prony;
-use crate::timedomain::state::{copy_into, restore_into, FamilyBranchState};
+use crate::timedomain::state::FamilyBranchState;
 
 /// `1 / sqrt 2`.
 const H: f64 = std::f64::consts::FRAC_1_SQRT_2;
