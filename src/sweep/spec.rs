@@ -18,9 +18,14 @@
 //! "pad.damping" = { distribution = "lognormal", median = 6.3e4, cov = 0.2, samples = 50, seed = 1 }
 //! ```
 
+use std::marker::PhantomData;
+use std::ops::Range;
 use std::path::Path;
 
-use toml::{Table, Value};
+use serde::de::{MapAccess, Visitor};
+use serde::Deserialize;
+use toml::de::{DeTable, DeValue};
+use toml::{Spanned, Value};
 
 use super::metrics::{Metric, MetricKind};
 use crate::error::{Error, Result};
@@ -166,109 +171,419 @@ impl SweepSpec {
         }
     }
 
-    /// Parses the text of a sweep file (`path` for messages).
+    /// Parses the text of a sweep file (`path` for messages). Errors name the key path, the
+    /// value and what is allowed, with the line of the value in the file.
     pub fn parse(text: &str, path: &Path) -> Result<SweepSpec> {
         let in_file = |e: Error| Error::InFile {
             path: path.to_path_buf(),
-            source: Box::new(crate::scenario::locate(e, text)),
+            source: Box::new(e),
         };
-        let doc: Table = text.parse().map_err(|e: toml::de::Error| Error::Parse {
+        let parse_error = |e: toml::de::Error| Error::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
+        };
+        let doc = DeTable::parse(text).map_err(parse_error)?;
+        let lines = Lines(text);
+        check_tables(doc.get_ref(), &lines).map_err(in_file)?;
+        // The tables are known to hold only declared keys: the typed reading cannot fail on
+        // the file's structure (a failure here would be a key declared but not read).
+        let file = SweepFile::deserialize(toml::de::Deserializer::from(doc)).map_err(|mut e| {
+            e.set_input(Some(text));
+            parse_error(e)
         })?;
-        Self::from_document(doc).map_err(in_file)
+        file.sweep.into_inner().into_spec(&lines).map_err(in_file)
+    }
+}
+
+/// A sweep file: only `[sweep]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    sweep: Spanned<SweepTable>,
+}
+
+/// `[sweep]` as written. Every value is read with its span (for the line of a message) and
+/// as [`Given`]: of the type expected, or whatever else was written (for the message).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepTable {
+    base: Option<Spanned<Given<String>>>,
+    command: Option<Spanned<Given<String>>>,
+    metrics: Option<Spanned<Given<Vec<Given<String>>>>>,
+    combine: Option<Spanned<Given<String>>>,
+    options: Option<Spanned<OptionsTable>>,
+    set: Option<Spanned<Entries<Value>>>,
+    parameters: Option<Spanned<Entries<Spanned<ParameterValues>>>>,
+}
+
+/// `[sweep.options]` of `command = "receptance"` as written.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct OptionsTable {
+    from: Option<Spanned<Given<Number>>>,
+    to: Option<Spanned<Given<Number>>>,
+    step: Option<Spanned<Given<Number>>>,
+    at: Option<Spanned<Given<Position>>>,
+    response: Option<Spanned<Given<Number>>>,
+    sleeper: Option<Spanned<Given<i64>>>,
+    rail: Option<Spanned<Given<String>>>,
+}
+
+/// The values of one varied key path, in one of its forms.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ParameterValues {
+    /// `[v1, v2, ...]`.
+    List(Vec<Value>),
+    /// `{ distribution = "lognormal", median, cov, samples, seed }`.
+    Samples(Samples),
+    /// `{ from, to, step }`.
+    Step(StepRange),
+    /// `{ from, to, count, spacing }`.
+    Count(CountRange),
+    /// Anything else (a single value, a table of none of the forms): an error.
+    Other(Value),
+}
+
+/// `{ from, to, step }`: from `from` upwards in steps of `step`, up to `to`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StepRange {
+    from: Option<Given<Number>>,
+    to: Option<Given<Number>>,
+    step: Given<Number>,
+}
+
+/// `{ from, to, count, spacing }`: `count` values from `from` to `to`, equally spaced or in
+/// equal ratios.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CountRange {
+    from: Option<Given<Number>>,
+    to: Option<Given<Number>>,
+    count: Given<i64>,
+    spacing: Option<Given<String>>,
+}
+
+/// `{ distribution = "lognormal", median, cov, samples, seed }`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Samples {
+    distribution: Given<String>,
+    median: Option<Given<Number>>,
+    cov: Option<Given<Number>>,
+    samples: Option<Given<i64>>,
+    seed: Option<Given<i64>>,
+}
+
+/// A value of the type expected, or whatever else was written (kept for the message that
+/// says what is allowed).
+#[derive(Deserialize, Clone)]
+#[serde(untagged)]
+enum Given<T> {
+    Valid(T),
+    Other(Value),
+}
+
+impl<T: Into<Value>> Given<T> {
+    /// The value as written, for messages.
+    fn shown(self) -> Value {
+        match self {
+            Given::Valid(v) => v.into(),
+            Given::Other(v) => v,
+        }
+    }
+}
+
+/// A TOML number: an integer or a float.
+#[derive(Deserialize, Clone, Copy)]
+#[serde(untagged)]
+enum Number {
+    Integer(i64),
+    Float(f64),
+}
+
+impl Number {
+    fn get(self) -> f64 {
+        match self {
+            Number::Integer(n) => n as f64,
+            Number::Float(v) => v,
+        }
+    }
+}
+
+impl From<Number> for Value {
+    fn from(n: Number) -> Value {
+        match n {
+            Number::Integer(n) => Value::Integer(n),
+            Number::Float(v) => Value::Float(v),
+        }
+    }
+}
+
+/// `at` of `[sweep.options]`: a name (`"sleeper"`, `"midspan"`) or a position [m].
+#[derive(Deserialize, Clone)]
+#[serde(untagged)]
+enum Position {
+    Text(String),
+    Integer(i64),
+    Float(f64),
+}
+
+impl From<Position> for Value {
+    fn from(p: Position) -> Value {
+        match p {
+            Position::Text(s) => Value::String(s),
+            Position::Integer(n) => Value::Integer(n),
+            Position::Float(v) => Value::Float(v),
+        }
+    }
+}
+
+/// The entries of a table in file order, keys with their spans.
+struct Entries<V>(Vec<(Spanned<String>, V)>);
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for Entries<V> {
+    fn deserialize<D: serde::Deserializer<'de>>(
+        deserializer: D,
+    ) -> std::result::Result<Self, D::Error> {
+        struct Entry<V>(PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> Visitor<'de> for Entry<V> {
+            type Value = Entries<V>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table")
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<Entries<V>, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(entry) = map.next_entry()? {
+                    entries.push(entry);
+                }
+                Ok(Entries(entries))
+            }
+        }
+        deserializer.deserialize_map(Entry(PhantomData))
+    }
+}
+
+/// The 1-based lines of byte offsets into the sweep file's text.
+struct Lines<'a>(&'a str);
+
+impl Lines<'_> {
+    /// `error` located at the line where `span` starts (if it has no line yet).
+    fn at(&self, span: Range<usize>, error: Error) -> Error {
+        match error {
+            Error::InvalidParameter {
+                key,
+                value,
+                allowed,
+                line: None,
+            } => {
+                let end = span.start.min(self.0.len());
+                let line = self.0.as_bytes()[..end]
+                    .iter()
+                    .filter(|&&b| b == b'\n')
+                    .count()
+                    + 1;
+                Error::InvalidParameter {
+                    key,
+                    value,
+                    allowed,
+                    line: Some(line),
+                }
+            }
+            other => other,
+        }
     }
 
-    fn from_document(mut doc: Table) -> Result<SweepSpec> {
-        let sweep = match doc.remove("sweep") {
-            Some(Value::Table(t)) => t,
-            Some(other) => return Err(Error::invalid("sweep", other, "must be a table [sweep]")),
-            None => {
-                return Err(Error::MissingParameter {
-                    key: "sweep".into(),
-                    allowed: "a sweep file needs a [sweep] table with base, command, metrics \
-                              and [sweep.parameters]"
-                        .into(),
-                })
-            }
-        };
-        if let Some(key) = doc.keys().next() {
-            return Err(Error::invalid(
-                key,
-                format!("[{key}]"),
-                "unknown table: a sweep file has only the [sweep] table (with [sweep.set], \
-                 [sweep.parameters] and, for frequency-domain commands, [sweep.options])",
-            ));
+    /// An [`Error::InvalidParameter`] at the line of `span`.
+    fn invalid(
+        &self,
+        span: Range<usize>,
+        key: &str,
+        value: impl std::fmt::Display,
+        allowed: &str,
+    ) -> Error {
+        self.at(span, Error::invalid(key, value, allowed))
+    }
+}
+
+/// The keys of `[sweep]`.
+const SWEEP_KEYS: [&str; 7] = [
+    "base",
+    "command",
+    "metrics",
+    "combine",
+    "options",
+    "set",
+    "parameters",
+];
+
+/// The options of `command = "receptance"` in `[sweep.options]`.
+const RECEPTANCE_OPTIONS: [&str; 7] = ["from", "to", "step", "at", "response", "sleeper", "rail"];
+
+/// The value of a parsed document, as written (for messages).
+fn shown(value: &Spanned<DeValue>) -> String {
+    Value::deserialize(toml::de::ValueDeserializer::from(value.clone()))
+        .map_or_else(|_| "(unreadable)".to_string(), |v| v.to_string())
+}
+
+/// The structure of the sweep file: a `[sweep]` table only, holding only its keys; its
+/// `options`, `set` and `parameters` are tables; `[sweep.options]` holds only the options of
+/// the command.
+fn check_tables(doc: &DeTable, lines: &Lines) -> Result<()> {
+    let sweep = match doc.get("sweep") {
+        Some(v) => match v.get_ref() {
+            DeValue::Table(t) => t,
+            _ => return Err(lines.invalid(v.span(), "sweep", shown(v), "must be a table [sweep]")),
+        },
+        None => {
+            return Err(Error::MissingParameter {
+                key: "sweep".into(),
+                allowed: "a sweep file needs a [sweep] table with base, command, metrics \
+                          and [sweep.parameters]"
+                    .into(),
+            })
         }
-        let mut sweep = sweep;
-        const KEYS: [&str; 7] = [
-            "base",
-            "command",
-            "metrics",
-            "combine",
-            "options",
-            "set",
+    };
+    if let Some((key, _)) = doc.iter().find(|(k, _)| k.get_ref() != "sweep") {
+        let k = key.get_ref();
+        return Err(lines.invalid(
+            key.span(),
+            k,
+            format!("[{k}]"),
+            "unknown table: a sweep file has only the [sweep] table (with [sweep.set], \
+             [sweep.parameters] and, for frequency-domain commands, [sweep.options])",
+        ));
+    }
+    if let Some((key, _)) = sweep
+        .iter()
+        .find(|(k, _)| !SWEEP_KEYS.contains(&k.get_ref().as_ref()))
+    {
+        let k = key.get_ref();
+        return Err(lines.invalid(
+            key.span(),
+            &format!("sweep.{k}"),
+            format!("\"{k}\""),
+            &format!("unknown key of [sweep]; allowed: {}", SWEEP_KEYS.join(", ")),
+        ));
+    }
+    for (name, allowed) in [
+        ("options", "must be a table [sweep.options]"),
+        ("set", "must be a table [sweep.set] of key paths and values"),
+        (
             "parameters",
-        ];
-        if let Some(key) = sweep.keys().find(|k| !KEYS.contains(&k.as_str())) {
-            return Err(Error::invalid(
-                &format!("sweep.{key}"),
+            "must be a table [sweep.parameters] of key paths and their values",
+        ),
+    ] {
+        if let Some(v) = sweep.get(name) {
+            if !v.get_ref().is_table() {
+                return Err(lines.invalid(v.span(), &format!("sweep.{name}"), shown(v), allowed));
+            }
+        }
+    }
+    if let Some(options) = sweep.get("options") {
+        let table = options
+            .get_ref()
+            .as_table()
+            .into_iter()
+            .flat_map(|t| t.iter());
+        let command = sweep.get("command").and_then(|c| c.get_ref().as_str());
+        if command == Some("run") {
+            let (span, key) = table
+                .map(|(k, _)| (k.span(), k.get_ref().to_string()))
+                .next()
+                .unwrap_or((options.span(), String::new()));
+            return Err(lines.invalid(
+                span,
+                &format!("sweep.options.{key}"),
                 format!("\"{key}\""),
-                &format!("unknown key of [sweep]; allowed: {}", KEYS.join(", ")),
+                "command = \"run\" takes no options: its scenario says everything",
             ));
         }
-        let base = match sweep.remove("base") {
-            Some(Value::String(s)) if !s.is_empty() => s,
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.base",
-                    other,
-                    "must be the path of the base scenario file (relative to the sweep file)",
-                ))
-            }
-            None => {
-                return Err(Error::MissingParameter {
-                    key: "sweep.base".into(),
-                    allowed: "the base scenario file, relative to the sweep file, e.g. base = \
-                              \"../moving_load_80kmh.toml\""
-                        .into(),
-                })
-            }
-        };
-        let options = match sweep.remove("options") {
-            None => None,
-            Some(Value::Table(t)) => Some(t),
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.options",
-                    other,
-                    "must be a table [sweep.options]",
-                ))
-            }
-        };
-        let command = match sweep.remove("command") {
-            Some(Value::String(s)) if s == "run" => {
-                if let Some(o) = options {
-                    let key = o.keys().next().cloned().unwrap_or_default();
-                    return Err(Error::invalid(
-                        &format!("sweep.options.{key}"),
-                        format!("\"{key}\""),
-                        "command = \"run\" takes no options: its scenario says everything",
-                    ));
+        let mut table = table;
+        if let Some((key, _)) =
+            table.find(|(k, _)| !RECEPTANCE_OPTIONS.contains(&k.get_ref().as_ref()))
+        {
+            let k = key.get_ref();
+            return Err(lines.invalid(
+                key.span(),
+                &format!("sweep.options.{k}"),
+                format!("\"{k}\""),
+                &format!(
+                    "not an option of receptance; allowed: {}",
+                    RECEPTANCE_OPTIONS.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `value` of the type expected, or the error `key`: what was written (`allowed`).
+fn valid<T: Into<Value>>(
+    value: Spanned<Given<T>>,
+    key: &str,
+    allowed: &str,
+    lines: &Lines,
+) -> Result<(T, Range<usize>)> {
+    let span = value.span();
+    match value.into_inner() {
+        Given::Valid(v) => Ok((v, span)),
+        Given::Other(v) => Err(lines.invalid(span, key, v, allowed)),
+    }
+}
+
+impl SweepTable {
+    fn into_spec(self, lines: &Lines) -> Result<SweepSpec> {
+        let base =
+            match self.base {
+                Some(b) => {
+                    let span = b.span();
+                    match b.into_inner() {
+                        Given::Valid(s) if !s.is_empty() => s,
+                        other => return Err(lines.invalid(
+                            span,
+                            "sweep.base",
+                            other.shown(),
+                            "must be the path of the base scenario file (relative to the sweep \
+                             file)",
+                        )),
+                    }
                 }
-                Command::Run
-            }
-            Some(Value::String(s)) if s == "receptance" => {
-                Command::Receptance(receptance_options(options.unwrap_or_default())?)
-            }
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.command",
-                    other,
-                    "allowed: \"run\" (time domain, one HDF5 file per run) or \"receptance\" \
-                     (frequency domain, with [sweep.options] from, to, step and optionally at, \
-                     response, sleeper)",
-                ))
+                None => {
+                    return Err(Error::MissingParameter {
+                        key: "sweep.base".into(),
+                        allowed: "the base scenario file, relative to the sweep file, e.g. base = \
+                              \"../moving_load_80kmh.toml\""
+                            .into(),
+                    })
+                }
+            };
+        let command = match self.command {
+            Some(c) => {
+                let span = c.span();
+                match c.into_inner() {
+                    Given::Valid(s) if s == "run" => Command::Run,
+                    Given::Valid(s) if s == "receptance" => Command::Receptance(
+                        self.options
+                            .map(Spanned::into_inner)
+                            .unwrap_or_default()
+                            .into_receptance(lines)?,
+                    ),
+                    other => {
+                        return Err(lines.invalid(
+                            span,
+                            "sweep.command",
+                            other.shown(),
+                            "allowed: \"run\" (time domain, one HDF5 file per run) or \
+                             \"receptance\" (frequency domain, with [sweep.options] from, to, \
+                             step and optionally at, response, sleeper)",
+                        ))
+                    }
+                }
             }
             None => {
                 return Err(Error::MissingParameter {
@@ -277,99 +592,126 @@ impl SweepSpec {
                 })
             }
         };
-        let metrics = match sweep.remove("metrics") {
-            Some(Value::Array(a)) if !a.is_empty() => a
-                .iter()
-                .map(|v| match v {
-                    Value::String(s) => Metric::parse(s, command.metric_kind()),
-                    other => Err(Error::invalid(
-                        "sweep.metrics",
-                        other,
-                        "every metric is a string, e.g. \"max_pad_force\"",
-                    )),
-                })
-                .collect::<Result<Vec<_>>>()?,
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.metrics",
-                    other,
-                    &format!(
-                        "must be a non-empty list of metric names; for command = \"{}\": {}",
-                        command.name(),
-                        command.metric_kind().names()
-                    ),
-                ))
+        let kind = command.metric_kind();
+        let names_allowed = || {
+            format!(
+                "for command = \"{}\": {}",
+                command.name(),
+                command.metric_kind().names()
+            )
+        };
+        let metrics_span = self.metrics.as_ref().map_or(0..0, Spanned::span);
+        let metrics = match self.metrics {
+            Some(m) => {
+                let span = m.span();
+                let at = |e: Error| lines.at(span.clone(), e);
+                match m.into_inner() {
+                    Given::Valid(list) if !list.is_empty() => list
+                        .into_iter()
+                        .map(|v| match v {
+                            Given::Valid(s) => Metric::parse(&s, kind).map_err(at),
+                            Given::Other(other) => Err(at(Error::invalid(
+                                "sweep.metrics",
+                                other,
+                                "every metric is a string, e.g. \"max_pad_force\"",
+                            ))),
+                        })
+                        .collect::<Result<Vec<_>>>()?,
+                    other => {
+                        let value = match other {
+                            Given::Valid(_) => Value::Array(Vec::new()),
+                            Given::Other(v) => v,
+                        };
+                        return Err(at(Error::invalid(
+                            "sweep.metrics",
+                            value,
+                            &format!(
+                                "must be a non-empty list of metric names; {}",
+                                names_allowed()
+                            ),
+                        )));
+                    }
+                }
             }
             None => {
                 return Err(Error::MissingParameter {
                     key: "sweep.metrics".into(),
-                    allowed: format!(
-                        "the metrics to collect; for command = \"{}\": {}",
-                        command.name(),
-                        command.metric_kind().names()
-                    ),
+                    allowed: format!("the metrics to collect; {}", names_allowed()),
                 })
             }
         };
         for (i, m) in metrics.iter().enumerate() {
             if metrics[..i].iter().any(|o| o.name == m.name) {
-                return Err(Error::invalid(
+                return Err(lines.invalid(
+                    metrics_span.clone(),
                     "sweep.metrics",
                     format!("\"{}\"", m.name),
                     "listed twice: every metric is one column of the summary",
                 ));
             }
         }
-        let combine = match sweep.remove("combine") {
-            None => Combine::Product,
-            Some(Value::String(s)) if s == "product" => Combine::Product,
-            Some(Value::String(s)) if s == "zip" => Combine::Zip,
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.combine",
-                    other,
-                    "allowed: \"product\" (every combination) or \"zip\" (the i-th values \
-                     together, lists of equal length)",
-                ))
+        let (combine, combine_span) = match self.combine {
+            None => (Combine::Product, 0..0),
+            Some(c) => {
+                let span = c.span();
+                let combine = match c.into_inner() {
+                    Given::Valid(s) if s == "product" => Combine::Product,
+                    Given::Valid(s) if s == "zip" => Combine::Zip,
+                    other => {
+                        return Err(lines.invalid(
+                            span,
+                            "sweep.combine",
+                            other.shown(),
+                            "allowed: \"product\" (every combination) or \"zip\" (the i-th \
+                             values together, lists of equal length)",
+                        ))
+                    }
+                };
+                (combine, span)
             }
         };
-        let set = match sweep.remove("set") {
+        let mut key_spans = Vec::new();
+        let mut key_path = |k: Spanned<String>| -> Result<KeyPath> {
+            let key = KeyPath::parse(k.get_ref()).map_err(|e| lines.at(k.span(), e))?;
+            key_spans.push(k.span());
+            Ok(key)
+        };
+        let set = match self.set {
             None => Vec::new(),
-            Some(Value::Table(t)) => t
+            Some(t) => t
+                .into_inner()
+                .0
                 .into_iter()
-                .map(|(k, v)| Ok((KeyPath::parse(&k)?, v)))
+                .map(|(k, v)| Ok((key_path(k)?, v)))
                 .collect::<Result<Vec<_>>>()?,
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.set",
-                    other,
-                    "must be a table [sweep.set] of key paths and values",
-                ))
-            }
         };
-        let parameters = match sweep.remove("parameters") {
-            Some(Value::Table(t)) if !t.is_empty() => t
-                .into_iter()
-                .map(|(k, v)| {
-                    let key = KeyPath::parse(&k)?;
-                    let values = values(&k, v)?;
-                    Ok(Parameter { key, values })
-                })
-                .collect::<Result<Vec<_>>>()?,
-            Some(Value::Table(_)) => {
+        let (parameters, parameters_span) = match self.parameters {
+            Some(t) if !t.get_ref().0.is_empty() => {
+                let span = t.span();
+                let parameters = t
+                    .into_inner()
+                    .0
+                    .into_iter()
+                    .map(|(k, v)| {
+                        let text = k.get_ref().clone();
+                        let key = key_path(k)?;
+                        let span = v.span();
+                        let values = v
+                            .into_inner()
+                            .values(&text)
+                            .map_err(|e| lines.at(span, e))?;
+                        Ok(Parameter { key, values })
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                (parameters, span)
+            }
+            Some(_) => {
                 return Err(Error::MissingParameter {
                     key: "sweep.parameters".into(),
                     allowed: "[sweep.parameters] is empty: give at least one key path to vary, \
                               e.g. \"pad.stiffness\" = [1.3e8, 2.6e8]"
                         .into(),
                 })
-            }
-            Some(other) => {
-                return Err(Error::invalid(
-                    "sweep.parameters",
-                    other,
-                    "must be a table [sweep.parameters] of key paths and their values",
-                ))
             }
             None => {
                 return Err(Error::MissingParameter {
@@ -387,7 +729,8 @@ impl SweepSpec {
             .collect();
         for (i, k) in keys.iter().enumerate() {
             if let Some(other) = keys[..i].iter().find(|o| o.segments == k.segments) {
-                return Err(Error::invalid(
+                return Err(lines.invalid(
+                    key_spans[i].clone(),
                     &k.text,
                     format!("\"{}\"", k.text),
                     &format!(
@@ -402,7 +745,8 @@ impl SweepSpec {
             let first = &parameters[0];
             for p in &parameters[1..] {
                 if p.values.len() != first.values.len() {
-                    return Err(Error::invalid(
+                    return Err(lines.invalid(
+                        combine_span,
                         "sweep.combine",
                         "\"zip\"",
                         &format!(
@@ -433,7 +777,8 @@ impl SweepSpec {
             })
             .unwrap_or(usize::MAX);
         if runs > MAX_RUNS {
-            return Err(Error::invalid(
+            return Err(lines.invalid(
+                parameters_span,
                 "sweep.parameters",
                 runs,
                 &format!("runs: a sweep may have at most {MAX_RUNS}"),
@@ -447,152 +792,208 @@ fn param_key(key: &str, field: &str) -> String {
     format!("sweep.parameters.\"{key}\".{field}")
 }
 
-fn number(key: &str, field: &str, table: &Table) -> Result<Option<f64>> {
-    match table.get(field) {
-        None => Ok(None),
-        Some(Value::Float(v)) => Ok(Some(*v)),
-        Some(Value::Integer(v)) => Ok(Some(*v as f64)),
-        Some(other) => Err(Error::invalid(
-            &param_key(key, field),
-            other,
-            "must be a number",
-        )),
-    }
-}
-
-fn required(key: &str, field: &str, table: &Table, what: &str) -> Result<f64> {
-    let v = number(key, field, table)?.ok_or_else(|| Error::MissingParameter {
-        key: param_key(key, field),
-        allowed: what.to_string(),
-    })?;
-    if v.is_finite() {
-        Ok(v)
+/// A finite number `field` of the parameter `key`, or the error saying `what` it is.
+fn required(key: &str, field: &str, value: Option<Given<Number>>, what: &str) -> Result<Number> {
+    let n = match value {
+        Some(Given::Valid(n)) => n,
+        Some(Given::Other(other)) => {
+            return Err(Error::invalid(
+                &param_key(key, field),
+                other,
+                "must be a number",
+            ))
+        }
+        None => {
+            return Err(Error::MissingParameter {
+                key: param_key(key, field),
+                allowed: what.to_string(),
+            })
+        }
+    };
+    if n.get().is_finite() {
+        Ok(n)
     } else {
         Err(Error::invalid(
             &param_key(key, field),
-            v,
+            n.get(),
             "must be a finite number",
         ))
     }
 }
 
-fn count(key: &str, field: &str, table: &Table) -> Result<usize> {
-    match table.get(field) {
-        Some(Value::Integer(n)) if *n >= 1 && (*n as u64) <= MAX_RUNS as u64 => Ok(*n as usize),
+/// An integer `field` of the parameter `key` from 1 to [`MAX_RUNS`] (`what`: what it counts).
+fn count(
+    key: &str,
+    field: &str,
+    value: Option<Given<i64>>,
+    what: &str,
+    missing: &str,
+) -> Result<usize> {
+    match value {
+        Some(Given::Valid(n)) if n >= 1 && (n as u64) <= MAX_RUNS as u64 => Ok(n as usize),
         Some(other) => Err(Error::invalid(
             &param_key(key, field),
-            other,
-            &format!("must be an integer from 1 to {MAX_RUNS}"),
+            other.shown(),
+            &format!("must be an integer from 1 to {MAX_RUNS}{what}"),
         )),
         None => Err(Error::MissingParameter {
             key: param_key(key, field),
-            allowed: "the number of values, an integer >= 1".into(),
+            allowed: missing.into(),
         }),
     }
 }
 
-fn only_keys(key: &str, table: &Table, allowed: &[&str], form: &str) -> Result<()> {
-    match table.keys().find(|k| !allowed.contains(&k.as_str())) {
-        Some(k) => Err(Error::invalid(
-            &param_key(key, k),
-            format!("\"{k}\""),
-            &format!("not a key of {form}; it takes {}", allowed.join(", ")),
-        )),
-        None => Ok(()),
-    }
-}
+/// The forms of a table of `[sweep.parameters]`, each with its keys, in the order a table's
+/// keys choose them: `distribution` makes samples, else `step` a stepped range, else `count`
+/// a counted range.
+const TABLE_FORMS: [(&str, &[&str], &str); 3] = [
+    (
+        "distribution",
+        &["distribution", "median", "cov", "samples", "seed"],
+        "lognormal samples { distribution, median, cov, samples, seed }",
+    ),
+    (
+        "step",
+        &["from", "to", "step"],
+        "a range { from, to, step }",
+    ),
+    (
+        "count",
+        &["from", "to", "count", "spacing"],
+        "a range { from, to, count, spacing }",
+    ),
+];
 
 const FORMS: &str = "a list [v1, v2, ...], a range { from, to, step }, a range { from, to, \
                      count, spacing = \"linear\" | \"log\" } or samples { distribution = \
                      \"lognormal\", median, cov, samples, seed }";
 
-/// The values of one parameter of `[sweep.parameters]`.
-fn values(key: &str, spec: Value) -> Result<Vec<Value>> {
-    let table = match spec {
-        Value::Array(list) => {
-            if list.is_empty() {
-                return Err(Error::invalid(
-                    &format!("sweep.parameters.\"{key}\""),
-                    "[]",
-                    "an empty list: give at least one value",
-                ));
+/// Why a table of `[sweep.parameters]` is none of the forms: a key that its form (chosen by
+/// its keys, [`TABLE_FORMS`]) does not take, or no key that chooses a form.
+fn form_error(key: &str, table: &toml::Table) -> Error {
+    for (chooser, keys, form) in TABLE_FORMS {
+        if table.contains_key(chooser) {
+            if let Some(k) = table.keys().find(|k| !keys.contains(&k.as_str())) {
+                return Error::invalid(
+                    &param_key(key, k),
+                    format!("\"{k}\""),
+                    &format!("not a key of {form}; it takes {}", keys.join(", ")),
+                );
             }
-            return Ok(list);
         }
-        Value::Table(t) => t,
-        other => {
-            return Err(Error::invalid(
+    }
+    for (field, what) in [
+        ("from", "the first value of the range"),
+        ("to", "the last value of the range"),
+    ] {
+        if !table.contains_key(field) {
+            return Error::MissingParameter {
+                key: param_key(key, field),
+                allowed: what.into(),
+            };
+        }
+    }
+    Error::MissingParameter {
+        key: param_key(key, "step"),
+        allowed: format!("a range needs step or count: {FORMS}"),
+    }
+}
+
+/// `from` and `to` of a range, checked: finite, `from <= to`.
+fn from_to(
+    key: &str,
+    from: Option<Given<Number>>,
+    to: Option<Given<Number>>,
+) -> Result<(Number, Number)> {
+    let from = required(key, "from", from, "the first value of the range")?;
+    let to = required(key, "to", to, "the last value of the range")?;
+    if from.get() > to.get() {
+        return Err(Error::invalid(
+            &param_key(key, "from"),
+            from.get(),
+            &format!("must not exceed to = {} (a range runs upwards)", to.get()),
+        ));
+    }
+    Ok((from, to))
+}
+
+impl ParameterValues {
+    /// The values of the parameter `key`.
+    fn values(self, key: &str) -> Result<Vec<Value>> {
+        match self {
+            ParameterValues::List(list) if list.is_empty() => Err(Error::invalid(
+                &format!("sweep.parameters.\"{key}\""),
+                "[]",
+                "an empty list: give at least one value",
+            )),
+            ParameterValues::List(list) => Ok(list),
+            ParameterValues::Step(range) => range.values(key),
+            ParameterValues::Count(range) => range.values(key),
+            ParameterValues::Samples(samples) => samples.values(key),
+            ParameterValues::Other(Value::Table(table)) => Err(form_error(key, &table)),
+            ParameterValues::Other(other) => Err(Error::invalid(
                 &format!("sweep.parameters.\"{key}\""),
                 other,
                 &format!("must be {FORMS}; for one value in every run use [sweep.set]"),
-            ))
+            )),
         }
-    };
-    if table.contains_key("distribution") {
-        return samples(key, &table);
     }
-    let from = required(key, "from", &table, "the first value of the range")?;
-    let to = required(key, "to", &table, "the last value of the range")?;
-    if from > to {
-        return Err(Error::invalid(
-            &param_key(key, "from"),
-            from,
-            &format!("must not exceed to = {to} (a range runs upwards)"),
-        ));
-    }
-    if table.contains_key("step") {
-        only_keys(
-            key,
-            &table,
-            &["from", "to", "step"],
-            "a range { from, to, step }",
-        )?;
-        let step = required(key, "step", &table, "the step between values")?;
-        if step <= 0.0 {
+}
+
+impl StepRange {
+    fn values(self, key: &str) -> Result<Vec<Value>> {
+        let (from, to) = from_to(key, self.from, self.to)?;
+        let step = required(key, "step", Some(self.step), "the step between values")?;
+        let (from_v, to_v, step_v) = (from.get(), to.get(), step.get());
+        if step_v <= 0.0 {
             return Err(Error::invalid(
                 &param_key(key, "step"),
-                step,
+                step_v,
                 "must be a number > 0",
             ));
         }
-        let n = ((to - from) / step * (1.0 + 1e-12)).floor();
+        let n = ((to_v - from_v) / step_v * (1.0 + 1e-12)).floor();
         if n + 1.0 > MAX_RUNS as f64 {
             return Err(Error::invalid(
                 &param_key(key, "step"),
-                step,
+                step_v,
                 &format!("gives {} values; at most {MAX_RUNS} are allowed", n + 1.0),
             ));
         }
-        let integers = ["from", "to", "step"]
+        let integers = [from, to, step]
             .iter()
-            .all(|f| matches!(table.get(*f), Some(Value::Integer(_))));
-        let n = n as usize;
-        return Ok((0..=n)
+            .all(|v| matches!(v, Number::Integer(_)));
+        Ok((0..=n as usize)
             .map(|i| {
                 if integers {
-                    Value::Integer((from + i as f64 * step).round() as i64)
+                    Value::Integer((from_v + i as f64 * step_v).round() as i64)
                 } else {
-                    Value::Float(fifteen_digits(from + i as f64 * step))
+                    Value::Float(fifteen_digits(from_v + i as f64 * step_v))
                 }
             })
-            .collect());
+            .collect())
     }
-    if table.contains_key("count") {
-        only_keys(
+}
+
+impl CountRange {
+    fn values(self, key: &str) -> Result<Vec<Value>> {
+        let (from, to) = from_to(key, self.from, self.to)?;
+        let (from, to) = (from.get(), to.get());
+        let n = count(
             key,
-            &table,
-            &["from", "to", "count", "spacing"],
-            "a range { from, to, count, spacing }",
+            "count",
+            Some(self.count),
+            "",
+            "the number of values, an integer >= 1",
         )?;
-        let n = count(key, "count", &table)?;
-        let log = match table.get("spacing") {
+        let log = match self.spacing {
             None => false,
-            Some(Value::String(s)) if s == "linear" => false,
-            Some(Value::String(s)) if s == "log" => true,
+            Some(Given::Valid(s)) if s == "linear" => false,
+            Some(Given::Valid(s)) if s == "log" => true,
             Some(other) => {
                 return Err(Error::invalid(
                     &param_key(key, "spacing"),
-                    other,
+                    other.shown(),
                     "allowed: \"linear\" (the default) or \"log\" (equal ratios)",
                 ))
             }
@@ -618,7 +1019,7 @@ fn values(key: &str, spec: Value) -> Result<Vec<Value>> {
                 "must be > 0 for spacing = \"log\"",
             ));
         }
-        return Ok((0..n)
+        Ok((0..n)
             .map(|i| {
                 let v = if i == 0 {
                     from
@@ -634,12 +1035,8 @@ fn values(key: &str, spec: Value) -> Result<Vec<Value>> {
                 };
                 Value::Float(v)
             })
-            .collect());
+            .collect())
     }
-    Err(Error::MissingParameter {
-        key: param_key(key, "step"),
-        allowed: format!("a range needs step or count: {FORMS}"),
-    })
 }
 
 /// `v` rounded to 15 significant digits: the values of a range are read as written (0.1 steps
@@ -649,180 +1046,207 @@ fn fifteen_digits(v: f64) -> f64 {
     format!("{v:.14e}").parse().unwrap_or(v)
 }
 
-fn samples(key: &str, table: &Table) -> Result<Vec<Value>> {
-    only_keys(
-        key,
-        table,
-        &["distribution", "median", "cov", "samples", "seed"],
-        "lognormal samples { distribution, median, cov, samples, seed }",
-    )?;
-    match table.get("distribution") {
-        Some(Value::String(s)) if s == "lognormal" => {}
-        Some(other) => {
+impl Samples {
+    fn values(self, key: &str) -> Result<Vec<Value>> {
+        match self.distribution {
+            Given::Valid(s) if s == "lognormal" => {}
+            other => {
+                return Err(Error::invalid(
+                    &param_key(key, "distribution"),
+                    other.shown(),
+                    "allowed: \"lognormal\" (median, cov, samples, seed)",
+                ))
+            }
+        }
+        let median = required(key, "median", self.median, "the median of the distribution")?.get();
+        if median <= 0.0 {
             return Err(Error::invalid(
-                &param_key(key, "distribution"),
-                other,
-                "allowed: \"lognormal\" (median, cov, samples, seed)",
-            ))
+                &param_key(key, "median"),
+                median,
+                "must be > 0",
+            ));
         }
-        None => unreachable!("checked by the caller"),
-    }
-    let median = required(key, "median", table, "the median of the distribution")?;
-    if median <= 0.0 {
-        return Err(Error::invalid(
-            &param_key(key, "median"),
-            median,
-            "must be > 0",
-        ));
-    }
-    let cov = required(
-        key,
-        "cov",
-        table,
-        "the coefficient of variation (standard deviation / mean), > 0",
-    )?;
-    if cov <= 0.0 {
-        return Err(Error::invalid(
-            &param_key(key, "cov"),
-            cov,
-            "must be > 0 (the coefficient of variation, standard deviation / mean)",
-        ));
-    }
-    let n = match table.get("samples") {
-        Some(Value::Integer(n)) if *n >= 1 && (*n as u64) <= MAX_RUNS as u64 => *n as usize,
-        Some(other) => {
+        let cov = required(
+            key,
+            "cov",
+            self.cov,
+            "the coefficient of variation (standard deviation / mean), > 0",
+        )?
+        .get();
+        if cov <= 0.0 {
             return Err(Error::invalid(
-                &param_key(key, "samples"),
-                other,
-                &format!("must be an integer from 1 to {MAX_RUNS} (the number of samples)"),
-            ))
+                &param_key(key, "cov"),
+                cov,
+                "must be > 0 (the coefficient of variation, standard deviation / mean)",
+            ));
         }
-        None => {
-            return Err(Error::MissingParameter {
-                key: param_key(key, "samples"),
-                allowed: "the number of samples, an integer >= 1".into(),
-            })
-        }
-    };
-    let seed = match table.get("seed") {
-        Some(Value::Integer(s)) if *s >= 0 => *s as u64,
-        Some(other) => {
-            return Err(Error::invalid(
-                &param_key(key, "seed"),
-                other,
-                "must be an integer >= 0",
-            ))
-        }
-        None => {
-            return Err(Error::MissingParameter {
-                key: param_key(key, "seed"),
-                allowed: "the seed of the random generator, an integer >= 0 (the same seed \
-                          gives the same samples everywhere)"
-                    .into(),
-            })
-        }
-    };
-    Ok(random::lognormal(median, cov, n, seed)
-        .into_iter()
-        .map(Value::Float)
-        .collect())
-}
-
-fn option_number(options: &Table, key: &str) -> Result<Option<f64>> {
-    match options.get(key) {
-        None => Ok(None),
-        Some(Value::Float(v)) => Ok(Some(*v)),
-        Some(Value::Integer(v)) => Ok(Some(*v as f64)),
-        Some(other) => Err(Error::invalid(
-            &format!("sweep.options.{key}"),
-            other,
-            "must be a number",
-        )),
-    }
-}
-
-/// `[sweep.options]` of `command = "receptance"`, checked as `trackdyn receptance` checks its
-/// options (errors name `sweep.options.KEY`).
-fn receptance_options(options: Table) -> Result<ReceptanceOptions> {
-    const KEYS: [&str; 7] = ["from", "to", "step", "at", "response", "sleeper", "rail"];
-    if let Some(k) = options.keys().find(|k| !KEYS.contains(&k.as_str())) {
-        return Err(Error::invalid(
-            &format!("sweep.options.{k}"),
-            format!("\"{k}\""),
-            &format!("not an option of receptance; allowed: {}", KEYS.join(", ")),
-        ));
-    }
-    let need = |key: &str| -> Result<f64> {
-        option_number(&options, key)?.ok_or_else(|| Error::MissingParameter {
-            key: format!("sweep.options.{key}"),
-            allowed: "receptance needs from, to and step [Hz] in [sweep.options]".into(),
-        })
-    };
-    let range = [need("from")?, need("to")?, need("step")?];
-    let frequencies_hz =
-        crate::floquet::frequency_grid(range[0], range[1], range[2]).map_err(|e| match e {
-            Error::InvalidParameter {
-                key,
-                value,
-                allowed,
-                line,
-            } => Error::InvalidParameter {
-                key: format!("sweep.options.{}", key.trim_start_matches("--")),
-                value,
-                allowed: allowed.replace("--", ""),
-                line,
-            },
-            other => other,
-        })?;
-    let at = match options.get("at") {
-        None => Some(ForceAt::Sleeper),
-        Some(Value::String(s)) => ForceAt::parse(s),
-        Some(Value::Float(x)) => ForceAt::parse(&x.to_string()),
-        Some(Value::Integer(x)) => ForceAt::parse(&x.to_string()),
-        Some(_) => None,
-    }
-    .ok_or_else(|| {
-        Error::invalid(
-            "sweep.options.at",
-            options.get("at").map(|v| v.to_string()).unwrap_or_default(),
-            &format!("allowed: {}", ForceAt::ALLOWED),
-        )
-    })?;
-    let response = option_number(&options, "response")?;
-    if let Some(x) = response {
-        crate::floquet::receptance::check_position("sweep.options.response", x)?;
-    }
-    let sleeper = match options.get("sleeper") {
-        None => None,
-        Some(Value::Integer(n)) => Some(*n),
-        Some(other) => {
-            return Err(Error::invalid(
-                "sweep.options.sleeper",
-                other,
-                "must be an integer (the sleeper at x = n l)",
-            ))
-        }
-    };
-    let rail =
-        match options.get("rail") {
-            None => None,
-            Some(Value::String(s)) if s == "left" => Some(RailLoad::Left),
-            Some(Value::String(s)) if s == "both" => Some(RailLoad::Both),
-            Some(other) => return Err(Error::invalid(
-                "sweep.options.rail",
-                other,
-                "allowed: \"left\" (two-rail track: the force on the left rail) or \"both\" (the \
-                 same force on both rails)",
-            )),
+        let n = count(
+            key,
+            "samples",
+            self.samples,
+            " (the number of samples)",
+            "the number of samples, an integer >= 1",
+        )?;
+        let seed = match self.seed {
+            Some(Given::Valid(s)) if s >= 0 => s as u64,
+            Some(other) => {
+                return Err(Error::invalid(
+                    &param_key(key, "seed"),
+                    other.shown(),
+                    "must be an integer >= 0",
+                ))
+            }
+            None => {
+                return Err(Error::MissingParameter {
+                    key: param_key(key, "seed"),
+                    allowed: "the seed of the random generator, an integer >= 0 (the same seed \
+                              gives the same samples everywhere)"
+                        .into(),
+                })
+            }
         };
-    Ok(ReceptanceOptions {
-        frequencies_hz,
-        range,
-        at,
-        response,
-        sleeper,
-        rail,
-    })
+        Ok(random::lognormal(median, cov, n, seed)
+            .into_iter()
+            .map(Value::Float)
+            .collect())
+    }
+}
+
+/// A number option `sweep.options.KEY`.
+fn option_number(
+    value: Option<Spanned<Given<Number>>>,
+    key: &str,
+    lines: &Lines,
+) -> Result<Option<(f64, Range<usize>)>> {
+    value
+        .map(|v| {
+            valid(
+                v,
+                &format!("sweep.options.{key}"),
+                "must be a number",
+                lines,
+            )
+            .map(|(n, span)| (n.get(), span))
+        })
+        .transpose()
+}
+
+/// `from`, `to` or `step` of `[sweep.options]` for an argument of
+/// [`crate::floquet::frequency_grid`] as its error names it (`--from`, `from_hz`, ...).
+fn range_option(argument: &str) -> &str {
+    let name = argument.trim_start_matches("--");
+    name.strip_suffix("_hz").unwrap_or(name)
+}
+
+impl OptionsTable {
+    /// `[sweep.options]` of `command = "receptance"`, checked as `trackdyn receptance` checks
+    /// its options (errors name `sweep.options.KEY`).
+    fn into_receptance(self, lines: &Lines) -> Result<ReceptanceOptions> {
+        let need = |v: Option<Spanned<Given<Number>>>, key: &str| -> Result<(f64, Range<usize>)> {
+            option_number(v, key, lines)?.ok_or_else(|| Error::MissingParameter {
+                key: format!("sweep.options.{key}"),
+                allowed: "receptance needs from, to and step [Hz] in [sweep.options]".into(),
+            })
+        };
+        let spans = [
+            need(self.from, "from")?,
+            need(self.to, "to")?,
+            need(self.step, "step")?,
+        ];
+        let range = [spans[0].0, spans[1].0, spans[2].0];
+        let frequencies_hz =
+            crate::floquet::frequency_grid(range[0], range[1], range[2]).map_err(|e| match e {
+                Error::InvalidParameter {
+                    key,
+                    value,
+                    allowed,
+                    line,
+                } => {
+                    let name = range_option(&key).to_string();
+                    let span = ["from", "to", "step"]
+                        .iter()
+                        .position(|k| *k == name)
+                        .map_or(0..0, |i| spans[i].1.clone());
+                    lines.at(
+                        span,
+                        Error::InvalidParameter {
+                            key: format!("sweep.options.{name}"),
+                            value,
+                            allowed: allowed.replace("--", ""),
+                            line,
+                        },
+                    )
+                }
+                other => other,
+            })?;
+        let at = match self.at {
+            None => ForceAt::Sleeper,
+            Some(v) => {
+                let span = v.span();
+                let value = v.into_inner();
+                let parsed = match &value {
+                    Given::Valid(Position::Text(s)) => ForceAt::parse(s),
+                    Given::Valid(Position::Float(x)) => ForceAt::parse(&x.to_string()),
+                    Given::Valid(Position::Integer(x)) => ForceAt::parse(&x.to_string()),
+                    Given::Other(_) => None,
+                };
+                parsed.ok_or_else(|| {
+                    lines.invalid(
+                        span,
+                        "sweep.options.at",
+                        value.shown(),
+                        &format!("allowed: {}", ForceAt::ALLOWED),
+                    )
+                })?
+            }
+        };
+        let response = match option_number(self.response, "response", lines)? {
+            Some((x, span)) => {
+                crate::floquet::receptance::check_position("sweep.options.response", x)
+                    .map_err(|e| lines.at(span, e))?;
+                Some(x)
+            }
+            None => None,
+        };
+        let sleeper = self
+            .sleeper
+            .map(|v| {
+                valid(
+                    v,
+                    "sweep.options.sleeper",
+                    "must be an integer (the sleeper at x = n l)",
+                    lines,
+                )
+                .map(|(n, _)| n)
+            })
+            .transpose()?;
+        let rail =
+            match self.rail {
+                None => None,
+                Some(v) => {
+                    let span = v.span();
+                    match v.into_inner() {
+                        Given::Valid(s) if s == "left" => Some(RailLoad::Left),
+                        Given::Valid(s) if s == "both" => Some(RailLoad::Both),
+                        other => return Err(lines.invalid(
+                            span,
+                            "sweep.options.rail",
+                            other.shown(),
+                            "allowed: \"left\" (two-rail track: the force on the left rail) or \
+                             \"both\" (the same force on both rails)",
+                        )),
+                    }
+                }
+            };
+        Ok(ReceptanceOptions {
+            frequencies_hz,
+            range,
+            at,
+            response,
+            sleeper,
+            rail,
+        })
+    }
 }
 
 #[cfg(test)]
