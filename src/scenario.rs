@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 pub mod keypath;
+pub mod schema;
 pub mod supports;
 
 use serde::Deserialize;
