@@ -17,6 +17,8 @@ use toml::{Table, Value};
 
 use crate::error::{Error, Result};
 
+pub mod sweep;
+
 /// The type of a key's value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ValueKind {
@@ -220,7 +222,7 @@ pub struct Family {
 }
 
 /// The registered families: one line per family.
-pub static FAMILIES: &[&Family] = &[];
+pub static FAMILIES: &[&Family] = &[&sweep::FAMILY];
 
 /// Every declared key, family by family, in declaration order.
 pub fn all() -> impl Iterator<Item = &'static KeyDecl> {

@@ -33,6 +33,7 @@ pub use crate::floquet::receptance::ForceAt;
 use crate::floquet::RailLoad;
 use crate::random;
 use crate::scenario::keypath::KeyPath;
+use crate::scenario::schema::sweep as schema;
 
 /// Most runs one sweep may have.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -410,20 +411,6 @@ impl Lines<'_> {
     }
 }
 
-/// The keys of `[sweep]`.
-const SWEEP_KEYS: [&str; 7] = [
-    "base",
-    "command",
-    "metrics",
-    "combine",
-    "options",
-    "set",
-    "parameters",
-];
-
-/// The options of `command = "receptance"` in `[sweep.options]`.
-const RECEPTANCE_OPTIONS: [&str; 7] = ["from", "to", "step", "at", "response", "sleeper", "rail"];
-
 /// The value of a parsed document, as written (for messages).
 fn shown(value: &Spanned<DeValue>) -> String {
     Value::deserialize(toml::de::ValueDeserializer::from(value.clone()))
@@ -458,16 +445,17 @@ fn check_tables(doc: &DeTable, lines: &Lines) -> Result<()> {
              [sweep.parameters] and, for frequency-domain commands, [sweep.options])",
         ));
     }
+    let sweep_keys = schema::takes("sweep");
     if let Some((key, _)) = sweep
         .iter()
-        .find(|(k, _)| !SWEEP_KEYS.contains(&k.get_ref().as_ref()))
+        .find(|(k, _)| !sweep_keys.contains(&k.get_ref().as_ref()))
     {
         let k = key.get_ref();
         return Err(lines.invalid(
             key.span(),
             &format!("sweep.{k}"),
             format!("\"{k}\""),
-            &format!("unknown key of [sweep]; allowed: {}", SWEEP_KEYS.join(", ")),
+            &format!("unknown key of [sweep]; allowed: {}", sweep_keys.join(", ")),
         ));
     }
     for (name, allowed) in [
@@ -503,10 +491,9 @@ fn check_tables(doc: &DeTable, lines: &Lines) -> Result<()> {
                 "command = \"run\" takes no options: its scenario says everything",
             ));
         }
+        let options = schema::takes("sweep.options");
         let mut table = table;
-        if let Some((key, _)) =
-            table.find(|(k, _)| !RECEPTANCE_OPTIONS.contains(&k.get_ref().as_ref()))
-        {
+        if let Some((key, _)) = table.find(|(k, _)| !options.contains(&k.get_ref().as_ref())) {
             let k = key.get_ref();
             return Err(lines.invalid(
                 key.span(),
@@ -514,7 +501,7 @@ fn check_tables(doc: &DeTable, lines: &Lines) -> Result<()> {
                 format!("\"{k}\""),
                 &format!(
                     "not an option of receptance; allowed: {}",
-                    RECEPTANCE_OPTIONS.join(", ")
+                    options.join(", ")
                 ),
             ));
         }
@@ -1348,6 +1335,125 @@ mod tests {
             .to_string();
         assert!(
             e.contains("equal length") && e.contains("\"a.c\" has 1"),
+            "{e}"
+        );
+    }
+
+    /// The field names serde derives for `T`: a deserializer that records the fields of the
+    /// struct asked for and stops.
+    fn fields_of<T: serde::de::DeserializeOwned>() -> Vec<String> {
+        struct Names;
+        impl<'de> serde::Deserializer<'de> for Names {
+            type Error = serde::de::value::Error;
+            fn deserialize_any<V: Visitor<'de>>(
+                self,
+                _: V,
+            ) -> std::result::Result<V::Value, Self::Error> {
+                Err(serde::de::Error::custom("not a struct"))
+            }
+            fn deserialize_struct<V: Visitor<'de>>(
+                self,
+                _: &'static str,
+                fields: &'static [&'static str],
+                _: V,
+            ) -> std::result::Result<V::Value, Self::Error> {
+                Err(serde::de::Error::custom(fields.join(",")))
+            }
+            serde::forward_to_deserialize_any! {
+                bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+                byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+                identifier ignored_any
+            }
+        }
+        match T::deserialize(Names) {
+            Ok(_) => Vec::new(),
+            Err(e) => e.to_string().split(',').map(String::from).collect(),
+        }
+    }
+
+    #[test]
+    fn the_fields_read_are_the_keys_declared() {
+        let sorted = |mut v: Vec<String>| {
+            v.sort();
+            v.dedup();
+            v
+        };
+        let declared =
+            |table: &str| sorted(schema::takes(table).into_iter().map(String::from).collect());
+        assert_eq!(fields_of::<SweepFile>(), ["sweep"]);
+        assert_eq!(sorted(fields_of::<SweepTable>()), declared("sweep"));
+        assert_eq!(
+            sorted(fields_of::<OptionsTable>()),
+            declared("sweep.options")
+        );
+        let mut forms = fields_of::<StepRange>();
+        forms.extend(fields_of::<CountRange>());
+        forms.extend(fields_of::<Samples>());
+        assert_eq!(sorted(forms), declared(schema::PARAMETER_TABLE));
+        // The forms' key lists of the messages are those of the structs.
+        for (i, fields) in [
+            fields_of::<Samples>(),
+            fields_of::<StepRange>(),
+            fields_of::<CountRange>(),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            assert_eq!(fields, TABLE_FORMS[i].1);
+        }
+    }
+
+    #[test]
+    fn a_file_with_every_declared_key_parses() {
+        let text = "[sweep]\nbase = \"b.toml\"\ncommand = \"receptance\"\nmetrics = [\"max_receptance\"]\ncombine = \"zip\"\n\
+                    [sweep.options]\nfrom = 50.0\nto = 150.0\nstep = 10.0\nat = \"midspan\"\nresponse = 0.3\nsleeper = 1\nrail = \"both\"\n\
+                    [sweep.set]\n\"time.duration\" = 0.1\n\
+                    [sweep.parameters]\n\"a.b\" = [1.0, 2.0]\n\"a.c\" = { from = 1.0, to = 2.0, step = 1.0 }\n\"a.d\" = { from = 1.0, to = 2.0, count = 2, spacing = \"log\" }\n\
+                    \"a.e\" = { distribution = \"lognormal\", median = 1.0, cov = 0.1, samples = 2, seed = 3 }\n";
+        let s = SweepSpec::parse(text, Path::new("s.toml")).unwrap();
+        assert_eq!(s.run_count(), 2);
+        assert_eq!(s.set.len(), 1);
+        match &s.command {
+            Command::Receptance(o) => {
+                assert_eq!(o.range, [50.0, 150.0, 10.0]);
+                assert_eq!(o.frequencies_hz.len(), 11);
+                assert_eq!(
+                    (o.response, o.sleeper, o.rail),
+                    (Some(0.3), Some(1), Some(RailLoad::Both))
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        let declared: Vec<String> = crate::scenario::schema::sweep::FAMILY
+            .keys
+            .iter()
+            .map(|k| k.key.to_string())
+            .filter(|k| k != "<key>")
+            .collect();
+        for k in declared {
+            assert!(
+                text.contains(&format!("{k} = ")),
+                "{k} is not set by the test file"
+            );
+        }
+    }
+
+    #[test]
+    fn errors_carry_the_line_of_their_value() {
+        // parse() writes the parameters from line 7 on: the bad range stands on line 8.
+        let e = parse("\"a.b\" = [1.0]\n\"a.c\" = { from = 1.0, to = 2.0, step = 0.0 }")
+            .unwrap_err()
+            .to_string();
+        assert!(e.ends_with("(must be a number > 0) at line 8"), "{e}");
+        let e = parse("\"a b\" = [1.0]").unwrap_err().to_string();
+        assert!(e.ends_with("at line 7"), "{e}");
+        let text = "[sweep]\nbase = \"b.toml\"\ncommand = \"receptance\"\nmetrics = [\"max_receptance\"]\n\
+                    [sweep.options]\nfrom = 50.0\nto = 150.0\nstep = -1.0\n[sweep.parameters]\n\"a.b\" = [1.0]\n";
+        let e = SweepSpec::parse(text, Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`sweep.options.step`: -1") && e.ends_with("at line 8"),
             "{e}"
         );
     }
