@@ -11,15 +11,13 @@ use std::path::{Path, PathBuf};
 pub mod keypath;
 pub mod schema;
 pub mod supports;
+pub mod vehicles;
 
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
 pub use crate::pad::scenario::PadTable;
 use crate::timedomain::scenario::{LoadTable, MeshTable, OutputTable, RunSpec, TimeTable};
-use crate::timedomain::vehicle_scenario::{
-    ContactTable, IrregularityTable, VehicleTable, VehicleTables, WheelDefectTable,
-};
 use crate::track::{Ballast, BeamTheory, Rail, Rails, Sleeper, Track, DEFAULT_RAIL_SEAT_DISTANCE};
 
 /// The `[rail]` table as written in a scenario file.
@@ -175,17 +173,20 @@ pub struct ScenarioTables {
     pub load: Vec<LoadTable>,
     /// `[output]` of a time-domain run.
     pub output: Option<OutputTable>,
-    /// `[[vehicle]]` tables of a time-domain run (see [`crate::timedomain::vehicle_scenario`]).
+    /// `[[vehicle]]`, `[contact]`, `[[irregularity]]` and `[[wheel_defect]]` of a time-domain
+    /// run: read against their declarations by [`vehicles::read_vehicle_tables`] (here only
+    /// let through).
     #[serde(default)]
-    pub vehicle: Vec<VehicleTable>,
-    /// `[contact]`: the wheel–rail contact law of the vehicles.
-    pub contact: Option<ContactTable>,
-    /// `[[irregularity]]` tables: the rail's surface under the wheels.
+    pub vehicle: Option<toml::Value>,
+    /// See `vehicle`.
     #[serde(default)]
-    pub irregularity: Vec<IrregularityTable>,
-    /// `[[wheel_defect]]` tables: flats of the vehicles' wheels.
+    pub contact: Option<toml::Value>,
+    /// See `vehicle`.
     #[serde(default)]
-    pub wheel_defect: Vec<WheelDefectTable>,
+    pub irregularity: Option<toml::Value>,
+    /// See `vehicle`.
+    #[serde(default)]
+    pub wheel_defect: Option<toml::Value>,
     /// `[[zone]]` tables of a run: supports that differ along the track.
     #[serde(default)]
     pub zone: Vec<supports::ZoneTable>,
@@ -242,9 +243,13 @@ impl Scenario {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let in_file = |e: Error| Error::InFile {
-            path: path.to_path_buf(),
-            source: Box::new(locate(e, text)),
+        let in_file = |e: Error| match e {
+            // The reader's unknown-key errors name the file already.
+            Error::Parse { .. } => e,
+            e => Error::InFile {
+                path: path.to_path_buf(),
+                source: Box::new(locate(e, text)),
+            },
         };
         let track = tables.to_track().map_err(in_file)?;
         let run = tables.run_spec(&track, path, text).map_err(in_file)?;
@@ -288,7 +293,7 @@ impl ScenarioTables {
                 if self.mesh.is_some()
                     || !self.load.is_empty()
                     || self.output.is_some()
-                    || !self.vehicle_tables().is_empty()
+                    || self.has_vehicle_tables()
                 {
                     return Err(Error::MissingParameter {
                         key: "time".into(),
@@ -305,7 +310,7 @@ impl ScenarioTables {
                 time,
                 &self.load,
                 self.output.as_ref(),
-                self.vehicle_tables(),
+                &self.vehicle_tables(path, text)?,
                 track,
                 self.spans(),
                 path,
@@ -321,14 +326,23 @@ impl ScenarioTables {
         }
     }
 
-    /// The vehicle tables (`[[vehicle]]`, `[contact]`, `[[irregularity]]`, `[[wheel_defect]]`).
-    pub fn vehicle_tables(&self) -> VehicleTables<'_> {
-        VehicleTables {
-            vehicles: &self.vehicle,
-            contact: self.contact.as_ref(),
-            irregularities: &self.irregularity,
-            wheel_defects: &self.wheel_defect,
+    /// Whether any vehicle table (`[[vehicle]]`, `[contact]`, `[[irregularity]]`,
+    /// `[[wheel_defect]]`) is given.
+    pub fn has_vehicle_tables(&self) -> bool {
+        self.vehicle.is_some()
+            || self.contact.is_some()
+            || self.irregularity.is_some()
+            || self.wheel_defect.is_some()
+    }
+
+    /// The vehicle tables of the scenario text `text` (of the file `path`), read and checked
+    /// against their declarations.
+    pub fn vehicle_tables(&self, path: &Path, text: &str) -> Result<vehicles::VehicleTables> {
+        if !self.has_vehicle_tables() {
+            return Ok(vehicles::VehicleTables::default());
         }
+        let doc = schema::Document::parse(text, path)?;
+        vehicles::read_vehicle_tables(&doc.root())
     }
 
     /// The spacing of the track [m]: `[sleeper] spacing`, or for a list of spans their mean

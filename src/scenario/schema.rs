@@ -18,6 +18,7 @@ use toml::{Table, Value};
 use crate::error::{Error, Result};
 
 pub mod sweep;
+pub mod vehicles;
 
 /// The type of a key's value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,7 +223,7 @@ pub struct Family {
 }
 
 /// The registered families: one line per family.
-pub static FAMILIES: &[&Family] = &[&sweep::FAMILY];
+pub static FAMILIES: &[&Family] = &[&vehicles::FAMILY, &sweep::FAMILY];
 
 /// Every declared key, family by family, in declaration order.
 pub fn all() -> impl Iterator<Item = &'static KeyDecl> {

@@ -9,6 +9,7 @@ use crate::error::Result;
 
 pub mod envelope;
 pub mod interaction;
+pub mod interaction_spec;
 pub mod pad_preload;
 pub mod scenario;
 pub mod simulation;
@@ -16,7 +17,6 @@ pub mod static_state;
 pub mod time_step;
 pub mod two_rail_branches;
 pub mod vehicle_record;
-pub mod vehicle_scenario;
 
 pub use scenario::RunSpec;
 pub use simulation::Simulation;

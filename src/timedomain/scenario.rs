@@ -26,7 +26,7 @@
 //! | `output.every` | - | 1 | record every n-th step |
 //! | `output.snapshots` | s | [] | snapshot times, ascending |
 //! | `output.snapshot_interval` | s | none | snapshots at 0, interval, 2 interval, ... (instead of `snapshots`) |
-//! | `vehicle`, `contact`, `irregularity`, `wheel_defect` | | none | vehicles on the rail: [`crate::timedomain::vehicle_scenario`] |
+//! | `vehicle`, `contact`, `irregularity`, `wheel_defect` | | none | vehicles on the rail: [`crate::scenario::vehicles`] |
 
 use std::path::{Path, PathBuf};
 
@@ -38,8 +38,8 @@ pub use crate::fe::loads::LoadRailName;
 use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale, PulseShape};
 use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
+use crate::scenario::vehicles::{self, InteractionSpec, VehicleTables};
 use crate::support_line::{HangingSleeper, SupportLine, SupportSpec};
-use crate::timedomain::vehicle_scenario::{self, InteractionSpec, VehicleTables};
 use crate::timedomain::OutputSettings;
 use crate::track::Rails;
 use crate::track::Track;
@@ -208,7 +208,7 @@ pub struct RunSpec {
     /// What to record.
     pub output: OutputSettings,
     /// Vehicles on the rail and other local nonlinearities (none: a linear run), see
-    /// [`crate::timedomain::vehicle_scenario`].
+    /// [`crate::scenario::vehicles`].
     pub interaction: InteractionSpec,
     /// The scenario file's text (provenance).
     pub scenario_text: String,
@@ -399,7 +399,7 @@ impl RunSpec {
         time: &TimeTable,
         loads: &[LoadTable],
         output: Option<&OutputTable>,
-        vehicles: VehicleTables<'_>,
+        vehicles: &VehicleTables,
         track: &Track,
         spans: Option<&[f64]>,
         scenario_path: &Path,
@@ -433,7 +433,7 @@ impl RunSpec {
                     .unwrap_or(defaults.stiffness_damping),
             },
         };
-        if loads.is_empty() && vehicles.vehicles.is_empty() {
+        if loads.is_empty() && vehicles.is_empty() {
             return Err(Error::MissingParameter {
                 key: "load".into(),
                 allowed: "a time-domain run needs at least one [[load]] or [[vehicle]] table"
@@ -449,8 +449,7 @@ impl RunSpec {
             .enumerate()
             .map(|(i, l)| l.to_load(i))
             .collect::<Result<_>>()?;
-        let interaction =
-            vehicles.to_spec(&mesh_of(&mesh_settings, track, spans)?, scenario_path)?;
+        let interaction = vehicles.to_spec(&mesh_of(&mesh_settings, track, spans)?)?;
         let start_from_static = time
             .start_from_static
             .unwrap_or_else(|| !interaction.is_empty() || loads.iter().any(Load::is_moving));
@@ -704,7 +703,7 @@ impl RunSpec {
                 }
             }
         }
-        warnings.extend(vehicle_scenario::validate(
+        warnings.extend(vehicles::validate(
             &self.interaction,
             if track.rails == Rails::One { 1 } else { 2 },
             &mesh,
