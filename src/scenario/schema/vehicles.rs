@@ -117,7 +117,7 @@ static KEYS: &[KeyDecl] = &[
         "speed",
         "m/s",
         Allowed::Rule("must be a finite number > 0 [m/s] (vehicles move towards +x)"),
-        "speed, towards +x",
+        "speed",
     ),
     number(
         "vehicle",
@@ -175,7 +175,7 @@ static KEYS: &[KeyDecl] = &[
             "bogie_mass",
             "kg",
             POSITIVE,
-            "quarter-car: the bogie's share; car: one bogie",
+            "mass of one bogie (of a quarter-car: its share)",
         )
     },
     KeyDecl {
@@ -195,7 +195,7 @@ static KEYS: &[KeyDecl] = &[
             "secondary_stiffness",
             "N/m",
             POSITIVE,
-            "secondary suspension stiffness (quarter-car: per wheel; car: per bogie)",
+            "secondary suspension stiffness, per bogie (of a quarter-car: per wheel)",
         )
     },
     KeyDecl {
@@ -206,7 +206,7 @@ static KEYS: &[KeyDecl] = &[
             "secondary_damping",
             "N s/m",
             NON_NEGATIVE,
-            "secondary suspension damping (quarter-car: per wheel; car: per bogie)",
+            "secondary suspension damping, per bogie (of a quarter-car: per wheel)",
         )
     },
     KeyDecl {
@@ -216,7 +216,7 @@ static KEYS: &[KeyDecl] = &[
             "body_mass",
             "kg",
             POSITIVE,
-            "quarter-car: the body's share; car: the body",
+            "mass of the body (of a quarter-car: its share)",
         )
     },
     KeyDecl {
@@ -437,7 +437,7 @@ static KEYS: &[KeyDecl] = &[
             "file",
             "path",
             Allowed::Any,
-            "CSV of x [m], r [m], relative to the scenario's folder",
+            "CSV file of x [m], r [m] (a relative path is taken from the scenario's folder)",
         )
     },
     KeyDecl {
