@@ -225,6 +225,7 @@ ballast.stiffness = 1.8e8
             start: 0.0,
             frequency: None,
         },
+        rail: trackdyn::fe::loads::LoadRail::Both,
     };
     let state =
         trackdyn::timedomain::static_state::static_state(&scenario.track, &at_zero).unwrap();

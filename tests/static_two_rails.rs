@@ -92,7 +92,9 @@ fn static_same_load_on_both_rails_equals_the_one_rail_model() {
     let st = state(&s);
     let mut one = scenario("both");
     one.track.rails = Rails::One;
-    one.run.as_mut().unwrap().load_rails.clear();
+    for load in &mut one.run.as_mut().unwrap().loads {
+        load.rail = trackdyn::fe::loads::LoadRail::Both;
+    }
     let reference = state(&one);
     let peak = reference
         .rail_displacement

@@ -210,7 +210,7 @@ fn from_run(a: DecayArgs) -> CliResult {
         scenario
             .run
             .as_ref()
-            .and_then(|run| run.load_rails.first().copied())
+            .and_then(|run| run.loads.first().map(|l| l.rail))
             .unwrap_or_default()
     });
     let (rail_table, floquet_load) = match loaded_rail {

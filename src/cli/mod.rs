@@ -7,6 +7,7 @@ pub mod decay;
 pub mod fe_receptance;
 pub mod fft;
 pub mod floquet;
+pub mod keys;
 pub mod moving;
 pub mod run;
 pub mod static_cmd;
@@ -57,6 +58,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Reproduce the paper's numbers and cross-check the solvers; writes a report.
     Validate(validate::ValidateArgs),
+    /// Every key of scenario and sweep files: unit, default, allowed values, meaning.
+    Keys(keys::KeysArgs),
 }
 
 /// An error of the command line: the message and the exit code.
@@ -119,6 +122,7 @@ pub fn main() -> i32 {
         Command::FftReceptance(a) => fft::execute(a),
         Command::Sweep(a) => sweep::execute(a),
         Command::Validate(a) => validate::execute(a),
+        Command::Keys(a) => keys::execute(a),
     };
     match result {
         Ok(()) => 0,

@@ -6,8 +6,6 @@
 //! functions are exact static solutions, this makes the nodal displacements under a point load
 //! between nodes exact statically). Force and displacement are positive downward.
 
-use serde::Deserialize;
-
 use crate::error::{Error, Result};
 use crate::fe::element::{shape_values, BeamSection};
 use crate::mesh::Mesh;
@@ -100,6 +98,8 @@ impl LoadRail {
 pub struct Load {
     /// Its kind, history and position.
     pub kind: LoadKind,
+    /// The rail it acts on ([`LoadRail::Both`] on a one-rail track).
+    pub rail: LoadRail,
 }
 
 impl Load {
@@ -289,28 +289,6 @@ pub fn interpolate_deflection(
     Ok((0..4).map(|i| weights[i] * dofs_values[dofs[i]]).sum())
 }
 
-/// Rail names as scenario files write them (`[[load]] rail`, `[[irregularity]] rail`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LoadRailName {
-    /// The left rail.
-    Left,
-    /// The right rail.
-    Right,
-    /// The same force on each rail.
-    Both,
-}
-
-impl From<LoadRailName> for LoadRail {
-    fn from(name: LoadRailName) -> Self {
-        match name {
-            LoadRailName::Left => LoadRail::Left,
-            LoadRailName::Right => LoadRail::Right,
-            LoadRailName::Both => LoadRail::Both,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -325,6 +303,7 @@ mod tests {
                     duration: 1e-3,
                     at: 0.0,
                 },
+                rail: LoadRail::Both,
             };
             assert!(load.force(0.0).abs() < 1e-9);
             assert!(load.force(1e-3).abs() < 1e-9);

@@ -28,7 +28,6 @@
 pub mod nnls;
 pub mod preload;
 pub mod prony;
-pub mod scenario;
 pub mod table;
 pub mod temperature;
 

@@ -17,6 +17,10 @@ use toml::{Table, Value};
 
 use crate::error::{Error, Result};
 
+pub mod run;
+pub mod supports;
+pub mod track;
+
 /// The type of a key's value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ValueKind {
@@ -163,6 +167,79 @@ pub struct KeyDecl {
 }
 
 impl KeyDecl {
+    /// A required number of `table` with `unit` and `meaning`, allowed any value, for all
+    /// kinds: the start of a declaration, refined by the `const` setters below.
+    pub const fn new(
+        table: &'static str,
+        key: &'static str,
+        unit: &'static str,
+        meaning: &'static str,
+    ) -> KeyDecl {
+        KeyDecl {
+            table,
+            key,
+            unit,
+            value: ValueKind::Float,
+            default: DefaultValue::Required,
+            allowed: Allowed::Any,
+            plausible: None,
+            kinds: &[],
+            meaning,
+        }
+    }
+
+    /// With the value type `value`.
+    pub const fn of(self, value: ValueKind) -> KeyDecl {
+        KeyDecl { value, ..self }
+    }
+
+    /// With the default `default`.
+    pub const fn default(self, default: DefaultValue) -> KeyDecl {
+        KeyDecl { default, ..self }
+    }
+
+    /// Optional, with the default literal `literal` (as written in TOML).
+    pub const fn or(self, literal: &'static str) -> KeyDecl {
+        KeyDecl {
+            default: DefaultValue::Value(literal),
+            ..self
+        }
+    }
+
+    /// Optional without a default (absent: the feature is off).
+    pub const fn optional(self) -> KeyDecl {
+        KeyDecl {
+            default: DefaultValue::None,
+            ..self
+        }
+    }
+
+    /// Optional, derived from other keys by `formula` when absent.
+    pub const fn derived(self, formula: &'static str) -> KeyDecl {
+        KeyDecl {
+            default: DefaultValue::Derived(formula),
+            ..self
+        }
+    }
+
+    /// With the allowed values `allowed`.
+    pub const fn allow(self, allowed: Allowed) -> KeyDecl {
+        KeyDecl { allowed, ..self }
+    }
+
+    /// Belonging to the kinds `kinds` of its table only.
+    pub const fn kinds(self, kinds: &'static [&'static str]) -> KeyDecl {
+        KeyDecl { kinds, ..self }
+    }
+
+    /// With the plausible range `(low, high)`.
+    pub const fn plausible(self, low: f64, high: f64) -> KeyDecl {
+        KeyDecl {
+            plausible: Some((low, high)),
+            ..self
+        }
+    }
+
     /// The full dotted key as sweeps write it (without indices): `pad.temperature.value`.
     pub fn full_key(&self) -> String {
         if self.table.is_empty() {
@@ -220,7 +297,7 @@ pub struct Family {
 }
 
 /// The registered families: one line per family.
-pub static FAMILIES: &[&Family] = &[];
+pub static FAMILIES: &[&Family] = &[&track::FAMILY, &supports::FAMILY, &run::FAMILY];
 
 /// Every declared key, family by family, in declaration order.
 pub fn all() -> impl Iterator<Item = &'static KeyDecl> {
@@ -831,19 +908,24 @@ impl<'a> Reader<'a> {
         }
     }
 
+    /// "car", "impulse load", "kelvin-voigt pad": the kind with its table's noun.
+    fn kind_noun(&self, kind: &str) -> String {
+        let noun = self.decl_table().map(|t| t.noun).unwrap_or("");
+        if noun.is_empty() {
+            kind.to_string()
+        } else {
+            format!("{kind} {noun}")
+        }
+    }
+
     /// "a car", "an impulse load", "a kelvin-voigt pad": the kind with its table's noun.
     fn kind_phrase(&self, kind: &str) -> String {
-        let noun = self.decl_table().map(|t| t.noun).unwrap_or("");
         let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) {
             "an"
         } else {
             "a"
         };
-        if noun.is_empty() {
-            format!("{article} {kind}")
-        } else {
-            format!("{article} {kind} {noun}")
-        }
+        format!("{article} {}", self.kind_noun(kind))
     }
 
     /// The names this instance takes (its keys of its kind, then its sub-tables), as in
@@ -896,20 +978,30 @@ impl<'a> Reader<'a> {
     /// takes); a key of another kind is an [`Error::InvalidParameter`] "not a key of kind =
     /// \"car\"; a car takes ...". Sub-tables are checked by their own readers.
     pub fn finish(&self) -> Result<()> {
+        self.finish_except(&[])
+    }
+
+    /// [`Reader::finish`], accepting the keys `read_elsewhere` without a declaration (tables
+    /// still read by another parser).
+    pub fn finish_except(&self, read_elsewhere: &[&str]) -> Result<()> {
         let kind = self.kind();
         let table = self.decl_table();
         let selector = table.and_then(|t| t.selector);
         let subs = self.sub_tables();
         for key in self.values.keys() {
             let leaf = key.as_str();
+            if read_elsewhere.contains(&leaf) {
+                continue;
+            }
             if let Some(decl) = self.doc.schema.key(&self.table, leaf) {
                 if !decl.belongs_to(kind.as_deref()) {
                     let kind = kind.as_deref().unwrap_or("");
                     return Err(self.invalid(
                         leaf,
-                        "(given)",
+                        given(&self.values[leaf]),
                         &format!(
-                            "not a key of {} = \"{kind}\"; {}",
+                            "not a key of the {} ({} = \"{kind}\"); {}",
+                            self.kind_noun(kind),
                             selector.unwrap_or("kind"),
                             self.takes()
                         ),
@@ -925,13 +1017,14 @@ impl<'a> Reader<'a> {
                     if !(t.kinds.is_empty()
                         || kind.as_deref().map_or(true, |k| t.kinds.contains(&k)))
                     {
+                        let kind = kind.as_deref().unwrap_or("");
                         return Err(self.invalid(
                             leaf,
-                            "(given)",
+                            given(&self.values[leaf]),
                             &format!(
-                                "not a table of {} = \"{}\"; {}",
+                                "not a table of the {} ({} = \"{kind}\"); {}",
+                                self.kind_noun(kind),
                                 selector.unwrap_or("kind"),
-                                kind.as_deref().unwrap_or(""),
                                 self.takes()
                             ),
                         ));
@@ -974,7 +1067,7 @@ pub enum FloatOrList {
 
 fn unit_suffix(unit: &str) -> String {
     match unit {
-        "" | "-" | "name" | "text" | "path" | "bool" | "count" => String::new(),
+        "" | "name" | "text" | "path" | "bool" | "count" => String::new(),
         u => format!(" [{u}]"),
     }
 }
@@ -988,6 +1081,17 @@ fn or_list(items: &[String]) -> String {
         [] => String::new(),
         [one] => one.clone(),
         [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// A given value for messages: as written, or `(a table)`, `(2 tables)`.
+fn given(value: &Value) -> String {
+    match value {
+        Value::Table(_) => "(a table)".into(),
+        Value::Array(items) if items.iter().all(Value::is_table) && !items.is_empty() => {
+            format!("({} tables)", items.len())
+        }
+        other => show(other),
     }
 }
 
@@ -1232,14 +1336,15 @@ mod tests {
         let e = d.root().tables("wagon").unwrap()[0].finish().unwrap_err();
         assert_eq!(
             e.to_string(),
-            "invalid value for `wagon[0].body_mass`: (given) (not a key of kind = \"wheel\"; a wheel \
-             takes speed, probes) at line 7"
+            "invalid value for `wagon[0].body_mass`: 1.0 (not a key of the wheel (kind = \"wheel\"); \
+             a wheel takes speed, probes) at line 7"
         );
         // A sub-table of another kind, and an unknown table at the top.
         let d = doc(&TEXT.replace("speed = 20.0", "speed = 20.0\nbrake.force = 1.0"));
         let e = d.root().tables("wagon").unwrap()[0].finish().unwrap_err();
         assert!(
-            e.to_string().contains("not a table of kind = \"wheel\""),
+            e.to_string()
+                .contains("not a table of the wheel (kind = \"wheel\")"),
             "{e}"
         );
         let d = doc(&format!("{TEXT}\n[colour]\nred = 1\n"));

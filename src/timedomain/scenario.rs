@@ -1,45 +1,19 @@
-//! The time-domain tables of a run scenario (`[mesh]`, `[time]`, `[[load]]`, `[output]`), their
-//! parsing (serde, unknown keys rejected) and their checks, giving a [`RunSpec`].
-//!
-//! | key | unit | default | meaning |
-//! | --- | --- | --- | --- |
-//! | `mesh.sleepers` | - | required | number of sleepers, odd, >= 3; x = 0 at the middle one |
-//! | `mesh.elements_per_span` | - | required | rail elements between two sleepers, >= 1 |
-//! | `sleeper.spacing` (a list) | m | one spacing | uneven spacing: the length of every span, left to right, `mesh.sleepers - 1` entries > 0, the middle sleeper at x = 0 ([`RunSpec::spans`]); the Floquet commands refuse a list |
-//! | `mesh.absorbing_length` | m | 18 | length of each absorbing end zone (0: none) |
-//! | `mesh.absorbing_mass_damping` | 1/s | 2000 | peak mass-proportional damping in the zones |
-//! | `mesh.absorbing_stiffness_damping` | s | 2e-5 | peak stiffness-proportional damping |
-//! | `time.step` | s | required | time step: refused below [`MIN_STEPS_PER_LOAD_SCALE`] steps per load time scale, warned below [`ADVISED_STEPS_PER_LOAD_SCALE`] |
-//! | `time.duration` | s | required | simulated time |
-//! | `time.beta`, `time.gamma` | - | 0.25, 0.5 | Newmark parameters, `2 beta >= gamma >= 1/2` |
-//! | `time.start_from_static` | - | true with a moving load or vehicles, else false | start from the static deflection under the loads at t = 0 (with vehicles: the static equilibrium of vehicles and track) |
-//! | `load.kind` | - | required | `"impulse"`, `"harmonic"` or `"moving"` |
-//! | `load.shape` | - | `"half-sine"` | impulse: `"half-sine"` or `"gaussian"` |
-//! | `load.peak`, `load.duration`, `load.at` | N, s, m | required | impulse |
-//! | `load.amplitude`, `load.frequency`, `load.at` | N, Hz, m | required | harmonic |
-//! | `load.ramp` | s | 5 periods | harmonic: smooth ramp-in time |
-//! | `load.force`, `load.speed`, `load.start` | N, m/s, m | required | moving |
-//! | `load.frequency` | Hz | none | moving: a moving harmonic load `force cos(2 pi f t)` |
-//! | `load.rail` | - | `"both"` | two rails only: `"left"`, `"right"` or `"both"` (the same force on each rail) |
-//! | `output.file` | path | the scenario's path with `.h5` | result file (a relative path is taken as written, i.e. from the working directory) |
-//! | `output.probes` | m | [] | probe positions |
-//! | `output.every` | - | 1 | record every n-th step |
-//! | `output.snapshots` | s | [] | snapshot times, ascending |
-//! | `output.snapshot_interval` | s | none | snapshots at 0, interval, 2 interval, ... (instead of `snapshots`) |
-//! | `vehicle`, `contact`, `irregularity`, `wheel_defect` | | none | vehicles on the rail: [`crate::timedomain::vehicle_scenario`] |
+//! A time-domain run ([`RunSpec`]: mesh, time stepping, loads, output, supports, vehicles)
+//! and its checks against the track. The scenario tables it is read from (`[mesh]`, `[time]`,
+//! `[[load]]`, `[output]`) are declared and read in [`crate::scenario::run`]; `trackdyn keys`
+//! lists every key with its unit, default and meaning. `time.step` is refused below
+//! [`MIN_STEPS_PER_LOAD_SCALE`] steps per load time scale and warned below
+//! [`ADVISED_STEPS_PER_LOAD_SCALE`]; `sleeper.spacing` given as a list is [`RunSpec::spans`].
 
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
-
 use crate::error::{require_positive, Error, Result};
 use crate::fe::absorb::AbsorbingZone;
-pub use crate::fe::loads::LoadRailName;
-use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale, PulseShape};
+use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale};
 use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::support_line::{HangingSleeper, SupportLine, SupportSpec};
-use crate::timedomain::vehicle_scenario::{self, InteractionSpec, VehicleTables};
+use crate::timedomain::vehicle_scenario::{self, InteractionSpec};
 use crate::timedomain::OutputSettings;
 use crate::track::Rails;
 use crate::track::Track;
@@ -48,107 +22,6 @@ pub use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_P
 
 /// Period error [-] that bounds the accurate band quoted in the warnings: 1 %.
 pub const ACCURATE_PERIOD_ERROR: f64 = 0.01;
-
-/// `[mesh]` as written in the file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MeshTable {
-    /// Number of sleepers (odd, >= 3).
-    pub sleepers: i64,
-    /// Rail elements per span (>= 1).
-    pub elements_per_span: i64,
-    /// Length of each absorbing zone [m].
-    pub absorbing_length: Option<f64>,
-    /// Peak mass-proportional damping of the zones [1/s].
-    pub absorbing_mass_damping: Option<f64>,
-    /// Peak stiffness-proportional damping of the zones [s].
-    pub absorbing_stiffness_damping: Option<f64>,
-}
-
-/// `[time]` as written in the file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TimeTable {
-    /// Time step [s].
-    pub step: f64,
-    /// Simulated duration [s].
-    pub duration: f64,
-    /// Newmark beta [-].
-    pub beta: Option<f64>,
-    /// Newmark gamma [-].
-    pub gamma: Option<f64>,
-    /// Start from the static deflection under the loads at t = 0.
-    pub start_from_static: Option<bool>,
-}
-
-/// Load kind names of `[[load]] kind`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LoadKindName {
-    /// A stationary pulse.
-    Impulse,
-    /// A stationary harmonic force.
-    Harmonic,
-    /// A moving (constant or harmonic) force.
-    Moving,
-}
-
-/// Pulse shape names of `[[load]] shape`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PulseShapeName {
-    /// Half a sine.
-    HalfSine,
-    /// A Gaussian.
-    Gaussian,
-}
-
-/// One `[[load]]` as written in the file; which keys apply depends on `kind`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LoadTable {
-    /// Kind of load.
-    pub kind: LoadKindName,
-    /// Impulse shape.
-    pub shape: Option<PulseShapeName>,
-    /// Impulse peak force [N].
-    pub peak: Option<f64>,
-    /// Impulse duration [s].
-    pub duration: Option<f64>,
-    /// Position of a stationary load [m].
-    pub at: Option<f64>,
-    /// Harmonic amplitude [N].
-    pub amplitude: Option<f64>,
-    /// Frequency of a harmonic or moving harmonic load [Hz].
-    pub frequency: Option<f64>,
-    /// Harmonic ramp-in time [s].
-    pub ramp: Option<f64>,
-    /// Moving force [N].
-    pub force: Option<f64>,
-    /// Moving speed [m/s].
-    pub speed: Option<f64>,
-    /// Moving load position at t = 0 [m].
-    pub start: Option<f64>,
-    /// The rail it acts on, two-rail track only: `"left"`, `"right"` or `"both"` (default).
-    pub rail: Option<LoadRailName>,
-}
-
-/// `[output]` as written in the file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputTable {
-    /// Result file.
-    pub file: Option<PathBuf>,
-    /// Probe positions [m].
-    #[serde(default)]
-    pub probes: Vec<f64>,
-    /// Record every n-th step.
-    pub every: Option<i64>,
-    /// Snapshot times [s].
-    pub snapshots: Option<Vec<f64>>,
-    /// Snapshot interval [s].
-    pub snapshot_interval: Option<f64>,
-}
 
 /// Mesh settings of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -200,11 +73,8 @@ pub struct RunSpec {
     pub mesh: MeshSettings,
     /// Time stepping.
     pub time: TimeSettings,
-    /// Loads (at least one).
+    /// Loads, each with the rail it acts on (none with vehicles).
     pub loads: Vec<Load>,
-    /// The rail each load acts on (`[[load]] rail`), parallel to `loads`; a missing entry is
-    /// [`LoadRail::Both`] (the only choice on one rail).
-    pub load_rails: Vec<LoadRail>,
     /// What to record.
     pub output: OutputSettings,
     /// Vehicles on the rail and other local nonlinearities (none: a linear run), see
@@ -225,160 +95,12 @@ pub struct RunSpec {
     pub warnings: Vec<String>,
 }
 
-fn need(key: String, value: Option<f64>, what: &str) -> Result<f64> {
-    value.ok_or(Error::MissingParameter {
-        key,
-        allowed: what.to_string(),
-    })
-}
-
-fn finite(key: &str, value: f64, unit: &str) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::invalid(
-            key,
-            value,
-            &format!("must be a finite number {unit}"),
-        ))
-    }
-}
-
-impl LoadTable {
-    fn to_load(&self, index: usize) -> Result<Load> {
-        let key = |k: &str| format!("load[{index}].{k}");
-        let unused: &[(&str, bool)] = match self.kind {
-            LoadKindName::Impulse => &[
-                ("amplitude", self.amplitude.is_some()),
-                ("frequency", self.frequency.is_some()),
-                ("ramp", self.ramp.is_some()),
-                ("force", self.force.is_some()),
-                ("speed", self.speed.is_some()),
-                ("start", self.start.is_some()),
-            ],
-            LoadKindName::Harmonic => &[
-                ("shape", self.shape.is_some()),
-                ("peak", self.peak.is_some()),
-                ("duration", self.duration.is_some()),
-                ("force", self.force.is_some()),
-                ("speed", self.speed.is_some()),
-                ("start", self.start.is_some()),
-            ],
-            LoadKindName::Moving => &[
-                ("shape", self.shape.is_some()),
-                ("peak", self.peak.is_some()),
-                ("duration", self.duration.is_some()),
-                ("at", self.at.is_some()),
-                ("amplitude", self.amplitude.is_some()),
-                ("ramp", self.ramp.is_some()),
-            ],
-        };
-        let kind_name = match self.kind {
-            LoadKindName::Impulse => "impulse",
-            LoadKindName::Harmonic => "harmonic",
-            LoadKindName::Moving => "moving",
-        };
-        if let Some((k, _)) = unused.iter().find(|(_, given)| *given) {
-            return Err(Error::invalid(
-                &key(k),
-                "(given)",
-                &format!(
-                    "not a key of kind = \"{kind_name}\"; impulse takes shape, peak, duration, at; \
-                     harmonic takes amplitude, frequency, at, ramp; moving takes force, speed, \
-                     start, frequency"
-                ),
-            ));
-        }
-        let kind = match self.kind {
-            LoadKindName::Impulse => {
-                let peak = need(
-                    key("peak"),
-                    self.peak,
-                    "an impulse needs its peak force [N]",
-                )?;
-                let duration = need(
-                    key("duration"),
-                    self.duration,
-                    "an impulse needs its duration [s]",
-                )?;
-                let at = need(key("at"), self.at, "an impulse needs its position `at` [m]")?;
-                finite(&key("peak"), peak, "[N]")?;
-                require_positive(&key("duration"), duration, "[s]")?;
-                finite(&key("at"), at, "[m]")?;
-                LoadKind::Impulse {
-                    shape: match self.shape.unwrap_or(PulseShapeName::HalfSine) {
-                        PulseShapeName::HalfSine => PulseShape::HalfSine,
-                        PulseShapeName::Gaussian => PulseShape::Gaussian,
-                    },
-                    peak,
-                    duration,
-                    at,
-                }
-            }
-            LoadKindName::Harmonic => {
-                let amplitude = need(
-                    key("amplitude"),
-                    self.amplitude,
-                    "a harmonic load needs its amplitude [N]",
-                )?;
-                let frequency = need(
-                    key("frequency"),
-                    self.frequency,
-                    "a harmonic load needs its frequency [Hz]",
-                )?;
-                let at = need(
-                    key("at"),
-                    self.at,
-                    "a harmonic load needs its position `at` [m]",
-                )?;
-                finite(&key("amplitude"), amplitude, "[N]")?;
-                require_positive(&key("frequency"), frequency, "[Hz]")?;
-                finite(&key("at"), at, "[m]")?;
-                let ramp = self.ramp.unwrap_or(5.0 / frequency);
-                crate::error::require_non_negative(&key("ramp"), ramp, "[s]")?;
-                LoadKind::Harmonic {
-                    amplitude,
-                    frequency,
-                    at,
-                    ramp,
-                }
-            }
-            LoadKindName::Moving => {
-                let force = need(
-                    key("force"),
-                    self.force,
-                    "a moving load needs its force [N]",
-                )?;
-                let speed = need(
-                    key("speed"),
-                    self.speed,
-                    "a moving load needs its speed [m/s]",
-                )?;
-                let start = need(
-                    key("start"),
-                    self.start,
-                    "a moving load needs its start position [m]",
-                )?;
-                finite(&key("force"), force, "[N]")?;
-                finite(&key("speed"), speed, "[m/s]")?;
-                finite(&key("start"), start, "[m]")?;
-                if let Some(f) = self.frequency {
-                    require_positive(&key("frequency"), f, "[Hz]")?;
-                }
-                LoadKind::Moving {
-                    force,
-                    speed,
-                    start,
-                    frequency: self.frequency,
-                }
-            }
-        };
-        Ok(Load { kind })
-    }
-}
-
 /// The mesh of `settings` on `track`'s spacing, or with the span lengths `spans` [m].
-fn mesh_of(settings: &MeshSettings, track: &Track, spans: Option<&[f64]>) -> Result<Mesh> {
+pub(crate) fn mesh_of(
+    settings: &MeshSettings,
+    track: &Track,
+    spans: Option<&[f64]>,
+) -> Result<Mesh> {
     match spans {
         None => Mesh::new(
             settings.sleepers,
@@ -390,145 +112,6 @@ fn mesh_of(settings: &MeshSettings, track: &Track, spans: Option<&[f64]>) -> Res
 }
 
 impl RunSpec {
-    /// Builds and checks a run from the parsed tables of a scenario whose track is `track`;
-    /// `scenario_path` gives the default output file (and the folder of relative profile
-    /// files), `text` the provenance. (One argument per table family of the file.)
-    #[allow(clippy::too_many_arguments)]
-    pub fn from_tables(
-        mesh: Option<&MeshTable>,
-        time: &TimeTable,
-        loads: &[LoadTable],
-        output: Option<&OutputTable>,
-        vehicles: VehicleTables<'_>,
-        track: &Track,
-        spans: Option<&[f64]>,
-        scenario_path: &Path,
-        text: &str,
-    ) -> Result<RunSpec> {
-        let mesh = mesh.ok_or(Error::MissingParameter {
-            key: "mesh".into(),
-            allowed: "a time-domain run needs a [mesh] table with sleepers and elements_per_span"
-                .into(),
-        })?;
-        let count = |key: &str, value: i64, allowed: &str| -> Result<usize> {
-            usize::try_from(value).map_err(|_| Error::invalid(key, value, allowed))
-        };
-        let defaults = AbsorbingZone::default();
-        let mesh_settings = MeshSettings {
-            sleepers: count(
-                "mesh.sleepers",
-                mesh.sleepers,
-                "must be an odd number >= 3 (x = 0 is the middle sleeper)",
-            )?,
-            elements_per_span: count(
-                "mesh.elements_per_span",
-                mesh.elements_per_span,
-                "must be >= 1 (rail elements between neighbouring sleepers)",
-            )?,
-            absorbing: AbsorbingZone {
-                length: mesh.absorbing_length.unwrap_or(defaults.length),
-                mass_damping: mesh.absorbing_mass_damping.unwrap_or(defaults.mass_damping),
-                stiffness_damping: mesh
-                    .absorbing_stiffness_damping
-                    .unwrap_or(defaults.stiffness_damping),
-            },
-        };
-        if loads.is_empty() && vehicles.vehicles.is_empty() {
-            return Err(Error::MissingParameter {
-                key: "load".into(),
-                allowed: "a time-domain run needs at least one [[load]] or [[vehicle]] table"
-                    .into(),
-            });
-        }
-        let load_rails: Vec<LoadRail> = loads
-            .iter()
-            .map(|l| l.rail.map(LoadRail::from).unwrap_or_default())
-            .collect();
-        let loads: Vec<Load> = loads
-            .iter()
-            .enumerate()
-            .map(|(i, l)| l.to_load(i))
-            .collect::<Result<_>>()?;
-        let interaction =
-            vehicles.to_spec(&mesh_of(&mesh_settings, track, spans)?, scenario_path)?;
-        let start_from_static = time
-            .start_from_static
-            .unwrap_or_else(|| !interaction.is_empty() || loads.iter().any(Load::is_moving));
-        let time_settings = TimeSettings {
-            step: time.step,
-            duration: time.duration,
-            beta: time.beta.unwrap_or(0.25),
-            gamma: time.gamma.unwrap_or(0.5),
-            start_from_static,
-        };
-        require_positive("time.step", time_settings.step, "[s]")?;
-        require_positive("time.duration", time_settings.duration, "[s]")?;
-        let default_output = OutputTable {
-            file: None,
-            probes: Vec::new(),
-            every: None,
-            snapshots: None,
-            snapshot_interval: None,
-        };
-        let out = output.unwrap_or(&default_output);
-        let every = count(
-            "output.every",
-            out.every.unwrap_or(1),
-            "must be an integer >= 1 (record every n-th step)",
-        )?;
-        let snapshot_times = match (&out.snapshots, out.snapshot_interval) {
-            (Some(_), Some(interval)) => {
-                return Err(Error::invalid(
-                    "output.snapshot_interval",
-                    interval,
-                    "give either output.snapshots (a list of times) or output.snapshot_interval, not both",
-                ))
-            }
-            (Some(times), None) => times.clone(),
-            (None, Some(interval)) => {
-                require_positive("output.snapshot_interval", interval, "[s]")?;
-                if interval < time_settings.step {
-                    return Err(Error::invalid(
-                        "output.snapshot_interval",
-                        interval,
-                        &format!(
-                            "shorter than the time step ({} s): snapshots closer than one step \
-                             cannot be resolved",
-                            time_settings.step
-                        ),
-                    ));
-                }
-                let n = (time_settings.duration / interval * (1.0 + 1e-12)).floor() as usize;
-                (0..=n).map(|k| k as f64 * interval).collect()
-            }
-            (None, None) => Vec::new(),
-        };
-        let file = out
-            .file
-            .clone()
-            .unwrap_or_else(|| default_output_file(scenario_path));
-        let mut spec = RunSpec {
-            mesh: mesh_settings,
-            time: time_settings,
-            loads,
-            load_rails,
-            output: OutputSettings {
-                file,
-                probes: out.probes.clone(),
-                every,
-                snapshot_times,
-            },
-            interaction,
-            scenario_text: text.to_string(),
-            supports: SupportSpec::default(),
-            hanging_sleepers: Vec::new(),
-            spans: spans.map(<[f64]>::to_vec),
-            warnings: Vec::new(),
-        };
-        spec.warnings = spec.validate(track)?;
-        Ok(spec)
-    }
-
     /// The mesh of this run on `track`: the track's spacing, or the run's `spans`.
     pub fn mesh(&self, track: &Track) -> Result<Mesh> {
         mesh_of(&self.mesh, track, self.spans.as_deref())
@@ -611,10 +194,10 @@ impl RunSpec {
             }
         }
         if track.rails == Rails::One {
-            if let Some(i) = self.load_rails.iter().position(|r| *r != LoadRail::Both) {
+            if let Some(i) = self.loads.iter().position(|l| l.rail != LoadRail::Both) {
                 return Err(Error::invalid(
                     &format!("load[{i}].rail"),
-                    format!("\"{}\"", self.load_rails[i].as_str()),
+                    format!("\"{}\"", self.loads[i].rail.as_str()),
                     "a one-rail track (track.rails = 1, the default) has no left or right rail: \
                      remove the key, or set track.rails = 2",
                 ));

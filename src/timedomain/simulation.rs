@@ -439,13 +439,7 @@ impl Simulation {
             let mut nodal = NodalLoad::default();
             let factors = match &self.two_rails {
                 None => [1.0, 0.0],
-                Some(_) => self
-                    .spec
-                    .load_rails
-                    .get(i)
-                    .copied()
-                    .unwrap_or_default()
-                    .factors(),
+                Some(_) => self.spec.loads[i].rail.factors(),
             };
             let right = self.two_rails.map_or(0, |t| t.right);
             for k in 0..4 {

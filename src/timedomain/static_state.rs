@@ -302,12 +302,7 @@ pub fn static_state_two_rails(track: &Track, spec: &RunSpec) -> Result<StaticSta
     let mut total_load = 0.0;
     for (i, l) in spec.loads.iter().enumerate() {
         let (x, f) = (l.position(0.0), l.force(0.0));
-        let factors = spec
-            .load_rails
-            .get(i)
-            .copied()
-            .unwrap_or_default()
-            .factors();
+        let factors = l.rail.factors();
         let (dofs, w) = consistent_load(mesh, &model.section, x)
             .map_err(|_| Error::invalid(&format!("load[{i}]"), x, "must stand on the track"))?;
         for k in 0..4 {

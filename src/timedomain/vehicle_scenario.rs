@@ -55,13 +55,13 @@ use serde::Deserialize;
 
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
-use crate::fe::loads::LoadRailName;
 use crate::irregularity::{
     DipShape, DippedJoint, FlatShape, MeasuredProfile, RailIrregularity, RailProfile, Sinusoid,
     Spectrum, WheelFlat,
 };
 use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
+use crate::scenario::run::LoadRailName;
 use crate::timedomain::interaction::VehicleSetup;
 use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 use crate::vehicle::{Car, QuarterCar, Vehicle, VehicleKind, STANDARD_GRAVITY};

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::CheckRow;
 use crate::error::{Error, Result};
 use crate::fe::absorb::AbsorbingZone;
-use crate::fe::loads::{Load, LoadKind, PulseShape};
+use crate::fe::loads::{Load, LoadKind, LoadRail, PulseShape};
 use crate::floquet::{LoadedTrack, Receptance};
 use crate::signal::{fft_receptance, FftOptions};
 use crate::timedomain::scenario::{MeshSettings, RunSpec, TimeSettings};
@@ -86,7 +86,6 @@ pub(crate) fn spec(
             start_from_static: loads.iter().any(|l| l.is_moving()),
         },
         loads,
-        load_rails: Vec::new(),
         output: OutputSettings {
             file: "validation-run.h5".into(),
             probes,
@@ -184,6 +183,7 @@ pub fn impulse_comparison(
             duration: 4.0e-4,
             at: force_x,
         },
+        rail: LoadRail::Both,
     };
     let duration = 0.4;
     let run = simulate(
@@ -273,6 +273,7 @@ pub fn static_rows(track: &Track, label: &str, settings: &RunSettings) -> Result
             duration: 1e-3,
             at,
         },
+        rail: LoadRail::Both,
     };
     let sim = Simulation::new(
         track,
@@ -328,6 +329,7 @@ pub fn harmonic_rows(
             at: 0.0,
             ramp,
         },
+        rail: LoadRail::Both,
     };
     let run = simulate(
         track,
@@ -384,6 +386,7 @@ pub fn moving_rows(track: &Track, label: &str, settings: &RunSettings) -> Result
             start,
             frequency: None,
         },
+        rail: LoadRail::Both,
     };
     let run = simulate(
         track,

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::cross::{simulate, spec, RunSettings};
 use super::CheckRow;
 use crate::error::Result;
-use crate::fe::loads::{Load, LoadKind};
+use crate::fe::loads::{Load, LoadKind, LoadRail};
 use crate::floquet::moving::{MovingLoad, MovingSolver, Quadrature};
 use crate::track::Track;
 
@@ -106,6 +106,7 @@ pub fn compare(case: &MovingCase) -> Result<Vec<MovingComparison>> {
             start,
             frequency: (case.frequency_hz > 0.0).then_some(case.frequency_hz),
         },
+        rail: LoadRail::Both,
     };
     let run = simulate(
         &case.track,

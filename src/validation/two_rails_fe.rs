@@ -289,9 +289,9 @@ pub fn hammer_comparison_of(
             duration: HAMMER_PULSE,
             at: 0.0,
         },
+        rail: LoadRail::Left,
     };
-    let mut run_spec = spec(settings, HAMMER_DURATION, vec![pulse], vec![0.0], 1);
-    run_spec.load_rails = vec![LoadRail::Left];
+    let run_spec = spec(settings, HAMMER_DURATION, vec![pulse], vec![0.0], 1);
     let run = simulate(track, &run_spec)?;
     let fft = fft_receptance(
         settings.time_step,
