@@ -7,8 +7,8 @@
 //! `[[wheel_defect]]` is on both wheels of its wheelset.
 //!
 //! Every key is read through its declaration: the reader checks its type and allowed range,
-//! [`Reader::finish`] refuses unknown keys and keys of another kind ("not a key of kind =
-//! \"wheel\"; a wheel takes speed, start, ..."), and a missing required key is named with
+//! [`Reader::finish`] refuses unknown keys and keys of another kind ("not a key of the wheel
+//! (kind = \"wheel\"); a wheel takes speed, start, ..."), and a missing required key is named with
 //! its declared meaning. The key reference is `trackdyn keys`.
 
 use std::path::{Path, PathBuf};
@@ -625,8 +625,8 @@ mod tests {
             .to_string();
         assert_eq!(
             e,
-            "invalid value for `vehicle[0].wheelbase`: (given) (not a key of kind = \"wheel\"; a \
-             wheel takes speed, start, gravity, unsprung_mass, static_load) at line 7"
+            "invalid value for `vehicle[0].wheelbase`: 2.5 (not a key of the wheel (kind = \"wheel\"); \
+             a wheel takes speed, start, gravity, unsprung_mass, static_load) at line 7"
         );
         let e = parse("[[vehicle]]\nkind = \"wheel\"\nspeed = 10.0\nstart = 0.0\n")
             .unwrap_err()

@@ -1,6 +1,11 @@
 //! The sweep file: its `[sweep]` table parsed and checked, and the values of each varied key
 //! path (lists, ranges, log ranges, lognormal samples).
 //!
+//! The file is read by serde into structs whose fields are the keys declared in
+//! [`crate::scenario::schema::sweep`] (a test checks that they are the same), each value with
+//! its span ([`toml::Spanned`]): every error names the key path, the value, what is allowed
+//! and the line of the value.
+//!
 //! ```toml
 //! [sweep]
 //! base = "../moving_load_80kmh.toml"   # relative to the sweep file
