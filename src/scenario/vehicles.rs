@@ -661,20 +661,36 @@ mod tests {
     }
 
     #[test]
-    fn a_car_takes_the_keys_declared_for_cars() {
-        // The message lists the car's keys in declaration order (schema::vehicles).
-        let e = parse("[[vehicle]]\nkind = \"car\"\nstatic_load = 1.0\n")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains(
+    fn each_vehicle_kind_takes_the_keys_it_took_before_the_declarations() {
+        // The expected lists are the hand-written "a car takes ..." strings of the former
+        // parser; the generated ones follow the order and kinds of schema::vehicles.
+        for (kind, stray, takes) in [
+            (
+                "wheel",
+                "body_mass",
+                "a wheel takes speed, start, gravity, unsprung_mass, static_load",
+            ),
+            (
+                "quarter-car",
+                "static_load",
+                "a quarter-car takes speed, start, gravity, unsprung_mass, primary_stiffness, \
+                 primary_damping, bogie_mass, secondary_stiffness, secondary_damping, body_mass",
+            ),
+            (
+                "car",
+                "static_load",
                 "a car takes speed, start, gravity, unsprung_mass, primary_stiffness, \
                  primary_damping, bogie_mass, bogie_pitch_inertia, secondary_stiffness, \
                  secondary_damping, body_mass, body_pitch_inertia, bogie_spacing, wheelbase, \
-                 cars, car_spacing"
+                 cars, car_spacing",
             ),
-            "{e}"
-        );
+        ] {
+            let e = parse(&format!("[[vehicle]]\nkind = \"{kind}\"\n{stray} = 1.0\n"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(&format!("`vehicle[0].{stray}`")), "{e}");
+            assert!(e.contains(&format!("); {takes})")), "{kind}: {e}");
+        }
     }
 
     #[test]
