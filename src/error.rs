@@ -110,6 +110,73 @@ impl Error {
         }
     }
 
+    /// The error with its key (a field name such as `youngs_modulus`) inside `prefix`
+    /// (`rail.youngs_modulus`): how a caller that owns the field names it. Other errors are
+    /// returned unchanged.
+    pub fn within(self, prefix: &str) -> Error {
+        let join = |key: String| {
+            if key.is_empty() {
+                prefix.to_string()
+            } else {
+                format!("{prefix}.{key}")
+            }
+        };
+        match self {
+            Error::InvalidParameter {
+                key,
+                value,
+                allowed,
+                line,
+            } => Error::InvalidParameter {
+                key: join(key),
+                value,
+                allowed,
+                line,
+            },
+            Error::MissingParameter { key, allowed } => Error::MissingParameter {
+                key: join(key),
+                allowed,
+            },
+            other => other,
+        }
+    }
+
+    /// The error with its key renamed by `pairs` (`(name, new name)`, e.g. a library argument
+    /// `from_hz` and the option `--from` that carried it): an exact key is renamed, and each
+    /// name is replaced in the allowed text. Other errors are returned unchanged.
+    pub fn renamed(self, pairs: &[(&str, &str)]) -> Error {
+        let key_of = |key: String| {
+            pairs
+                .iter()
+                .find(|(from, _)| *from == key)
+                .map_or(key, |(_, to)| to.to_string())
+        };
+        let text_of = |mut text: String| {
+            for (from, to) in pairs {
+                text = text.replace(from, to);
+            }
+            text
+        };
+        match self {
+            Error::InvalidParameter {
+                key,
+                value,
+                allowed,
+                line,
+            } => Error::InvalidParameter {
+                key: key_of(key),
+                value,
+                allowed: text_of(allowed),
+                line,
+            },
+            Error::MissingParameter { key, allowed } => Error::MissingParameter {
+                key: key_of(key),
+                allowed: text_of(allowed),
+            },
+            other => other,
+        }
+    }
+
     /// True when the error is the user's input (exit code 2) rather than a failure of the
     /// program or of the machine.
     pub fn is_input_error(&self) -> bool {

@@ -10,9 +10,9 @@
 //! sleeper, as a user measures it; the per-rail values are derived by [`Track::support`] and
 //! [`Track::antisymmetric_support`].
 //!
-//! Every constructor checks its input and returns [`Error::InvalidParameter`] naming the key
-//! (as in the scenario file: `rail.youngs_modulus`, `pad.stiffness`, ...), its value and what
-//! is allowed.
+//! Every constructor checks its input and returns [`Error::InvalidParameter`] naming the field
+//! (`youngs_modulus` for [`Rail::validate`]; [`Track::validate`] adds the part it belongs to,
+//! `rail.youngs_modulus`, which is also the scenario key), its value and what is allowed.
 
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::pad::require_loss_factor;
@@ -60,33 +60,30 @@ pub struct Rail {
 }
 
 impl Rail {
-    /// Checks every field; see the module docs for the error format.
+    /// Checks every field; errors name the field (`youngs_modulus`; [`Track::validate`] and
+    /// the scenario prefix the table, `rail.youngs_modulus`).
     pub fn validate(&self) -> Result<()> {
-        require_positive("rail.youngs_modulus", self.youngs_modulus, "[Pa]")?;
-        require_positive("rail.second_moment", self.second_moment, "[m^4]")?;
-        require_positive("rail.mass_per_length", self.mass_per_length, "[kg/m]")?;
-        require_non_negative(
-            "rail.damping_per_length",
-            self.damping_per_length,
-            "[N s/m^2]",
-        )?;
-        require_loss_factor("rail.loss_factor", self.loss_factor)?;
+        require_positive("youngs_modulus", self.youngs_modulus, "[Pa]")?;
+        require_positive("second_moment", self.second_moment, "[m^4]")?;
+        require_positive("mass_per_length", self.mass_per_length, "[kg/m]")?;
+        require_non_negative("damping_per_length", self.damping_per_length, "[N s/m^2]")?;
+        require_loss_factor("loss_factor", self.loss_factor)?;
         if let BeamTheory::Timoshenko {
             shear_modulus,
             shear_coefficient,
             area,
         } = self.beam
         {
-            require_positive("rail.shear_modulus", shear_modulus, "[Pa]")?;
-            require_positive("rail.shear_coefficient", shear_coefficient, "[-]")?;
+            require_positive("shear_modulus", shear_modulus, "[Pa]")?;
+            require_positive("shear_coefficient", shear_coefficient, "[-]")?;
             if shear_coefficient > 1.0 {
                 return Err(Error::invalid(
-                    "rail.shear_coefficient",
+                    "shear_coefficient",
                     shear_coefficient,
                     "must be in (0, 1]",
                 ));
             }
-            require_positive("rail.area", area, "[m^2]")?;
+            require_positive("area", area, "[m^2]")?;
         }
         Ok(())
     }
@@ -166,14 +163,14 @@ pub struct Sleeper {
 impl Sleeper {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
-        require_positive("sleeper.spacing", self.spacing, "[m]")?;
-        require_positive("sleeper.mass", self.mass, "[kg]")?;
+        require_positive("spacing", self.spacing, "[m]")?;
+        require_positive("mass", self.mass, "[kg]")?;
         if let Some(length) = self.length {
-            require_positive("sleeper.length", length, "[m]")?;
+            require_positive("length", length, "[m]")?;
         }
-        require_positive("sleeper.rail_seat_distance", self.rail_seat_distance, "[m]")?;
+        require_positive("rail_seat_distance", self.rail_seat_distance, "[m]")?;
         if let Some(inertia) = self.rotational_inertia {
-            require_positive("sleeper.rotational_inertia", inertia, "[kg m^2]")?;
+            require_positive("rotational_inertia", inertia, "[kg m^2]")?;
         }
         Ok(())
     }
@@ -199,14 +196,14 @@ pub struct Ballast {
 impl Ballast {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
-        require_positive("ballast.stiffness", self.stiffness, "[N/m]")?;
-        require_non_negative("ballast.damping", self.damping, "[N s/m]")?;
-        require_loss_factor("ballast.loss_factor", self.loss_factor)?;
+        require_positive("stiffness", self.stiffness, "[N/m]")?;
+        require_non_negative("damping", self.damping, "[N s/m]")?;
+        require_loss_factor("loss_factor", self.loss_factor)?;
         if let Some(k) = self.rotational_stiffness {
-            require_positive("ballast.rotational_stiffness", k, "[N m/rad]")?;
+            require_positive("rotational_stiffness", k, "[N m/rad]")?;
         }
         if let Some(c) = self.rotational_damping {
-            require_non_negative("ballast.rotational_damping", c, "[N m s/rad]")?;
+            require_non_negative("rotational_damping", c, "[N m s/rad]")?;
         }
         Ok(())
     }
@@ -309,10 +306,10 @@ impl Track {
 
     /// Checks every parameter of the track.
     pub fn validate(&self) -> Result<()> {
-        self.rail.validate()?;
+        self.rail.validate().map_err(|e| e.within("rail"))?;
         self.pad.validate()?;
-        self.sleeper.validate()?;
-        self.ballast.validate()?;
+        self.sleeper.validate().map_err(|e| e.within("sleeper"))?;
+        self.ballast.validate().map_err(|e| e.within("ballast"))?;
         if self.rails == Rails::Two && self.sleeper.roll {
             let from_length = "a rolling sleeper (sleeper.roll = true, the default on two \
                                rails) needs it: give it, or give sleeper.length so that the \

@@ -120,7 +120,8 @@ fn from_scenario(a: DecayArgs) -> CliResult {
         a.from.unwrap_or(DEFAULT_FROM_HZ),
         a.to.unwrap_or(DEFAULT_TO_HZ),
         a.step.unwrap_or(1.0),
-    )?;
+    )
+    .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
     let decay = track_decay(&scenario.track, &grid, load)?;
     let r = rates(
         true,

@@ -40,7 +40,8 @@ pub fn execute(a: FeReceptanceArgs) -> CliResult {
             a.scenario.display()
         )));
     };
-    let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)?;
+    let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)
+        .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
     let track = &scenario.track;
     let mesh = spec.mesh(track)?;
     let line = spec.support_line(track, &mesh)?;

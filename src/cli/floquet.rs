@@ -350,7 +350,8 @@ pub fn bands(a: BandsArgs) -> CliResult {
     let mut figures = Vec::new();
     if a.common.output.plot.is_some() {
         let step = (a.to / 2000.0).max(0.05);
-        let grid = floquet::frequency_grid(a.from, a.to, step)?;
+        let grid = floquet::frequency_grid(a.from, a.to, step)
+            .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
         let d = families
             .iter()
             .map(|f| floquet::dispersion(&f.problem.undamped(), &grid).map(|d| (f.motion, d)))
@@ -400,7 +401,8 @@ fn warn_shift(pad: &trackdyn::pad::Pad, lo_hz: f64, hi_hz: f64) {
 
 pub fn dispersion(a: DispersionArgs) -> CliResult {
     let (scenario, families) = load(&a.common, a.pad.preload)?;
-    let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)?;
+    let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)
+        .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
     warn_shift(
         &scenario.track.pad,
         lowest(a.range.from, a.range.step),
@@ -431,7 +433,8 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     let load = a.rail.load(&calculator)?;
     let force_x = a.at.metres(scenario.track.sleeper_spacing())?;
     let response_x = a.response.unwrap_or(force_x);
-    let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)?;
+    let grid = floquet::frequency_grid(a.range.from, a.range.to, a.range.step)
+        .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
     let spacing = scenario.track.sleeper_spacing();
     let sleeper = a
         .sleeper
@@ -548,7 +551,8 @@ pub fn pad_study(a: PadStudyArgs) -> CliResult {
     let (scenario, _) = load(&a.common, preload)?;
     let load = a.rail.load(&TrackReceptance::new(&scenario.track)?)?;
     let force_x = a.at.metres(scenario.track.sleeper_spacing())?;
-    let grid = floquet::frequency_grid(a.from, a.to, a.step)?;
+    let grid = floquet::frequency_grid(a.from, a.to, a.step)
+        .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
     let study = floquet::pad_study_of(&scenario.track, variable, &values, &grid, force_x, load)
         .map_err(|e| rename_key(e, variable.scenario_key(), option))?;
     for &v in &values {

@@ -89,6 +89,20 @@ impl Failure {
     }
 }
 
+/// The options that carry the arguments of [`trackdyn::floquet::frequency_grid`].
+pub const FREQUENCY_FLAGS: &[(&str, &str)] = &[
+    ("from_hz", "--from"),
+    ("to_hz", "--to"),
+    ("step_hz", "--step"),
+];
+
+/// The options that carry the arguments of [`trackdyn::floquet::moving::speed_grid`].
+pub const SPEED_FLAGS: &[(&str, &str)] = &[
+    ("from_speed", "--from"),
+    ("to_speed", "--to"),
+    ("speed_step", "--step"),
+];
+
 /// Writes to stdout; a closed pipe (`trackdyn ... | head`) is not an error.
 pub fn print_stdout(text: &str) {
     use std::io::Write;

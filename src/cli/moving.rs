@@ -280,7 +280,8 @@ pub fn execute(a: MovingArgs) -> CliResult {
 }
 
 pub fn critical_speed(a: CriticalArgs) -> CliResult {
-    let speeds = moving::speed_grid(a.from, a.to, a.step)?;
+    let speeds =
+        moving::speed_grid(a.from, a.to, a.step).map_err(|e| e.renamed(super::SPEED_FLAGS))?;
     if !(a.force.is_finite() && a.force != 0.0) {
         return Err(Failure::input(format!(
             "invalid value for `--force`: {} (must be a finite, non-zero force [N])",

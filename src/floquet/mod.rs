@@ -124,25 +124,26 @@ pub fn pad_study_with_load(
 pub const MAX_SWEEP_POINTS: usize = 10_000_000;
 
 /// The frequencies `from, from + step, ...` up to `to` inclusive [Hz]; checks that the range
-/// is finite, `0 <= from < to` and `step > 0` (errors name `--from`, `--to`, `--step`).
+/// is finite, `0 <= from < to` and `step > 0` (errors name the arguments `from_hz`, `to_hz`,
+/// `step_hz`).
 pub fn frequency_grid(from_hz: f64, to_hz: f64, step_hz: f64) -> Result<Vec<f64>> {
     if !(from_hz.is_finite() && from_hz >= 0.0) {
         return Err(Error::invalid(
-            "--from",
+            "from_hz",
             from_hz,
             "must be a finite frequency >= 0 [Hz]",
         ));
     }
     if !(to_hz.is_finite() && to_hz > from_hz) {
         return Err(Error::invalid(
-            "--to",
+            "to_hz",
             to_hz,
-            &format!("must be a finite frequency above --from = {from_hz} Hz (the range is empty or reversed)"),
+            &format!("must be a finite frequency above from_hz = {from_hz} Hz (the range is empty or reversed)"),
         ));
     }
     if !(step_hz.is_finite() && step_hz > 0.0) {
         return Err(Error::invalid(
-            "--step",
+            "step_hz",
             step_hz,
             "must be a finite step > 0 [Hz]",
         ));
@@ -150,7 +151,7 @@ pub fn frequency_grid(from_hz: f64, to_hz: f64, step_hz: f64) -> Result<Vec<f64>
     let count = ((to_hz - from_hz) / step_hz * (1.0 + 1e-12)).floor() as usize + 1;
     if count > MAX_SWEEP_POINTS {
         return Err(Error::invalid(
-            "--step",
+            "step_hz",
             step_hz,
             &format!("gives {count} frequencies; at most {MAX_SWEEP_POINTS} are allowed"),
         ));

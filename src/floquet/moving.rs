@@ -1317,22 +1317,26 @@ fn golden_max(f: impl Fn(f64) -> f64, lo: f64, hi: f64, tolerance: f64) -> (f64,
     (x, f(x))
 }
 
-/// The speeds `from, from + step, ...` up to `to` inclusive [m/s]; errors name `--from`,
-/// `--to`, `--step`.
+/// The speeds `from, from + step, ...` up to `to` inclusive [m/s]; errors name the arguments
+/// `from_speed`, `to_speed`, `speed_step`.
 pub fn speed_grid(from: f64, to: f64, step: f64) -> Result<Vec<f64>> {
     check_speed(from).map_err(|_| {
-        Error::invalid("--from", from, "must be a finite speed > 0 and < 1e5 [m/s]")
+        Error::invalid(
+            "from_speed",
+            from,
+            "must be a finite speed > 0 and < 1e5 [m/s]",
+        )
     })?;
     if !(to.is_finite() && to > from && to < 1e5) {
         return Err(Error::invalid(
-            "--to",
+            "to_speed",
             to,
-            &format!("must be a finite speed above --from = {from} m/s and < 1e5"),
+            &format!("must be a finite speed above from_speed = {from} m/s and < 1e5"),
         ));
     }
     if !(step.is_finite() && step > 0.0) {
         return Err(Error::invalid(
-            "--step",
+            "speed_step",
             step,
             "must be a finite step > 0 [m/s]",
         ));
@@ -1340,14 +1344,14 @@ pub fn speed_grid(from: f64, to: f64, step: f64) -> Result<Vec<f64>> {
     let count = ((to - from) / step * (1.0 + 1e-12)).floor() as usize + 1;
     if count > 10_000 {
         return Err(Error::invalid(
-            "--step",
+            "speed_step",
             step,
             &format!("gives {count} speeds; at most 10000 are allowed"),
         ));
     }
     if count < 3 {
         return Err(Error::invalid(
-            "--step",
+            "speed_step",
             step,
             &format!("gives {count} speeds; the scan needs at least 3"),
         ));

@@ -84,12 +84,12 @@ impl NewmarkParameters {
     }
 
     /// Checks `dt > 0` and the unconditional stability condition `2 beta >= gamma >= 1/2`.
-    /// Errors name the scenario keys `time.step`, `time.beta`, `time.gamma`.
+    /// Errors name the fields `time_step`, `beta`, `gamma`.
     pub fn validate(&self) -> Result<()> {
-        crate::error::require_positive("time.step", self.time_step, "[s]")?;
+        crate::error::require_positive("time_step", self.time_step, "[s]")?;
         if !(self.gamma.is_finite() && self.gamma >= 0.5) {
             return Err(Error::invalid(
-                "time.gamma",
+                "gamma",
                 self.gamma,
                 "Newmark is unconditionally stable only for gamma >= 1/2 (and 2 beta >= gamma); \
                  default 0.5",
@@ -97,7 +97,7 @@ impl NewmarkParameters {
         }
         if !(self.beta.is_finite() && 2.0 * self.beta >= self.gamma) {
             return Err(Error::invalid(
-                "time.beta",
+                "beta",
                 self.beta,
                 &format!(
                     "Newmark is unconditionally stable only for 2 beta >= gamma (here gamma = {}, \

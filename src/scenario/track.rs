@@ -102,7 +102,7 @@ pub fn read_track(root: &Reader<'_>) -> Result<TrackParts> {
         roll: s.bool("roll")?.unwrap_or(true),
         rotational_inertia: s.f64("rotational_inertia")?.or(bar.map(|b| mass * b)),
     };
-    sleeper.validate()?;
+    sleeper.validate().map_err(|e| s.within(e))?;
 
     // A ballast value under the whole sleeper, or per length of sleeper (times its length).
     let either = |whole_key: &str, pl_key: &str, unit: &str, pl_unit: &str| -> Result<f64> {
@@ -138,7 +138,7 @@ pub fn read_track(root: &Reader<'_>) -> Result<TrackParts> {
             .or(bar.map(|x| stiffness * x)),
         rotational_damping: b.f64("rotational_damping")?.or(bar.map(|x| damping * x)),
     };
-    ballast.validate()?;
+    ballast.validate().map_err(|e| b.within(e))?;
     Ok(TrackParts {
         track: Track::new(rails, rail, pad, sleeper, ballast)?,
         spans,
@@ -179,6 +179,6 @@ fn read_rail(r: &mut Reader<'_>) -> Result<Rail> {
         damping_per_length: r.f64("damping_per_length")?.unwrap_or(0.0),
         loss_factor: r.f64("loss_factor")?.unwrap_or(0.0),
     };
-    rail.validate()?;
+    rail.validate().map_err(|e| r.within(e))?;
     Ok(rail)
 }

@@ -767,9 +767,9 @@ fn receptance_options(options: Table) -> Result<ReceptanceOptions> {
                 allowed,
                 line,
             } => Error::InvalidParameter {
-                key: format!("sweep.options.{}", key.trim_start_matches("--")),
+                key: format!("sweep.options.{}", key.trim_end_matches("_hz")),
                 value,
-                allowed: allowed.replace("--", ""),
+                allowed: allowed.replace("from_hz", "from"),
                 line,
             },
             other => other,

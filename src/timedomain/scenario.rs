@@ -213,7 +213,9 @@ impl RunSpec {
                 &format!("must be at least one time step ({} s)", time.step),
             ));
         }
-        time.newmark().validate()?;
+        time.newmark()
+            .validate()
+            .map_err(|e| e.renamed(&[("time_step", "step")]).within("time"))?;
         let mesh = self.mesh(track)?;
         self.mesh.absorbing.validate(mesh.start(), mesh.end())?;
         self.support_line(track, &mesh)?;
