@@ -1124,7 +1124,7 @@ fn option_number(
 }
 
 /// `from`, `to` or `step` of `[sweep.options]` for an argument of
-/// [`crate::floquet::frequency_grid`] as its error names it (`--from`, `from_hz`, ...).
+/// [`crate::floquet::frequency_grid`] as its error names it (`from_hz`, `to_hz`, `step_hz`).
 fn range_option(argument: &str) -> &str {
     let name = argument.trim_start_matches("--");
     name.strip_suffix("_hz").unwrap_or(name)
@@ -1164,7 +1164,7 @@ impl OptionsTable {
                         Error::InvalidParameter {
                             key: format!("sweep.options.{name}"),
                             value,
-                            allowed: allowed.replace("--", ""),
+                            allowed: allowed.replace("--", "").replace("from_hz", "from"),
                             line,
                         },
                     )
