@@ -120,7 +120,8 @@ fn from_scenario(a: DecayArgs) -> CliResult {
         a.from.unwrap_or(DEFAULT_FROM_HZ),
         a.to.unwrap_or(DEFAULT_TO_HZ),
         a.step.unwrap_or(1.0),
-    )?;
+    )
+    .map_err(|e| e.renamed(super::FREQUENCY_FLAGS))?;
     let decay = track_decay(&scenario.track, &grid, load)?;
     let r = rates(
         true,
@@ -210,7 +211,7 @@ fn from_run(a: DecayArgs) -> CliResult {
         scenario
             .run
             .as_ref()
-            .and_then(|run| run.load_rails.first().copied())
+            .and_then(|run| run.loads.first().map(|l| l.rail))
             .unwrap_or_default()
     });
     let (rail_table, floquet_load) = match loaded_rail {

@@ -7,6 +7,7 @@ pub mod decay;
 pub mod fe_receptance;
 pub mod fft;
 pub mod floquet;
+pub mod keys;
 pub mod moving;
 pub mod run;
 pub mod static_cmd;
@@ -57,6 +58,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Reproduce the paper's numbers and cross-check the solvers; writes a report.
     Validate(validate::ValidateArgs),
+    /// Every key of scenario and sweep files: unit, default, allowed values, meaning.
+    Keys(keys::KeysArgs),
 }
 
 /// An error of the command line: the message and the exit code.
@@ -85,6 +88,20 @@ impl Failure {
         }
     }
 }
+
+/// The options that carry the arguments of [`trackdyn::floquet::frequency_grid`].
+pub const FREQUENCY_FLAGS: &[(&str, &str)] = &[
+    ("from_hz", "--from"),
+    ("to_hz", "--to"),
+    ("step_hz", "--step"),
+];
+
+/// The options that carry the arguments of [`trackdyn::floquet::moving::speed_grid`].
+pub const SPEED_FLAGS: &[(&str, &str)] = &[
+    ("from_speed", "--from"),
+    ("to_speed", "--to"),
+    ("speed_step", "--step"),
+];
 
 /// Writes to stdout; a closed pipe (`trackdyn ... | head`) is not an error.
 pub fn print_stdout(text: &str) {
@@ -119,6 +136,7 @@ pub fn main() -> i32 {
         Command::FftReceptance(a) => fft::execute(a),
         Command::Sweep(a) => sweep::execute(a),
         Command::Validate(a) => validate::execute(a),
+        Command::Keys(a) => keys::execute(a),
     };
     match result {
         Ok(()) => 0,
