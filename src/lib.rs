@@ -51,6 +51,7 @@ pub mod mesh;
 pub mod newmark;
 pub mod output;
 pub mod pad;
+pub mod prelude;
 pub mod random;
 pub mod scenario;
 pub mod signal;

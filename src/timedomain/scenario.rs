@@ -12,8 +12,8 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::loads::{Load, LoadKind, LoadRail, LoadTimeScale};
 use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
-use crate::scenario::vehicles::{self, InteractionSpec};
 use crate::support_line::{HangingSleeper, SupportLine, SupportSpec};
+use crate::timedomain::interaction_spec::{self, InteractionSpec};
 use crate::timedomain::OutputSettings;
 use crate::track::Rails;
 use crate::track::Track;
@@ -289,7 +289,7 @@ impl RunSpec {
                 }
             }
         }
-        warnings.extend(vehicles::validate(
+        warnings.extend(interaction_spec::validate(
             &self.interaction,
             if track.rails == Rails::One { 1 } else { 2 },
             &mesh,
