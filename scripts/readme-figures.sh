@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's figures (docs/figures/*.png) from what trackdyn's own commands
+# Regenerates the README's and the guide's figures (docs/figures/*.png) from what trackdyn's own commands
 # produce, with the release binary. Run from anywhere: scripts/readme-figures.sh
 #
 # Each figure is one line below:

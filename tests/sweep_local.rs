@@ -7,7 +7,7 @@
 //! The runs here are a reduced copy of `scenarios/sweeps/pad_stiffness_speed.toml`: the same
 //! base, parameters (8 pad stiffnesses x 8 speeds), metrics and `[sweep.set]`, plus a shorter
 //! track and run (`common::sweeps::REDUCED`) so that 64 runs take seconds. The full sweep is
-//! run by hand (README, "Sweeps").
+//! run by hand (docs/sweeps.md).
 
 mod common;
 
@@ -395,7 +395,7 @@ fn shards_and_merge_give_the_local_summary() {
 }
 
 /// The shipped sweeps parse and every one of their runs checks out (the full runs are made by
-/// hand: README, "Sweeps").
+/// hand: docs/sweeps.md).
 #[test]
 fn the_shipped_sweeps_check_out() {
     for (name, runs) in [

@@ -2,7 +2,7 @@
 //! form (32 bytes per DOF each): building the model, factoring, the static start, the initial
 //! acceleration, stepping, resetting and static deflections never build the general sparse
 //! form (about 104 bytes per DOF each, plus assembly triplets). The memory this saves on long
-//! tracks is measured by `scripts/memory-per-dof.sh` (README, benchmarks).
+//! tracks is measured by `scripts/memory-per-dof.sh` (docs/performance.md).
 
 mod common;
 

@@ -33,7 +33,7 @@ fn finite_or_null(v: &[f64]) -> Vec<Value> {
         .collect()
 }
 
-/// `{"frequency_hz", "decay_rate_db_per_m", "wave_decay_db_per_m", ...}`: see the README.
+/// `{"frequency_hz", "decay_rate_db_per_m", "wave_decay_db_per_m", ...}`: see docs/frequency-domain.md, "Track decay rate".
 pub fn json(s: &Summary) -> Value {
     let r = s.rates;
     let mut v = json!({

@@ -35,8 +35,8 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
         for (what, sleeper, mid) in &outcome.causes {
             md += &format!("| {what} | {sleeper:.2e} | {mid:.2e} |\n");
         }
-        md += "\nThe deviation follows the parameter that changes it: see the README's \
-               \"Moving loads\" section for the reading of this table.\n";
+        md += "\nThe deviation follows the parameter that changes it: see \
+               docs/frequency-domain.md, \"Moving loads\", for the reading of this table.\n";
         section
             .markdown
             .push(("Moving load: cause of the deviation".into(), md));
