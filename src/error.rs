@@ -100,6 +100,28 @@ fn line_suffix(line: Option<usize>) -> String {
 }
 
 impl Error {
+    /// An [`Error::InvalidParameter`] without a line gets the line `line_of(key)` finds; any
+    /// other error is returned as it is.
+    pub fn with_line(self, line_of: impl FnOnce(&str) -> Option<usize>) -> Error {
+        match self {
+            Error::InvalidParameter {
+                key,
+                value,
+                allowed,
+                line: None,
+            } => {
+                let line = line_of(&key);
+                Error::InvalidParameter {
+                    key,
+                    value,
+                    allowed,
+                    line,
+                }
+            }
+            other => other,
+        }
+    }
+
     /// Shorthand for an [`Error::InvalidParameter`] without a line.
     pub fn invalid(key: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         Error::InvalidParameter {

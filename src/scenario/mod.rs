@@ -90,26 +90,12 @@ impl Scenario {
 ///
 /// The line comes from the TOML parser's spans ([`Document::line`]), else from a plain scan.
 pub fn locate(error: Error, text: &str) -> Error {
-    match error {
-        Error::InvalidParameter {
-            key,
-            value,
-            allowed,
-            line: None,
-        } => {
-            let line = Document::parse(text, Path::new(""))
-                .ok()
-                .and_then(|doc| doc.line(&key))
-                .or_else(|| find_key_line(text, &key));
-            Error::InvalidParameter {
-                key,
-                value,
-                allowed,
-                line,
-            }
-        }
-        other => other,
-    }
+    error.with_line(|key| {
+        Document::parse(text, Path::new(""))
+            .ok()
+            .and_then(|doc| doc.line(key))
+            .or_else(|| find_key_line(text, key))
+    })
 }
 
 /// 1-based line of `table.key` (dotted path; the last part is the key, the rest the table

@@ -433,23 +433,7 @@ impl Document {
 
     /// Adds the line of its key to an [`Error::InvalidParameter`] that has none.
     pub fn locate(&self, error: Error) -> Error {
-        match error {
-            Error::InvalidParameter {
-                key,
-                value,
-                allowed,
-                line: None,
-            } => {
-                let line = self.line(&key);
-                Error::InvalidParameter {
-                    key,
-                    value,
-                    allowed,
-                    line,
-                }
-            }
-            other => other,
-        }
+        error.with_line(|key| self.line(key))
     }
 
     /// The reader of the top level of the document (schema table `""`: its keys are the
