@@ -34,9 +34,12 @@ fn pages() -> Vec<PathBuf> {
     out
 }
 
+/// Lines of a page with their 1-based line numbers.
+type NumberedLines = Vec<(usize, String)>;
+
 /// A page's prose lines (outside fenced code blocks, inline code removed) and its code-block
 /// lines, each with its 1-based line number.
-fn split(text: &str) -> (Vec<(usize, String)>, Vec<(usize, String)>) {
+fn split(text: &str) -> (NumberedLines, NumberedLines) {
     let (mut prose, mut code) = (Vec::new(), Vec::new());
     let mut fenced = false;
     for (i, line) in text.lines().enumerate() {

@@ -10,6 +10,7 @@ pub mod floquet;
 pub mod keys;
 pub mod moving;
 pub mod run;
+pub mod shell;
 pub mod static_cmd;
 pub mod sweep;
 pub mod validate;
@@ -58,6 +59,10 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Reproduce the paper's numbers and cross-check the solvers; writes a report.
     Validate(validate::ValidateArgs),
+    /// Shell completion script (bash, zsh, fish, elvish, powershell) on stdout.
+    Completions(shell::CompletionsArgs),
+    /// Manual pages of trackdyn and every subcommand, written into a folder.
+    Man(shell::ManArgs),
     /// Every key of scenario and sweep files: unit, default, allowed values, meaning.
     Keys(keys::KeysArgs),
 }
@@ -137,6 +142,8 @@ pub fn main() -> i32 {
         Command::Sweep(a) => sweep::execute(a),
         Command::Validate(a) => validate::execute(a),
         Command::Keys(a) => keys::execute(a),
+        Command::Completions(a) => shell::completions(a),
+        Command::Man(a) => shell::man(a),
     };
     match result {
         Ok(()) => 0,
