@@ -19,6 +19,8 @@ use trackdyn::timedomain::{OutputSettings, Recorder, RunSummary, Simulation};
 
 use super::{CliResult, Failure};
 
+mod wheels;
+
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// Run scenario file (TOML).
@@ -196,8 +198,8 @@ pub fn execute(args: RunArgs) -> CliResult {
 
 /// Runs a prepared simulation as `trackdyn run` does: checks that the result file (and plot
 /// files) may be written, streams the run into the HDF5 file with a progress bar, writes the
-/// plots and returns the one-line summary. On Ctrl-C (`interrupt.cancel` set) or failure no
-/// result file is left under its final name.
+/// plots and returns the summary line (with vehicles, a line per wheel after it). On Ctrl-C
+/// (`interrupt.cancel` set) or failure no result file is left under its final name.
 pub fn run_prepared(
     args: &RunArgs,
     prepared: Prepared,
@@ -286,12 +288,8 @@ pub fn run_prepared(
         })?,
         None => Vec::new(),
     };
-    Ok(summary_line(
-        &summary,
-        &file,
-        args.plot.as_deref(),
-        plots.len(),
-    ))
+    let line = summary_line(&summary, &file, args.plot.as_deref(), plots.len());
+    Ok(line + &wheels::wheel_lines(&summary))
 }
 
 /// The progress bar on stderr: hidden with `--quiet` and (by indicatif) when stderr is not a
@@ -516,6 +514,7 @@ mod tests {
                     steps: 0,
                     wall_time: 0.0,
                     max_rail_displacement: 0.0,
+                    wheels: Vec::new(),
                 })
             }),
         };

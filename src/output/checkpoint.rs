@@ -30,14 +30,14 @@ use crate::error::{Error, Result};
 use crate::timedomain::envelope::Envelopes;
 use crate::timedomain::state::{
     BranchState, ContactState, EnvelopeState, FamilyBranchState, IntegratorState, RecordPosition,
-    RunState,
+    RunState, WheelState,
 };
 use crate::timedomain::{
     ProbeRow, RecordLayout, Recorder, RunSummary, Simulation, Snapshot, VehicleLayout, VehicleRow,
 };
 
 /// First bytes of a checkpoint file (with the format's version).
-const MAGIC: &[u8] = b"trackdyn checkpoint 1\n";
+const MAGIC: &[u8] = b"trackdyn checkpoint 2\n";
 /// Tags of the row log's records.
 const PROBE_ROW: u8 = 1;
 const VEHICLE_ROW: u8 = 2;
@@ -190,6 +190,11 @@ pub fn read_checkpoint(result: &Path, identity: &Identity) -> Result<Resume> {
             &format!("not a readable trackdyn checkpoint ({what}); run without --resume"),
         )
     };
+    if bytes.starts_with(b"trackdyn checkpoint ") && !bytes.starts_with(MAGIC) {
+        return Err(damaged(
+            "written in another checkpoint format, by another version of trackdyn",
+        ));
+    }
     if bytes.len() < MAGIC.len() + 8 || !bytes.starts_with(MAGIC) {
         return Err(damaged("no checkpoint header"));
     }
@@ -676,6 +681,13 @@ impl Encoder {
         ] {
             self.f64s(v);
         }
+        let w = &s.wheels;
+        self.f64s(&w.contact_force[0]);
+        self.f64s(&w.contact_force[1]);
+        self.usize(w.contact_lost_steps.len());
+        for &n in &w.contact_lost_steps {
+            self.usize(n);
+        }
         let r = &s.record;
         self.usize(r.rows);
         self.usize(r.snapshots);
@@ -779,6 +791,15 @@ impl Decoder<'_> {
             ballast_force: [self.f64s()?, self.f64s()?],
             sleeper_displacement: [self.f64s()?, self.f64s()?],
         };
+        let contact_force = [self.f64s()?, self.f64s()?];
+        let n = self.usize()?;
+        if n > self.bytes.len() / 8 {
+            return None;
+        }
+        let wheels = WheelState {
+            contact_force,
+            contact_lost_steps: (0..n).map(|_| self.usize()).collect::<Option<_>>()?,
+        };
         let record = RecordPosition {
             rows: self.usize()?,
             snapshots: self.usize()?,
@@ -792,6 +813,7 @@ impl Decoder<'_> {
             family_branches,
             contacts,
             envelopes,
+            wheels,
             record,
         })
     }
@@ -834,6 +856,10 @@ mod tests {
             envelopes: EnvelopeState {
                 pad_force: [v(13.0), v(14.0)],
                 ..EnvelopeState::default()
+            },
+            wheels: WheelState {
+                contact_force: [v(15.0), v(16.0)],
+                contact_lost_steps: vec![0, 3, usize::MAX],
             },
             record: RecordPosition {
                 rows: 9,

@@ -208,7 +208,7 @@ fn check_command(spec: &SweepSpec, scenario: &Scenario) -> Result<()> {
                             .into(),
                 })?;
             for m in &spec.metrics {
-                m.probe_index(&run.output.probes)?;
+                m.check_run(run)?;
             }
         }
         Command::Receptance(options) => {

@@ -5,6 +5,7 @@
 use toml::Value;
 
 use super::folder::{read_result_json, Folder, RunState};
+use super::metrics::RunResults;
 use super::{Command, Sweep};
 use crate::error::{Error, Result};
 use crate::C64;
@@ -132,12 +133,12 @@ fn metric_values(sweep: &Sweep, folder: &Folder, run: usize) -> Result<Vec<f64>>
     };
     match &sweep.spec.command {
         Command::Run => {
-            let data = crate::output::hdf5::read_probes(&file)?;
+            let results = RunResults::read(&file, &sweep.spec.metrics)?;
             sweep
                 .spec
                 .metrics
                 .iter()
-                .map(|m| m.of_run(&data).map_err(in_file))
+                .map(|m| m.of_run(&results).map_err(in_file))
                 .collect()
         }
         Command::Receptance(_) => {

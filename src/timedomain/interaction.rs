@@ -398,6 +398,11 @@ impl Interaction {
         self.wheels.len()
     }
 
+    /// Number of rails the wheels run on: 1, or 2 (a wheel on each rail of a wheelset).
+    pub fn rail_count(&self) -> usize {
+        self.rail_offsets.len()
+    }
+
     /// Number of vehicles.
     pub fn vehicle_count(&self) -> usize {
         self.vehicles.len()

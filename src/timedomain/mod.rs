@@ -18,11 +18,13 @@ pub mod static_state;
 pub mod time_step;
 pub mod two_rail_branches;
 pub mod vehicle_record;
+pub mod wheel_summary;
 
 pub use scenario::RunSpec;
 pub use simulation::Simulation;
 pub use state::RunState;
 pub use vehicle_record::{VehicleLayout, VehicleRow};
+pub use wheel_summary::WheelSummary;
 
 /// What the user asked to record (`[output]` table of a run scenario).
 #[derive(Debug, Clone, PartialEq)]
@@ -167,7 +169,7 @@ pub trait Recorder {
 }
 
 /// What a finished run reports.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct RunSummary {
     /// Number of time steps taken.
     pub steps: usize,
@@ -175,6 +177,9 @@ pub struct RunSummary {
     pub wall_time: f64,
     /// Largest absolute rail displacement seen at any probe row or snapshot [m].
     pub max_rail_displacement: f64,
+    /// Each wheel's contact force extremes and loss of contact over t = 0 and every step, in
+    /// the order of the `/vehicle` datasets (empty without vehicles).
+    pub wheels: Vec<WheelSummary>,
 }
 
 /// A [`Recorder`] that keeps everything in memory, row by row: for short runs (validation,

@@ -16,6 +16,7 @@ use crate::timedomain::state::{RecordPosition, RunState};
 use crate::timedomain::static_state::run_supports;
 use crate::timedomain::two_rail_branches::FamilyPadBranches;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
+use crate::timedomain::wheel_summary::WheelExtremes;
 use crate::timedomain::{PadPreloadRecord, ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
 
@@ -673,6 +674,11 @@ impl Simulation {
         let mut next_snapshot = 0usize;
         let report_every = (total / 500).max(1);
         let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
+        let mut wheels = WheelExtremes::new(
+            self.interaction
+                .as_ref()
+                .map_or(0, Interaction::wheel_count),
+        );
         let mut wall_before = 0.0;
         match resume {
             None => {
@@ -687,10 +693,12 @@ impl Simulation {
                     self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
                     self.branch_forces(),
                 );
+                wheels.update(self.interaction.as_ref().map_or(&[][..], |i| i.forces()));
             }
             Some(state) => {
                 self.restore_state(state)?;
                 envelopes.restore_state(&state.envelopes)?;
+                wheels.restore_state(&state.wheels)?;
                 let position = &state.record;
                 let snapshots_due = snapshot_steps.iter().filter(|&&k| k <= state.step).count();
                 if position.rows != state.step / every + 1 || position.snapshots != snapshots_due {
@@ -725,6 +733,7 @@ impl Simulation {
                 self.interaction.as_ref().map_or(&[][..], |i| i.forces()),
                 self.branch_forces(),
             );
+            wheels.update(self.interaction.as_ref().map_or(&[][..], |i| i.forces()));
             if k % every == 0 {
                 self.record_row(recorder, &mut max)?;
             }
@@ -738,6 +747,7 @@ impl Simulation {
             if checkpoint_every.is_some_and(|n| k % n == 0 && k < total) {
                 self.capture_state(&mut saved);
                 envelopes.save_state(&mut saved.envelopes);
+                wheels.save_state(&mut saved.wheels);
                 saved.record = RecordPosition {
                     rows: k / every + 1,
                     snapshots: next_snapshot,
@@ -758,6 +768,7 @@ impl Simulation {
             steps: total,
             wall_time: wall_before + started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
+            wheels: wheels.summaries(self.interaction.as_ref(), self.spec.time.step),
         };
         recorder.envelopes(envelopes.envelopes())?;
         recorder.finish(&summary)?;

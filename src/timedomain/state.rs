@@ -58,6 +58,16 @@ pub struct EnvelopeState {
     pub sleeper_displacement: [Vec<f64>; 2],
 }
 
+/// The running extremes of the wheels' contact forces
+/// ([`crate::timedomain::wheel_summary::WheelExtremes`]), wheel by wheel.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WheelState {
+    /// Largest and smallest contact force [N].
+    pub contact_force: [Vec<f64>; 2],
+    /// Instants at which the contact force was not positive (the contact lost).
+    pub contact_lost_steps: Vec<usize>,
+}
+
 /// How far the recording of a run has got.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RecordPosition {
@@ -86,6 +96,8 @@ pub struct RunState {
     pub contacts: Option<ContactState>,
     /// The envelopes' running extremes.
     pub envelopes: EnvelopeState,
+    /// The wheels' running extremes (empty without vehicles).
+    pub wheels: WheelState,
     /// How far the recording has got.
     pub record: RecordPosition,
 }

@@ -256,6 +256,7 @@ impl SyntheticRun {
             steps: self.steps,
             wall_time: 0.0,
             max_rail_displacement: max_w,
+            wheels: Vec::new(),
         };
         recorder.finish(&summary)?;
         Ok(summary)
