@@ -6,6 +6,8 @@ use clap::Args;
 use serde_json::Value;
 
 use super::{CliResult, Failure};
+
+mod summary;
 use trackdyn::floquet::{self, PadVariable, RailLoad, TrackReceptance};
 use trackdyn::output::{atomic, floquet_report as report, plot, track_report};
 use trackdyn::scenario::Scenario;
@@ -113,6 +115,10 @@ pub struct ReceptanceArgs {
     pub sleeper: Option<i64>,
     #[command(flatten)]
     pub rail: RailOption,
+    /// Print the full table (every frequency) before the summary (static stiffness, peaks,
+    /// anti-resonances).
+    #[arg(long)]
+    pub table: bool,
 }
 
 /// Which rails the force acts on (two-rail tracks).
@@ -453,12 +459,42 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
     );
     let fig = track_report::receptance_figure(&sweep, &title);
     let stem = format!("{}_receptance", stem_of(&a.common.scenario));
+    let positions = (force_x, response_x, sleeper);
+    let terminal = receptance_terminal(&a, &calculator, &sweep, load, positions, &title);
     finish(
         &a.common.output,
         track_report::receptance_document(&sweep, force_x, response_x, sleeper as f64 * spacing),
-        track_report::receptance_table(&sweep),
+        terminal,
         vec![(fig, stem)],
     )
+}
+
+/// What `receptance` prints on the terminal (without `--json`): the summary of
+/// [`summary::receptance_summary`] (its static receptance solved at 0 Hz: the force at
+/// `force_x` [m], the rail at `response_x` [m], the sleeper's index `sleeper`), after the
+/// full table with `--table`.
+fn receptance_terminal(
+    a: &ReceptanceArgs,
+    calculator: &TrackReceptance,
+    sweep: &floquet::TrackReceptanceSweep,
+    load: RailLoad,
+    (force_x, response_x, sleeper): (f64, f64, i64),
+    title: &str,
+) -> String {
+    let static_h = calculator
+        .sweep(&[0.0], force_x, response_x, Some(sleeper), load)
+        .map(|s| s.rail[0].norm())
+        .map_err(|e| e.to_string());
+    let summary = summary::receptance_summary(sweep, static_h, title);
+    if a.table {
+        format!(
+            "{}
+{summary}",
+            track_report::receptance_table(sweep)
+        )
+    } else {
+        summary
+    }
 }
 
 pub fn wave(a: WaveArgs) -> CliResult {

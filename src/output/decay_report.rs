@@ -70,7 +70,8 @@ pub fn json(s: &Summary) -> Value {
 pub fn table(s: &Summary) -> String {
     let r = s.rates;
     let floor = r.min_measurable_db_per_m;
-    let mut t = format!(
+    let mut t = column_legend(s);
+    t += &format!(
         "{:>10}  {:>11} {:>11}{} {:>9} {:>9}\n",
         if r.bands.is_some() {
             "band [Hz]"
@@ -133,6 +134,44 @@ pub fn table(s: &Summary) -> String {
         s.excitation_x,
         s.distances.last().copied().unwrap_or(0.0),
         floor
+    );
+    t
+}
+
+/// The header of [`table`]: what each column is, with its unit.
+fn column_legend(s: &Summary) -> String {
+    let mut t = String::from("columns:\n");
+    let mut column = |name: &str, what: &str| t += &format!("  {name:<12} {what}\n");
+    if s.rates.bands.is_some() {
+        column(
+            "band [Hz]",
+            "nominal centre frequency of the one-third-octave band",
+        );
+    } else {
+        column("f [Hz]", "frequency");
+    }
+    column(
+        "DR [dB/m]",
+        "track decay rate (EN 15461 Formula 1) of the rail's response along the track",
+    );
+    column(
+        "wave [dB/m]",
+        "decay of the least attenuated Floquet wave, 20 log10(e) Im lambda (band mean in bands)",
+    );
+    if s.floquet_decay_rate_db_per_m.is_some() {
+        column(
+            "Floquet DR",
+            "[dB/m] decay rate of the infinite track processed the same way (the run's reference)",
+        );
+    }
+    column(
+        "ISO 3095",
+        "[dB/m] lower limit of the vertical decay rate (ISO 3095:2013 Figure 3; bands only, \
+         `-` otherwise)",
+    );
+    column(
+        "drop [dB]",
+        "level of the response at the farthest position below that at the excitation",
     );
     t
 }
