@@ -111,7 +111,7 @@ pub fn execute(a: ValidateArgs) -> CliResult {
         .collect::<Result<Vec<_>, _>>()?;
     spinner.finish_and_clear();
     let rows: Vec<CheckRow> = sections.iter().flat_map(|s| s.rows.clone()).collect();
-    super::print_stdout(&validation_report::table(&rows));
+    super::print_stdout(&validation_report::table_wrapped(&rows, terminal_width()));
     let elapsed = start.elapsed().as_secs_f64();
     super::print_stdout(&format!("checks took {elapsed:.1} s\n"));
     if !a.no_report {
@@ -126,6 +126,25 @@ pub fn execute(a: ValidateArgs) -> CliResult {
         })
     }
 }
+
+/// Width of the terminal the table is printed on [characters]: the `COLUMNS` environment
+/// variable when it is a number, else the width of the terminal on stdout, else
+/// [`DEFAULT_WIDTH`] (stdout is a file or a pipe). The report keeps the table whole.
+fn terminal_width() -> usize {
+    if let Some(n) = std::env::var("COLUMNS")
+        .ok()
+        .and_then(|c| c.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+    {
+        return n;
+    }
+    console::Term::stdout()
+        .size_checked()
+        .map_or(DEFAULT_WIDTH, |(_, columns)| usize::from(columns))
+}
+
+/// Width [characters] of the table when neither `COLUMNS` nor the terminal says.
+const DEFAULT_WIDTH: usize = 100;
 
 fn write_report(
     dir: &Path,
