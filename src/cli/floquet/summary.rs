@@ -45,7 +45,7 @@ pub fn local_extrema(frequency_hz: &[f64], magnitude: &[f64], peaks: bool) -> Ve
     let mut out = Vec::new();
     for i in 1..level.len().saturating_sub(1) {
         let (a, b, c) = (level[i - 1], level[i], level[i + 1]);
-        if !(b > a && b >= c) || !b.is_finite() {
+        if !(b > a && b >= c && b.is_finite()) {
             continue;
         }
         let (f0, f1, f2) = (frequency_hz[i - 1], frequency_hz[i], frequency_hz[i + 1]);
@@ -69,7 +69,7 @@ fn parabola_vertex(p0: (f64, f64), p1: (f64, f64), p2: (f64, f64)) -> (f64, f64)
     let s0 = (y1 - y0) / (x1 - x0);
     let s1 = (y2 - y1) / (x2 - x1);
     let curvature = (s1 - s0) / (x2 - x0);
-    if !(curvature < 0.0) {
+    if curvature.is_nan() || curvature >= 0.0 {
         return (x1, y1);
     }
     let b = s0 + curvature * (x1 - x0);
