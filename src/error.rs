@@ -26,6 +26,16 @@ pub enum Error {
         /// What must be given.
         allowed: String,
     },
+    /// A table the scenario must have is absent (it has no line to point at).
+    #[error("no [{table}] table in {}: a scenario needs one ({meaning})", path.display())]
+    MissingTable {
+        /// The scenario file.
+        path: PathBuf,
+        /// The table's name, e.g. `sleeper`.
+        table: String,
+        /// What the table holds.
+        meaning: String,
+    },
     /// The scenario file is not valid TOML or does not follow the schema
     /// (unknown key, wrong type); the message carries line and column.
     #[error("{path}: {message}")]
@@ -205,6 +215,7 @@ impl Error {
         match self {
             Error::InvalidParameter { .. }
             | Error::MissingParameter { .. }
+            | Error::MissingTable { .. }
             | Error::Parse { .. }
             | Error::OutputExists(_)
             | Error::OtherSweep { .. } => true,

@@ -8,6 +8,7 @@ pub mod fe_receptance;
 pub mod fft;
 pub mod floquet;
 pub mod keys;
+pub mod memory;
 pub mod moving;
 pub mod run;
 pub mod static_cmd;
@@ -117,7 +118,15 @@ pub fn main() -> i32 {
         Ok(cli) => cli,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
+            let args: Vec<String> = std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect();
+            match moving::force_flag_hint(&args, &e.to_string()) {
+                Some(hint) => eprint!("{}", moving::with_note(&e.to_string(), &hint)),
+                None => {
+                    let _ = e.print();
+                }
+            }
             return code;
         }
     };

@@ -16,6 +16,32 @@ use trackdyn::output::{atomic, moving_report as report};
 use trackdyn::scenario::Scenario;
 use trackdyn::track::Rails;
 
+/// What `trackdyn moving` and `critical-speed` add to a command-line error about `--force`
+/// (`message`, clap's rendered error of the command line `args`, program name first): there
+/// `--force N` is the load's force, and a user who passed it as the other commands'
+/// overwrite flag (no number, or a word after it) is told that overwriting is `--overwrite`.
+/// `None` for any other error or command.
+pub fn force_flag_hint(args: &[String], message: &str) -> Option<String> {
+    let command = args.get(1).map(String::as_str)?;
+    if !matches!(command, "moving" | "critical-speed") || !message.contains("'--force <N>'") {
+        return None;
+    }
+    Some(format!(
+        "note: in `trackdyn {command}` the load is `--force N` (its force [N], down positive, \
+         e.g. --force 1e5; default 1: results per newton); replacing existing output and plot \
+         files is `--overwrite`"
+    ))
+}
+
+/// clap's rendered error `message` with `note` on the line after the error's own (before
+/// clap's closing "For more information" line).
+pub fn with_note(message: &str, note: &str) -> String {
+    match message.find("\n\nFor more information") {
+        Some(i) => format!("{}\n{note}{}", &message[..i], &message[i..]),
+        None => format!("{}\n{note}\n", message.trim_end()),
+    }
+}
+
 /// Output options of the moving-load commands (`--overwrite` replaces files).
 #[derive(Debug, Args)]
 pub struct MovingOutput {
@@ -204,7 +230,24 @@ fn observation(text: &str, spacing: f64) -> Result<f64, Failure> {
     Ok(x)
 }
 
+/// An existing output file of the moving-load commands is replaced with `--overwrite`: the
+/// library's "pass --force to replace it" (the other commands' flag) is said so here.
+fn overwrite_flag(f: Failure) -> Failure {
+    Failure {
+        message: f.message.replace(
+            "pass --force to replace it",
+            "pass --overwrite to replace it (here `--force N` is the load's force)",
+        ),
+        code: f.code,
+    }
+}
+
+/// `trackdyn moving` (module docs).
 pub fn execute(a: MovingArgs) -> CliResult {
+    moving(a).map_err(overwrite_flag)
+}
+
+fn moving(a: MovingArgs) -> CliResult {
     let load = MovingLoad {
         speed: a.speed,
         force: a.force,
@@ -279,7 +322,12 @@ pub fn execute(a: MovingArgs) -> CliResult {
     )
 }
 
+/// `trackdyn critical-speed` (module docs).
 pub fn critical_speed(a: CriticalArgs) -> CliResult {
+    critical(a).map_err(overwrite_flag)
+}
+
+fn critical(a: CriticalArgs) -> CliResult {
     let speeds =
         moving::speed_grid(a.from, a.to, a.step).map_err(|e| e.renamed(super::SPEED_FLAGS))?;
     if !(a.force.is_finite() && a.force != 0.0) {

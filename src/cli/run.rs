@@ -89,6 +89,7 @@ pub struct Prepared {
 /// exit with code 2 before any file is created.
 fn simulate(args: &RunArgs) -> Result<Prepared, Failure> {
     let scenario = trackdyn::scenario::Scenario::from_file(&args.scenario)?;
+    super::memory::refuse_beyond_available(&scenario, trackdyn::timedomain::memory::Work::Run)?;
     let mut simulation = run_file::simulation(&scenario)?;
     let spec = simulation.spec().clone();
     let file = args.out.clone().unwrap_or_else(|| spec.output.file.clone());

@@ -1,5 +1,7 @@
 //! `trackdyn static SCENARIO [--json] [--plot DIR]`: the static state of a run scenario's
-//! track under its loads at t = 0, with the hanging sleepers' contacts resolved.
+//! track under its loads at t = 0 and its vehicles' static wheel loads at their start
+//! positions (the library's [`static_state`], the start of a run from the static state), with
+//! the hanging sleepers' contacts resolved; it lists the loads it used.
 
 use std::path::PathBuf;
 
@@ -9,11 +11,12 @@ use serde_json::json;
 use super::{CliResult, Failure};
 use trackdyn::output::plot::{Figure, Panel, Series};
 use trackdyn::scenario::Scenario;
-use trackdyn::timedomain::static_state::{static_state, StaticState};
+use trackdyn::timedomain::memory::Work;
+use trackdyn::timedomain::static_state::{static_state, StaticLoad, StaticState};
 
 #[derive(Debug, Args)]
 pub struct StaticArgs {
-    /// Run scenario (TOML with [mesh], [time], [[load]]).
+    /// Run scenario (TOML with [mesh], [time], [[load]] or [[vehicle]]).
     pub scenario: PathBuf,
     #[command(flatten)]
     pub output: super::floquet::OutputOptions,
@@ -188,11 +191,38 @@ fn table_two_rails(s: &StaticState) -> String {
     out
 }
 
-fn table(s: &StaticState) -> String {
-    if !s.right_rail_displacement.is_empty() {
-        return table_two_rails(s);
+/// One line per load and wheel of the state: what, where, on which rail, how large.
+fn loads_used(s: &StaticState) -> String {
+    let two_rails = !s.right_rail_displacement.is_empty();
+    let mut out = format!("loads used ({}, at t = 0):\n", s.loads.len());
+    for l in &s.loads {
+        out += &format!(
+            "  {} at x = {} m on {}: {:.3} kN\n",
+            l.label,
+            l.position,
+            rail_name(l, two_rails),
+            l.force * 1e-3
+        );
     }
-    let mut out = String::new();
+    out
+}
+
+/// The rail a load acts on, as the table says it.
+fn rail_name(l: &StaticLoad, two_rails: bool) -> &'static str {
+    match (two_rails, l.rail.as_str()) {
+        (false, _) => "the rail",
+        (true, "left") => "the left rail",
+        (true, "right") => "the right rail",
+        (true, _) => "each rail",
+    }
+}
+
+fn table(s: &StaticState) -> String {
+    let used = loads_used(s);
+    if !s.right_rail_displacement.is_empty() {
+        return used + &table_two_rails(s);
+    }
+    let mut out = used;
     let (peak_node, peak) =
         s.rail_displacement
             .iter()
@@ -261,6 +291,23 @@ fn table(s: &StaticState) -> String {
     out
 }
 
+/// The loads of the state: `[{"label", "x_m", "rail", "force_n"}]`, `rail` `"left"`, `"right"`
+/// or `"both"` on two rails and `null` on one.
+fn loads_json(s: &StaticState) -> serde_json::Value {
+    let two_rails = !s.right_rail_displacement.is_empty();
+    s.loads
+        .iter()
+        .map(|l| {
+            json!({
+                "label": l.label,
+                "x_m": l.position,
+                "rail": two_rails.then(|| l.rail.as_str()),
+                "force_n": l.force,
+            })
+        })
+        .collect()
+}
+
 pub fn execute(a: StaticArgs) -> CliResult {
     a.output.check_writable()?;
     let scenario = Scenario::from_file(&a.scenario)?;
@@ -271,9 +318,16 @@ pub fn execute(a: StaticArgs) -> CliResult {
             a.scenario.display()
         )));
     };
+    if spec.loads.is_empty() && spec.interaction.vehicles.is_empty() {
+        return Err(Failure::input(format!(
+            "{}: nothing to load: the scenario has neither a [[load]] nor a [[vehicle]] table              (`static` gives the track's deflection under its loads at t = 0 and its vehicles'              static wheel loads)",
+            a.scenario.display()
+        )));
+    }
     for w in &spec.warnings {
         eprintln!("warning: {w}");
     }
+    super::memory::refuse_beyond_available(&scenario, Work::Static)?;
     let state = static_state(&scenario.track, spec)?;
     let stem = a
         .scenario
@@ -287,6 +341,7 @@ pub fn execute(a: StaticArgs) -> CliResult {
         "sleeper_displacement_m": state.sleeper_displacement,
         "pad_force_n": state.pad_force,
         "ballast_force_n": state.ballast_force,
+        "loads": loads_json(&state),
     });
     if !state.right_rail_displacement.is_empty() {
         document["rails"] = json!(2);

@@ -15,6 +15,7 @@ pub mod pad;
 pub mod run;
 pub mod schema;
 pub mod supports;
+pub mod syntax;
 pub mod track;
 pub mod vehicles;
 
@@ -53,9 +54,20 @@ impl Scenario {
 
     /// Reads, parses and checks a scenario file.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
+        let bytes = std::fs::read(path).map_err(|e| Error::Parse {
             path: path.to_path_buf(),
             message: format!("cannot read the scenario file: {e}"),
+        })?;
+        // Binary content (a result file, an image) is named, never shown.
+        if let Some(message) = syntax::binary_content(&bytes) {
+            return Err(Error::Parse {
+                path: path.to_path_buf(),
+                message,
+            });
+        }
+        let text = String::from_utf8(bytes).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            message: format!("not a TOML scenario: {e}"),
         })?;
         Self::from_str(&text, path)
     }
@@ -66,7 +78,7 @@ impl Scenario {
     pub fn from_str(text: &str, path: &Path) -> Result<Self> {
         let doc = Document::parse(text, path)?;
         let in_file = |e: Error| match e {
-            Error::Parse { .. } => e,
+            Error::Parse { .. } | Error::MissingTable { .. } => e,
             other => Error::InFile {
                 path: path.to_path_buf(),
                 source: Box::new(doc.locate(other)),

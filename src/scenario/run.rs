@@ -149,7 +149,9 @@ pub fn read_run(
     if load_tables.is_empty() && vehicles.is_empty() {
         return Err(Error::MissingParameter {
             key: "load".into(),
-            allowed: "a time-domain run needs at least one [[load]] or [[vehicle]] table".into(),
+            allowed: "nothing to load: a time-domain run (and `trackdyn static`) needs at least \
+                      one [[load]] or [[vehicle]] table"
+                .into(),
         });
     }
     let loads: Vec<Load> = load_tables

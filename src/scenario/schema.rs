@@ -378,9 +378,14 @@ impl Document {
 
     /// Parses TOML text against `schema`.
     pub fn parse_with(text: &str, path: &Path, schema: Schema) -> Result<Document> {
-        let parse_error = |e: &dyn std::fmt::Display| Error::Parse {
+        // A file named other than `.toml` that fails to parse is most likely not a scenario.
+        let prefix = match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if !e.eq_ignore_ascii_case("toml") => "not a TOML scenario: ",
+            _ => "",
+        };
+        let parse_error = |e: &toml::de::Error| Error::Parse {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
+            message: super::syntax::syntax_error(text, e, prefix),
         };
         let root: Table = text.parse().map_err(|e| parse_error(&e))?;
         let spanned = toml::de::DeTable::parse(text).map_err(|e| parse_error(&e))?;

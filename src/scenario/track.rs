@@ -15,19 +15,16 @@ pub struct TrackParts {
     pub spans: Option<Vec<f64>>,
 }
 
-/// A table the scenario must have: a missing one is named with what it holds.
+/// A table the scenario must have: a missing one is an [`Error::MissingTable`] naming the
+/// file and what the table holds (no line: the table is nowhere in the file).
 pub fn required_table<'a>(root: &Reader<'a>, name: &str) -> Result<Reader<'a>> {
     root.table(name)?.ok_or_else(|| {
-        let meaning = root
-            .document()
-            .schema()
-            .table(name)
-            .map_or("", |t| t.meaning);
-        Error::MissingParameter {
-            key: name.to_string(),
-            allowed: format!(
-                "missing field `{name}`: a scenario needs the [{name}] table ({meaning})"
-            ),
+        let document = root.document();
+        let meaning = document.schema().table(name).map_or("", |t| t.meaning);
+        Error::MissingTable {
+            path: document.path().to_path_buf(),
+            table: name.to_string(),
+            meaning: meaning.to_string(),
         }
     })
 }

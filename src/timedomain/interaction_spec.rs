@@ -50,6 +50,21 @@ impl InteractionSpec {
         self.vehicles.is_empty() && self.supports.is_empty()
     }
 
+    /// The surface of each of `rails` rails (1 or 2), left then right: on two rails the
+    /// right rail's own where an irregularity names a rail, else the same surface on both.
+    pub fn rail_profiles(&self, rails: usize) -> Vec<RailProfile> {
+        match rails {
+            1 => vec![self.profile.clone()],
+            _ => {
+                let right = self.right_profile.clone();
+                vec![
+                    self.profile.clone(),
+                    right.unwrap_or_else(|| self.profile.clone()),
+                ]
+            }
+        }
+    }
+
     /// Total number of wheels of the per-rail vehicles (on two rails each is a wheelset of two
     /// contacts).
     pub fn wheel_count(&self) -> usize {
@@ -110,6 +125,30 @@ fn excitation_scales(
     scales
 }
 
+/// The part of `mesh` a wheel may use, for messages: `the usable interior x = a .. b m (the
+/// meshed track x = s .. e m minus its absorbing zones, L m at each end)`; `inner` [m] is the
+/// interior outside the absorbing zones.
+fn usable_interior(mesh: &Mesh, inner: (f64, f64)) -> String {
+    let (lo, hi) = inner;
+    let (start, end) = (mesh.start(), mesh.end());
+    let zones = if (lo - start - (end - hi)).abs() <= 1e-9 * (end - start).abs() {
+        format!("{} m at each end", short(lo - start))
+    } else {
+        format!("{} m and {} m", short(lo - start), short(end - hi))
+    };
+    format!(
+        "the usable interior x = {lo} .. {hi} m (the meshed track x = {start} .. {end} m minus \
+         its absorbing zones, {zones}, where the rail is damped to absorb the waves)"
+    )
+}
+
+/// `x` with at most 9 significant digits, trailing zeros dropped (`0.30000000000000004` ->
+/// `0.3`).
+fn short(x: f64) -> String {
+    let s = format!("{:.9e}", x);
+    s.parse::<f64>().map_or(s, |v| format!("{v}"))
+}
+
 /// Checks the vehicles of a run against its mesh and time stepping: every wheel on the track
 /// outside the absorbing zones (`inner`, [m]) from t = 0 to the end of the run (`duration`
 /// [s]), and at least [`MIN_STEPS_PER_LOAD_SCALE`] steps per excitation time scale (sleeper
@@ -135,11 +174,7 @@ pub fn validate(
         ));
     }
     let (lo, hi) = inner;
-    let range = format!(
-        "the meshed track spans [{}, {}] m, its interior outside the absorbing zones [{lo}, {hi}] m",
-        mesh.start(),
-        mesh.end()
-    );
+    let range = usable_interior(mesh, inner);
     for (v, setup) in spec.vehicles.iter().enumerate() {
         let key = format!("vehicle[{v}]");
         let vehicle = &setup.vehicle;
@@ -148,13 +183,21 @@ pub fn validate(
         let first_x = vehicle.wheel_position(0.0, 0.0);
         let last_x = vehicle.wheel_position(last, 0.0);
         if last_x < lo - 1e-9 || first_x > hi + 1e-9 {
+            let stand = if model.wheel_offsets.len() == 1 {
+                format!("the wheel stands at x = {first_x} m at t = 0")
+            } else {
+                format!(
+                    "the wheels stand at x = {last_x} .. {first_x} m at t = 0 (the vehicle is \
+                     {last} m long from first to last wheel)"
+                )
+            };
             return Err(Error::invalid(
                 &format!("{key}.start"),
                 vehicle.start,
                 &format!(
-                    "every wheel must start on the track: the wheels stand at [{last_x}, \
-                     {first_x}] m at t = 0 (the vehicle is {last} m long from first to last \
-                     wheel); {range}"
+                    "every wheel must start inside {range}: {stand}; a start from {} to {hi} m \
+                     keeps every wheel inside at t = 0",
+                    short(lo + last)
                 ),
             ));
         }
@@ -165,9 +208,10 @@ pub fn validate(
                 &format!("{key}.speed"),
                 vehicle.speed,
                 &format!(
-                    "the leading wheel leaves the track at t = {t_leave:.6} s (x = {hi} m), \
-                     before the end of the run at {duration} s: {range}; shorten time.duration \
-                     or lengthen the mesh"
+                    "the leading wheel leaves {range} at t = {t_leave:.6} s (x = {hi} m), \
+                     before the end of the run at {} s; shorten time.duration or lengthen the \
+                     mesh",
+                    short(duration)
                 ),
             ));
         }

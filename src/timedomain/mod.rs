@@ -10,6 +10,7 @@ use crate::error::Result;
 pub mod envelope;
 pub mod interaction;
 pub mod interaction_spec;
+pub mod memory;
 pub mod pad_preload;
 pub mod scenario;
 pub mod simulation;

@@ -218,7 +218,11 @@ impl RunSpec {
             .map_err(|e| e.renamed(&[("time_step", "step")]).within("time"))?;
         let mesh = self.mesh(track)?;
         self.mesh.absorbing.validate(mesh.start(), mesh.end())?;
-        self.support_line(track, &mesh)?;
+        // Zones and variations checked on the mesh (a uniform line has nothing to check and
+        // is not built: a check allocates nothing per sleeper before the memory estimate).
+        if self.supports != SupportSpec::default() {
+            self.support_line(track, &mesh)?;
+        }
         self.hanging_sleeper_indices(&mesh)?;
         let (inner_start, inner_end) = self.mesh.absorbing.interior(mesh.start(), mesh.end());
         let track_range = format!(

@@ -893,14 +893,7 @@ fn interaction(
     let stiffness = physical_with_branches.as_ref().unwrap_or(stiffness);
     let setups: Vec<SupportSetup> = supports.into_iter().map(|(_, s)| s).collect();
     // A surface per rail: the right rail's own when an irregularity names a rail.
-    let left = spec.interaction.profile.clone();
-    let profiles = match model.rail_count() {
-        1 => vec![left],
-        _ => {
-            let right = spec.interaction.right_profile.clone();
-            vec![left.clone(), right.unwrap_or(left)]
-        }
-    };
+    let profiles = spec.interaction.rail_profiles(model.rail_count());
     Interaction::on_rails(
         model,
         stiffness,

@@ -10,6 +10,12 @@
 //! nonlinear curve when no sleeper hangs ([`PadPreload::solve`], the state a run from the static
 //! state starts in); the pad forces are then forces beyond rest.
 //!
+//! Vehicles stand at their start positions with the static wheel loads of a run that starts
+//! from the static state: the state is that run's start itself
+//! ([`crate::timedomain::interaction::Interaction::start`] on the static model: each wheel's
+//! load by statics of its vehicle, on two rails corrected for a car that is not statically
+//! determinate on its wheels), and [`StaticState::loads`] lists every load and wheel used.
+//!
 //! A hanging sleeper's ballast is taken out of the linear track and becomes a unilateral
 //! contact ([`hanging_supports`]): compression `u_sleeper - gap`, force `k_b (u - gap)` when
 //! positive, never tension.
@@ -17,9 +23,11 @@
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
 use crate::fe::assemble::TrackModel;
-use crate::fe::loads::consistent_load;
+use crate::fe::loads::{consistent_load, LoadRail};
 use crate::linalg::ChainLayout;
-use crate::timedomain::interaction::{static_with_supports, StaticFailure, SupportSetup};
+use crate::timedomain::interaction::{
+    static_with_supports, Interaction, StaticFailure, SupportSetup,
+};
 use crate::timedomain::pad_preload::PadPreload;
 use crate::timedomain::scenario::RunSpec;
 use crate::track::Track;
@@ -53,6 +61,123 @@ pub struct StaticState {
     pub sleeper_roll: Vec<f64>,
     /// The hanging sleepers: (mesh index, gap [m], contact force [N]).
     pub hanging: Vec<(usize, f64, f64)>,
+    /// The loads the state is under: each `[[load]]` at t = 0, then each wheel of each vehicle
+    /// (on two rails each wheel of a wheelset on its own rail).
+    pub loads: Vec<StaticLoad>,
+}
+
+/// One load of a static state: a `[[load]]` at its position and force at t = 0, or a wheel
+/// with its static contact force.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticLoad {
+    /// What it is: `load[i]` (0-based, the scenario's order) or the wheel's label
+    /// (`vehicle[0] wheel 1`, on two rails `vehicle[0] wheel 1 left`).
+    pub label: String,
+    /// Position [m] at t = 0.
+    pub position: f64,
+    /// The rail it acts on: [`LoadRail::Both`] on one rail (its only rail) and for a
+    /// `[[load]]` on both rails of a two-rail track; a two-rail wheel's own rail.
+    pub rail: LoadRail,
+    /// Force on each rail it acts on [N], down (compression) positive: a wheel's static
+    /// contact force.
+    pub force: f64,
+}
+
+/// The track load vector [N, N m] of `spec`'s `[[load]]`s at t = 0 on `model` (each on the
+/// rail(s) it names on two rails), their total vertical force [N] and their list.
+fn loads_at_start(model: &TrackModel, spec: &RunSpec) -> Result<(Vec<f64>, f64, Vec<StaticLoad>)> {
+    let mut load = vec![0.0; model.dof_count()];
+    let mut total_load = 0.0;
+    let mut used = Vec::with_capacity(spec.loads.len());
+    let two_rails = model.rail_count() == 2;
+    let right = if two_rails { model.rail_offset(1) } else { 0 };
+    for (i, l) in spec.loads.iter().enumerate() {
+        let (x, f) = (l.position(0.0), l.force(0.0));
+        let (dofs, w) = consistent_load(&model.mesh, &model.section, x)
+            .map_err(|_| Error::invalid(&format!("load[{i}]"), x, "must stand on the track"))?;
+        if two_rails {
+            let factors = l.rail.factors();
+            for k in 0..4 {
+                load[dofs[k]] += factors[0] * f * w[k];
+                load[right + dofs[k]] += factors[1] * f * w[k];
+            }
+            total_load += (factors[0] + factors[1]) * f;
+        } else {
+            for k in 0..4 {
+                load[dofs[k]] += f * w[k];
+            }
+            total_load += f;
+        }
+        used.push(StaticLoad {
+            label: format!("load[{i}]"),
+            position: x,
+            rail: l.rail,
+            force: f,
+        });
+    }
+    Ok((load, total_load, used))
+}
+
+/// The start of a run with vehicles from the static state, on the static `model` under the
+/// `[[load]]`s' `load` [N, N m] with the unilateral `supports`.
+struct VehicleStart {
+    /// Track displacement [m, rad].
+    displacement: Vec<f64>,
+    /// The track's load vector [N, N m]: `load` plus the wheels' static loads at their
+    /// positions (minus the supports' forces).
+    force: Vec<f64>,
+    /// The supports' contact forces [N], compression positive.
+    support_forces: Vec<f64>,
+    /// Each wheel: label, position, rail and static contact force.
+    wheels: Vec<StaticLoad>,
+}
+
+/// The static start of `spec`'s vehicles on `model` (`None` without vehicles): the run's own
+/// [`Interaction::start`] from the static state, on the model's static stiffness, the
+/// profiles of the run's rails and its time step (which only the integrators built alongside
+/// need).
+fn vehicle_start(
+    model: &TrackModel,
+    spec: &RunSpec,
+    load: &[f64],
+    supports: &[SupportSetup],
+) -> Result<Option<VehicleStart>> {
+    if spec.interaction.vehicles.is_empty() {
+        return Ok(None);
+    }
+    let rails = model.rail_count();
+    let mut interaction = Interaction::on_rails(
+        model,
+        &model.stiffness,
+        spec.time.newmark(),
+        &spec.interaction.vehicles,
+        supports,
+        spec.interaction.rail_profiles(rails),
+    )?;
+    let (displacement, force) = interaction.start(model, load, true)?;
+    let n = interaction.wheel_count();
+    let wheels = interaction
+        .wheel_positions()
+        .zip(interaction.wheel_rails())
+        .zip(interaction.forces())
+        .enumerate()
+        .map(|(j, ((position, rail), &force))| StaticLoad {
+            label: interaction.wheel_label(j),
+            position,
+            rail: match (rails, rail) {
+                (1, _) => LoadRail::Both,
+                (_, 0) => LoadRail::Left,
+                _ => LoadRail::Right,
+            },
+            force,
+        })
+        .collect();
+    Ok(Some(VehicleStart {
+        displacement,
+        force,
+        support_forces: interaction.forces()[n..].to_vec(),
+        wheels,
+    }))
 }
 
 /// Takes the ballast of each sleeper in `sleepers` (mesh indices, with their gaps [m]) out of
@@ -163,7 +288,9 @@ pub fn run_supports(model: &mut TrackModel, spec: &RunSpec) -> Result<Vec<(usize
 }
 
 /// The static state of `spec`'s track (with its zones, variation and hanging sleepers) under
-/// its loads at t = 0.
+/// its loads at t = 0 and its vehicles' static wheel loads at their start positions (the
+/// start of a run from the static state, module docs). Errors: a load or wheel off the
+/// meshed track, a vehicle the run would refuse, a static state that does not converge.
 pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
     if track.rails == crate::track::Rails::Two {
         return static_state_two_rails(track, spec);
@@ -177,23 +304,20 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
         .zip(spec.hanging_sleepers.iter().map(|h| h.gap))
         .collect();
     let supports = hanging_supports(&mut model, &hanging)?;
-    let mut load = vec![0.0; model.dof_count()];
-    let mut total_load = 0.0;
-    for (i, l) in spec.loads.iter().enumerate() {
-        let (x, f) = (l.position(0.0), l.force(0.0));
-        let (dofs, w) = consistent_load(&mesh, &model.section, x)
-            .map_err(|_| Error::invalid(&format!("load[{i}]"), x, "must stand on the track"))?;
-        for k in 0..4 {
-            load[dofs[k]] += f * w[k];
-        }
-        total_load += f;
+    let (load, mut total_load, mut loads) = loads_at_start(&model, spec)?;
+    let vehicles = vehicle_start(&model, spec, &load, &supports)?;
+    if let Some(v) = &vehicles {
+        total_load += v.wheels.iter().map(|w| w.force).sum::<f64>();
+        loads.extend(v.wheels.iter().cloned());
     }
     // Pads with a static curve and no hanging sleeper: the state on the nonlinear curve, as a
     // run from the static state starts ([`crate::timedomain::pad_preload`]); pad forces are
-    // forces beyond rest.
+    // forces beyond rest. The wheels' static loads are in the load vector as the run's start
+    // places them.
     if let (Some(preload), true) = (&track.pad.preload, supports.is_empty()) {
         if let Some(at_rest) = preload.value {
-            let state = PadPreload::solve(&model, &preload.curve, at_rest, &load)?;
+            let load = vehicles.as_ref().map_or(&load, |v| &v.force);
+            let state = PadPreload::solve(&model, &preload.curve, at_rest, load)?;
             let u = &state.displacement;
             let sleeper_displacement: Vec<f64> =
                 (0..mesh.sleepers).map(|s| u[mesh.sleeper_dof(s)]).collect();
@@ -213,21 +337,25 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
                 right_pad_force: Vec::new(),
                 sleeper_roll: Vec::new(),
                 hanging: Vec::new(),
+                loads,
             });
         }
     }
-    let (u, forces) = static_with_supports(
-        &model.stiffness,
-        &ChainLayout::of_mesh(&mesh),
-        &load,
-        &supports,
-    )
-    .map_err(|e| match e {
-        StaticFailure::Contact(f) => Error::Numerical(format!(
-            "the hanging sleepers' static contact forces did not converge: {f:?}"
-        )),
-        StaticFailure::Other(e) => e,
-    })?;
+    let (u, forces) = match vehicles {
+        Some(v) => (v.displacement, v.support_forces),
+        None => static_with_supports(
+            &model.stiffness,
+            &ChainLayout::of_mesh(&mesh),
+            &load,
+            &supports,
+        )
+        .map_err(|e| match e {
+            StaticFailure::Contact(f) => Error::Numerical(format!(
+                "the hanging sleepers' static contact forces did not converge: {f:?}"
+            )),
+            StaticFailure::Other(e) => e,
+        })?,
+    };
     let rail: Vec<usize> = (0..mesh.sleepers)
         .map(|s| mesh.deflection_dof(mesh.sleeper_node(s)))
         .collect();
@@ -260,6 +388,7 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
             .zip(&forces)
             .map(|(&(s, gap), &f)| (s, gap, f))
             .collect(),
+        loads,
     })
 }
 
@@ -275,7 +404,8 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
 // ballast force.
 
 /// The static state of `spec`'s two-rail track (with its zones and variation) under its loads
-/// at t = 0: left rail, bounce and the left pad in the one-rail fields of [`StaticState`], the
+/// at t = 0 and its vehicles' static wheel loads (each wheelset a wheel on each rail, as a run
+/// from the static state starts): left rail, bounce and the left pad in the one-rail fields of [`StaticState`], the
 /// right rail, its pads and the roll in the two-rail ones. Hanging sleepers are refused on two
 /// rails (their unilateral ballast is a one-rail contact in this version: key
 /// `hanging_sleeper`).
@@ -298,26 +428,24 @@ pub fn static_state_two_rails(track: &Track, spec: &RunSpec) -> Result<StaticSta
         .ok_or_else(|| Error::Numerical("a two-rail track assembled as one rail".into()))?;
     let a = two.half_seat_distance;
     let right = model.rail_offset(1);
-    let mut load = vec![0.0; model.dof_count()];
-    let mut total_load = 0.0;
-    for (i, l) in spec.loads.iter().enumerate() {
-        let (x, f) = (l.position(0.0), l.force(0.0));
-        let factors = l.rail.factors();
-        let (dofs, w) = consistent_load(mesh, &model.section, x)
-            .map_err(|_| Error::invalid(&format!("load[{i}]"), x, "must stand on the track"))?;
-        for k in 0..4 {
-            load[dofs[k]] += factors[0] * f * w[k];
-            load[right + dofs[k]] += factors[1] * f * w[k];
+    let (load, mut total_load, mut loads) = loads_at_start(&model, spec)?;
+    let u = match vehicle_start(&model, spec, &load, &[])? {
+        Some(v) => {
+            total_load += v.wheels.iter().map(|w| w.force).sum::<f64>();
+            loads.extend(v.wheels);
+            v.displacement
         }
-        total_load += (factors[0] + factors[1]) * f;
-    }
-    let (u, _) = static_with_supports(&model.stiffness, &model.chain_layout(), &load, &[])
-        .map_err(|e| match e {
-            StaticFailure::Contact(f) => {
-                Error::Numerical(format!("a static solve without contacts reported {f:?}"))
-            }
-            StaticFailure::Other(e) => e,
-        })?;
+        None => {
+            static_with_supports(&model.stiffness, &model.chain_layout(), &load, &[])
+                .map_err(|e| match e {
+                    StaticFailure::Contact(f) => {
+                        Error::Numerical(format!("a static solve without contacts reported {f:?}"))
+                    }
+                    StaticFailure::Other(e) => e,
+                })?
+                .0
+        }
+    };
     let sleepers = 0..mesh.sleepers;
     let bounce: Vec<f64> = sleepers.clone().map(|s| u[model.bounce_dof(s)]).collect();
     let roll: Vec<f64> = sleepers
@@ -353,5 +481,6 @@ pub fn static_state_two_rails(track: &Track, spec: &RunSpec) -> Result<StaticSta
         sleeper_roll: roll,
         total_load,
         hanging: Vec::new(),
+        loads,
     })
 }
