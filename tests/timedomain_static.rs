@@ -13,6 +13,8 @@
 //! the issue's tolerance is 0.5 % against the Floquet static receptance (test at the end,
 //! enabled when the Floquet receptance lands).
 
+mod common;
+
 use nalgebra::{DMatrix, DVector};
 use trackdyn::fe::{AbsorbingZone, Mesh, TrackModel};
 use trackdyn::timedomain::simulation::static_deflection;
@@ -96,4 +98,144 @@ fn static_deflection_matches_floquet_static_receptance() {
             assert!(floquet.im.abs() < 1e-9 * floquet.re.abs());
         }
     }
+}
+
+// Issue 20, item 2: `trackdyn static` includes the vehicles.
+
+/// The track and run tables of `scenarios/dipped_joint_100kmh.toml` (its wheel: 900 kg
+/// unsprung mass, static_load 98.1 kN, starting at x = -6 m), without its vehicle, contact,
+/// irregularity and output tables; `two_rails` puts it on two rails (whole sleepers, 2.6 m
+/// long for their roll inertia).
+fn dipped_joint_track(two_rails: bool) -> String {
+    let text = common::scenario_text("dipped_joint_100kmh.toml");
+    let track = text.split("[[vehicle]]").next().unwrap().to_string();
+    if two_rails {
+        format!(
+            "[track]\nrails = 2\n{}",
+            common::replace(&track, "[sleeper]\n", "[sleeper]\nlength = 2.6\n")
+        )
+    } else {
+        track
+    }
+}
+
+/// `trackdyn static --json` of `text`, required to succeed.
+fn static_json(text: &str) -> serde_json::Value {
+    let o = common::cli::run(text, &["static"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    o.out_json().unwrap()
+}
+
+/// `static` of the scenario with its one wheel equals `static` of the same track under the
+/// equivalent `[[load]]`: the same position (the wheel's start, x = -6 m) and force, the
+/// static_load of 98.1 kN (docs/models/vehicle.md: `static_load` is the whole static wheel
+/// load, the unsprung mass's weight included; on two rails it is per wheel, each wheel of
+/// the wheelset on its rail, the load `rail = "both"`), on one and on two rails: every
+/// displacement and force of the JSON to 1e-12 of its peak (round-off: the same solve of
+/// the same load vector). The wheel's line of `loads` gives its position, rail and force.
+#[test]
+fn static_of_one_wheel_equals_static_of_its_static_load_on_one_and_two_rails() {
+    let wheel = "[[vehicle]]\nkind = \"wheel\"\nunsprung_mass = 900.0\nstatic_load = 98.1e3\n\
+                 speed = 27.7777778\nstart = -6.0\n[contact]\nmodel = \"hertz\"\n\
+                 wheel_radius = 0.46\n";
+    let load = "[[load]]\nkind = \"moving\"\nforce = 98.1e3\nspeed = 27.7777778\nstart = -6.0\n";
+    for two_rails in [false, true] {
+        let track = dipped_joint_track(two_rails);
+        let with_wheel = static_json(&format!("{track}\n{wheel}"));
+        let with_load = static_json(&format!("{track}\n{load}"));
+        let mut fields = vec![
+            "rail_displacement_m",
+            "sleeper_displacement_m",
+            "pad_force_n",
+            "ballast_force_n",
+        ];
+        if two_rails {
+            fields.extend([
+                "right_rail_displacement_m",
+                "right_pad_force_n",
+                "sleeper_roll_rad",
+            ]);
+        }
+        for field in fields {
+            let a: Vec<f64> = serde_json::from_value(with_wheel[field].clone()).unwrap();
+            let b: Vec<f64> = serde_json::from_value(with_load[field].clone()).unwrap();
+            assert_eq!(a.len(), b.len(), "{field}");
+            let peak = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            println!(
+                "rails = {}: {field}: |wheel - load| {worst:.2e} of {peak:.4e}",
+                1 + two_rails as usize
+            );
+            assert!(peak > 0.0, "{field}: nothing loaded");
+            assert!(worst <= 1e-12 * peak, "{field}: {worst:e} of {peak:e}");
+        }
+        let loads = with_wheel["loads"].as_array().unwrap();
+        let rails: &[&str] = if two_rails { &["left", "right"] } else { &[""] };
+        assert_eq!(loads.len(), rails.len(), "{loads:?}");
+        for (l, rail) in loads.iter().zip(rails) {
+            assert_eq!(l["x_m"], -6.0, "{l}");
+            assert!(
+                (l["force_n"].as_f64().unwrap() / 98.1e3 - 1.0).abs() < 1e-12,
+                "{l}"
+            );
+            if two_rails {
+                assert_eq!(l["rail"], *rail, "{l}");
+                assert_eq!(l["label"], format!("vehicle[0] wheel 1 {rail}"), "{l}");
+            } else {
+                assert!(l["rail"].is_null(), "{l}");
+                assert_eq!(l["label"], "vehicle[0] wheel 1", "{l}");
+            }
+        }
+        let load = &with_load["loads"][0];
+        assert_eq!(load["label"], "load[0]");
+        assert_eq!(load["force_n"], 98.1e3);
+    }
+}
+
+/// The table of `static` says which loads it used, one line per wheel (position, rail,
+/// force in kN), and the total is that of the wheels: a two-axle car of
+/// `scenarios/car_iso3095_roughness.toml` on two rails (sleepers without roll) stands on
+/// eight wheels.
+#[test]
+fn static_lists_the_wheels_it_loads_the_track_with() {
+    let text = common::replace(
+        &format!(
+            "[track]\nrails = 2\n{}",
+            common::scenario_text("car_iso3095_roughness.toml")
+        ),
+        "[sleeper]\n",
+        "[sleeper]\nroll = false\n",
+    );
+    let o = common::cli::run(&text, &["static"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let doc = o.out_json().unwrap();
+    let loads = doc["loads"].as_array().unwrap();
+    assert_eq!(loads.len(), 8, "{loads:?}");
+    let total: f64 = loads.iter().map(|l| l["force_n"].as_f64().unwrap()).sum();
+    let ballast: f64 = serde_json::from_value::<Vec<f64>>(doc["ballast_force_n"].clone())
+        .unwrap()
+        .iter()
+        .sum();
+    println!("{total} N on the wheels, {ballast} N on the ballast");
+    assert!((ballast / total - 1.0).abs() < 1e-9, "{ballast} {total}");
+    let table = &o.stdout;
+    println!("{table}");
+    assert!(table.starts_with("loads used (8, at t = 0):\n"), "{table}");
+    for l in loads {
+        let line = format!(
+            "  {} at x = {} m on the {} rail: {:.3} kN\n",
+            l["label"].as_str().unwrap(),
+            l["x_m"].as_f64().unwrap(),
+            l["rail"].as_str().unwrap(),
+            l["force_n"].as_f64().unwrap() * 1e-3
+        );
+        assert!(table.contains(&line), "{line:?} not in {table}");
+    }
+    assert!(
+        table.contains(&format!("total load {:.3} kN (both rails)", total * 1e-3)),
+        "{table}"
+    );
 }

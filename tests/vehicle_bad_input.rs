@@ -242,3 +242,23 @@ fn keys_of_another_kind_and_stray_tables_are_refused() {
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(o.stderr.contains("vehicle"), "{}", o.stderr);
 }
+
+/// A vehicle whose last wheel starts in an absorbing zone (the car is 6 m long from first to
+/// last wheel, bogie spacing 4.2 m plus wheelbase 1.8 m: start -1.0 puts its wheels at
+/// x = -7 .. -1 m, the zone beginning at -6 m) is refused naming the usable interior: the 24 m mesh (41 sleepers,
+/// 0.6 m) minus its 6 m absorbing zones is x = -6 .. 6 m, and a start from 0 to 6 m keeps
+/// every wheel inside.
+#[test]
+fn a_vehicle_start_outside_the_usable_interior_names_the_interior() {
+    rejected(
+        "start = 3.0",
+        "start = -1.0",
+        &[
+            "vehicle[0].start",
+            "the usable interior x = -6 .. 6 m",
+            "the meshed track x = -12 .. 12 m minus its absorbing zones, 6 m at each end",
+            "the wheels stand at x = -7 .. -1 m",
+            "a start from 0 to 6 m keeps every wheel inside",
+        ],
+    );
+}

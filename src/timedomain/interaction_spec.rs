@@ -208,9 +208,9 @@ pub fn validate(
                 &format!("{key}.speed"),
                 vehicle.speed,
                 &format!(
-                    "the leading wheel leaves {range} at t = {t_leave:.6} s (x = {hi} m), \
-                     before the end of the run at {} s; shorten time.duration or lengthen the \
-                     mesh",
+                    "the leading wheel leaves the track at t = {t_leave:.6} s (x = {hi} m, \
+                     the end of {range}), before the end of the run at {} s; shorten \
+                     time.duration or lengthen the mesh",
                     short(duration)
                 ),
             ));
