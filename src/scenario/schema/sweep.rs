@@ -108,7 +108,8 @@ static KEYS: &[KeyDecl] = &[
         "name",
         ValueKind::TextList,
         DefaultValue::Required,
-        "the metrics collected from each run, the summary's columns (NAME or NAME@POSITION)",
+        "the metrics collected from each run, the summary's columns (NAME, or NAME@VALUE: a probe \
+         or sleeper position [m], a wheel number or a frequency [Hz]; docs/sweeps.md lists them)",
     ),
     key(
         "sweep",
