@@ -27,6 +27,8 @@ pub struct FeReceptanceArgs {
     #[command(flatten)]
     pub range: super::floquet::Range,
     #[command(flatten)]
+    pub scale: super::floquet::ScaleOption,
+    #[command(flatten)]
     pub output: super::floquet::OutputOptions,
 }
 
@@ -101,7 +103,7 @@ pub fn execute(a: FeReceptanceArgs) -> CliResult {
         json,
         report::receptance_table(&sweep),
         vec![(
-            report::receptance_figure(&sweep, &title),
+            report::receptance_figure(&sweep, &title, a.scale.scale()),
             format!("{stem}_fe_receptance"),
         )],
     )

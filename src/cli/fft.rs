@@ -25,6 +25,8 @@ pub struct FftArgs {
     #[arg(long, default_value_t = 1)]
     pub padding: usize,
     #[command(flatten)]
+    pub scale: super::floquet::ScaleOption,
+    #[command(flatten)]
     pub output: super::floquet::OutputOptions,
 }
 
@@ -107,11 +109,11 @@ pub fn execute(a: FftArgs) -> CliResult {
         r.tail_ratio,
         report::receptance_table(&sweep)
     );
-    let figure = report::receptance_figure(&sweep, &title);
-    super::floquet::finish(
-        &a.output,
-        value,
-        table,
-        vec![(figure, "fft_receptance".into())],
-    )
+    let figure = report::receptance_figure(&sweep, &title, a.scale.scale());
+    // Named after the result file, as the run's own plots are.
+    let stem = format!(
+        "{}_fft_receptance",
+        trackdyn::output::run_plots::plot_name(&a.result)
+    );
+    super::floquet::finish(&a.output, value, table, vec![(figure, stem)])
 }

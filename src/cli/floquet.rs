@@ -113,6 +113,24 @@ pub struct ReceptanceArgs {
     pub sleeper: Option<i64>,
     #[command(flatten)]
     pub rail: RailOption,
+    #[command(flatten)]
+    pub scale: ScaleOption,
+}
+
+/// How a receptance is plotted.
+#[derive(Debug, Args)]
+pub struct ScaleOption {
+    /// Plot log10 |H| [m/N] against a linear frequency axis (the older view) instead of
+    /// 20 log10 |H| [dB re 1 m/N] against a logarithmic one.
+    #[arg(long)]
+    pub linear: bool,
+}
+
+impl ScaleOption {
+    /// The plot scale the option asks for.
+    pub fn scale(&self) -> report::ReceptanceScale {
+        report::ReceptanceScale::from_linear_flag(self.linear)
+    }
 }
 
 /// Which rails the force acts on (two-rail tracks).
@@ -357,8 +375,9 @@ pub fn bands(a: BandsArgs) -> CliResult {
             .map(|f| floquet::dispersion(&f.problem.undamped(), &grid).map(|d| (f.motion, d)))
             .collect::<Result<Vec<_>, _>>()?;
         figures.push((
-            track_report::dispersion_figure(
+            track_report::bands_figure(
                 &d,
+                &bands,
                 &format!("{} (undamped)", stem_of(&a.common.scenario)),
             ),
             format!("{}_bands", stem_of(&a.common.scenario)),
@@ -451,7 +470,7 @@ pub fn receptance(a: ReceptanceArgs) -> CliResult {
         "{} force{loaded} at x = {force_x} m, rail at x = {response_x} m, sleeper {sleeper}",
         stem_of(&a.common.scenario)
     );
-    let fig = track_report::receptance_figure(&sweep, &title);
+    let fig = track_report::receptance_figure(&sweep, &title, a.scale.scale());
     let stem = format!("{}_receptance", stem_of(&a.common.scenario));
     finish(
         &a.common.output,

@@ -23,13 +23,15 @@ use super::{CliResult, Failure};
 pub struct RunArgs {
     /// Run scenario file (TOML).
     pub scenario: PathBuf,
-    /// Result file (HDF5); overrides `[output] file` of the scenario.
+    /// Result file (HDF5); overrides `[output] file` of the scenario. Both are taken from the
+    /// working directory when relative, as `--plot` is.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Replace an existing result file and existing plot files.
     #[arg(long)]
     pub force: bool,
-    /// Also write plots (PNG and SVG) of the result into this folder.
+    /// Also write plots (PNG and SVG) of the result into this folder, named after the result
+    /// file (`NAME.h5` gives `NAME_probes.png`, ...): runs of other names share a folder.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// No progress bar (errors and the one-line summary are still printed).
@@ -73,10 +75,6 @@ pub type RunFn = Box<
 pub struct Prepared {
     /// What the scenario asks to record (`[output]`); `file` may be overridden by `--out`.
     pub output: OutputSettings,
-    /// Number of loads of the scenario (names the plot files checked before the run).
-    pub load_count: usize,
-    /// Whether a load moves (a deflection-bowl plot is written).
-    pub moving_load: bool,
     /// The checkpoints of the run (`--checkpoint-every`, `--resume`); `None`: none.
     pub checkpoint: Option<CheckpointPlan>,
     /// Runs the simulation.
@@ -108,8 +106,6 @@ fn simulate(args: &RunArgs) -> Result<Prepared, Failure> {
     }
     Ok(Prepared {
         output: spec.output.clone(),
-        load_count: spec.loads.len(),
-        moving_load: spec.loads.iter().any(|l| l.travels()),
         checkpoint: plan,
         run: Box::new(move |recorder, progress, cancel| {
             simulation.run_resumable(resume.as_ref(), every, recorder, progress, cancel)
@@ -206,21 +202,12 @@ pub fn run_prepared(
     let cancel = &interrupt.cancel;
     let Prepared {
         output,
-        load_count,
-        moving_load,
         checkpoint,
         run,
     } = prepared;
     let file = args.out.clone().unwrap_or_else(|| output.file.clone());
     if let Some(dir) = &args.plot {
-        run_plots::check_plots_writable(
-            dir,
-            output.probes.len(),
-            load_count,
-            moving_load,
-            output.snapshot_times.len(),
-            args.force,
-        )?;
+        run_plots::check_plots_writable(dir, &file, args.force)?;
     }
     let bar = progress_bar(args.quiet);
     let mut length = 0;
@@ -359,8 +346,6 @@ mod tests {
         let flag = Rc::clone(&started);
         let p = Prepared {
             output: settings(file, &run),
-            load_count: run.loads,
-            moving_load: true,
             checkpoint: None,
             run: Box::new(move |recorder, progress, cancel| {
                 flag.set(true);
@@ -437,7 +422,7 @@ mod tests {
 
         let plots = dir.path().join("plots");
         std::fs::create_dir(&plots).unwrap();
-        std::fs::write(plots.join("probes.svg"), b"old").unwrap();
+        std::fs::write(plots.join("new_probes.svg"), b"old").unwrap();
         let mut a = args(dir.path());
         a.out = Some(dir.path().join("new.h5"));
         a.plot = Some(plots.clone());
@@ -450,7 +435,7 @@ mod tests {
         a.force = true;
         let (p, _) = prepared(&file, SyntheticRun::default());
         run_prepared(&a, p, &Interrupt::default()).unwrap();
-        assert_ne!(std::fs::read(plots.join("probes.svg")).unwrap(), b"old");
+        assert_ne!(std::fs::read(plots.join("new_probes.svg")).unwrap(), b"old");
     }
 
     #[test]
@@ -493,8 +478,6 @@ mod tests {
             let layout = run.layout();
             let p = Prepared {
                 output: settings(&file, &run),
-                load_count: run.loads,
-                moving_load: true,
                 checkpoint: None,
                 run: Box::new(move |recorder, _, _| {
                     recorder.begin(&layout)?;
@@ -508,8 +491,6 @@ mod tests {
         // A run that returns without calling `finish` is a failure, not a silent success.
         let p = Prepared {
             output: settings(&file, &run),
-            load_count: run.loads,
-            moving_load: true,
             checkpoint: None,
             run: Box::new(|_, _, _| {
                 Ok(RunSummary {

@@ -5,7 +5,29 @@ use serde_json::{json, Value};
 
 use crate::decay_rate::{iso3095_vertical_limit, DecayRates, ISO3095_VERTICAL_LOWER_LIMIT};
 use crate::floquet::RailLoad;
-use crate::output::plot::{Figure, Panel, Series};
+use crate::output::plot::{format_log_value, Figure, Panel, Series, Ticks};
+
+/// Ticks of a frequency axis at the nominal one-third-octave band centres (IEC 61260):
+/// labelled at the octave centres (31.5, 63, 125, 250, 500, 1000, 2000 ... Hz), the other
+/// band centres as fainter lines; placed at the nominal values, where a banded result's
+/// points are.
+pub fn band_centre_ticks() -> Ticks {
+    let mut ticks = Ticks::default();
+    for (i, band) in crate::decay_rate::third_octave_bands(0.0, f64::INFINITY)
+        .iter()
+        .enumerate()
+    {
+        // Index 30 is the 1 kHz band; octave centres are every third band from it.
+        if (i as i64 - 30).rem_euclid(3) == 0 {
+            ticks
+                .major
+                .push((band.nominal_hz, format_log_value(band.nominal_hz)));
+        } else {
+            ticks.minor.push(band.nominal_hz);
+        }
+    }
+    ticks
+}
 
 /// What a decay-rate result holds.
 #[derive(Debug, Clone)]
@@ -138,7 +160,8 @@ pub fn table(s: &Summary) -> String {
 }
 
 /// Decay rate and wave decay against frequency on log axes, with the ISO 3095 vertical lower
-/// limits and the grid's floor.
+/// limits and the grid's floor; frequency ticks at the nominal band centres
+/// ([`band_centre_ticks`]), decay ticks at plain dB/m values (0.1, 0.2, 0.5, 1, 2 ...).
 pub fn figure(s: &Summary, title: &str) -> Figure {
     let r = s.rates;
     let f = &r.frequency_hz;
@@ -206,6 +229,32 @@ pub fn figure(s: &Summary, title: &str) -> Figure {
     }]);
     fig.log_x = true;
     fig.log_y = true;
+    fig.x_ticks = Some(band_centre_ticks());
     fig.panel_height = 560;
     fig
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frequency_ticks_are_the_nominal_octave_centres() {
+        // IEC 61260 nominal octave centres: 31.5, 63, 125, 250, 500, 1000, 2000, 4000 Hz.
+        let ticks = band_centre_ticks();
+        let labels: Vec<&str> = ticks
+            .major
+            .iter()
+            .filter(|(f, _)| (30.0..5000.0).contains(f))
+            .map(|(_, l)| l.as_str())
+            .collect();
+        assert_eq!(
+            labels,
+            ["31.5", "63", "125", "250", "500", "1000", "2000", "4000"]
+        );
+        // The other band centres are grid lines: 50, 80, 100, 160 ... Hz.
+        for f in [50.0, 80.0, 100.0, 160.0, 200.0, 315.0] {
+            assert!(ticks.minor.contains(&f), "{f}");
+        }
+    }
 }

@@ -1,4 +1,4 @@
-//! The plot of a run's per-sleeper envelopes along the track (`envelopes.png`, `.svg`): the
+//! The plot of a run's per-sleeper envelopes along the track (`NAME_envelopes.png`, `.svg`): the
 //! largest and smallest pad and ballast force and sleeper displacement of every sleeper over
 //! the run, and, where the supports vary, the ballast and pad stiffness of each sleeper.
 
@@ -175,13 +175,17 @@ pub fn envelope_figure(data: &EnvelopeData) -> Figure {
     fig
 }
 
-/// Writes `envelopes.png` and `.svg` of the result file `path` into `dir` when the file has
+/// Writes `NAME_envelopes.png` and `.svg` (`name`: the run's plot name) of the result file
+/// `path` into `dir` when the file has
 /// envelopes; returns the files written.
-pub fn plot_envelopes(path: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
+pub fn plot_envelopes(path: &Path, dir: &Path, name: &str, force: bool) -> Result<Vec<PathBuf>> {
     match read_envelopes(path)? {
-        Some(data) if !data.x.is_empty() => {
-            write_figure(&envelope_figure(&data), dir, ENVELOPE_STEM, force)
-        }
+        Some(data) if !data.x.is_empty() => write_figure(
+            &envelope_figure(&data),
+            dir,
+            &format!("{name}_{ENVELOPE_STEM}"),
+            force,
+        ),
         _ => Ok(Vec::new()),
     }
 }

@@ -213,19 +213,68 @@ pub fn unwrapped_phase_deg(v: &[C64]) -> Vec<f64> {
     out
 }
 
-/// Receptance plots: |H| (log10), phase and dynamic stiffness |1/H|, rail and sleeper.
-pub fn receptance_figure(r: &ReceptanceSweep, title: &str) -> Figure {
+/// How a receptance plot shows frequency and magnitude.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReceptanceScale {
+    /// `20 log10 |H|` [dB re 1 m/N] against a logarithmic frequency axis (as the validation
+    /// report): the report-ready view, and the default.
+    #[default]
+    Decibel,
+    /// `log10 |H|` [m/N] against a linear frequency axis (`--linear`: the older view).
+    Linear,
+}
+
+impl ReceptanceScale {
+    /// `--linear` given: [`ReceptanceScale::Linear`], else [`ReceptanceScale::Decibel`].
+    pub fn from_linear_flag(linear: bool) -> Self {
+        if linear {
+            ReceptanceScale::Linear
+        } else {
+            ReceptanceScale::Decibel
+        }
+    }
+
+    /// The plotted magnitude of a receptance `h` [m/N] (or [rad/N]).
+    pub fn magnitude(self, h: C64) -> f64 {
+        match self {
+            ReceptanceScale::Decibel => 20.0 * h.norm().log10(),
+            ReceptanceScale::Linear => h.norm().log10(),
+        }
+    }
+
+    /// The magnitude axis label for a receptance in `unit` (`m/N`, `rad/N`) of `what` (`H`).
+    pub fn magnitude_label(self, what: &str, unit: &str) -> String {
+        match self {
+            ReceptanceScale::Decibel => format!("20 log10 |{what}| [dB re 1 {unit}]"),
+            ReceptanceScale::Linear => format!("log10 |{what}| [{unit}]"),
+        }
+    }
+
+    /// Whether the frequency axis is logarithmic.
+    pub fn log_frequency(self) -> bool {
+        self == ReceptanceScale::Decibel
+    }
+}
+
+/// Receptance plots: |H| (in dB re 1 m/N on a log frequency axis, or log10 on a linear one:
+/// `scale`), phase and dynamic stiffness |1/H|, rail and sleeper. A log frequency axis starts
+/// at the first frequency above 0.
+pub fn receptance_figure(r: &ReceptanceSweep, title: &str, scale: ReceptanceScale) -> Figure {
     let f = &r.frequency_hz;
     let map = |v: &[C64], g: &dyn Fn(C64) -> f64| v.iter().map(|c| g(*c)).collect::<Vec<_>>();
     let stiffness = stiffness_unit(max_abs(r.rail.iter().map(|c| 1.0 / c.norm())));
-    Figure::new(vec![
+    let mut fig = Figure::new(vec![
         Panel {
             title: format!("{title}: receptance magnitude"),
             x_label: "frequency [Hz]".into(),
-            y_label: "log10 |H| [m/N]".into(),
+            y_label: scale.magnitude_label("H", "m/N"),
             series: vec![
-                Series::line("rail", f.clone(), map(&r.rail, &|c| c.norm().log10())),
-                Series::line("sleeper", f.clone(), map(&r.sleeper, &|c| c.norm().log10())),
+                Series::line("rail", f.clone(), map(&r.rail, &|c| scale.magnitude(c))),
+                Series::line(
+                    "sleeper",
+                    f.clone(),
+                    map(&r.sleeper, &|c| scale.magnitude(c)),
+                ),
             ],
             y_range: None,
         },
@@ -250,7 +299,9 @@ pub fn receptance_figure(r: &ReceptanceSweep, title: &str) -> Figure {
             )],
             y_range: None,
         },
-    ])
+    ]);
+    fig.log_x = scale.log_frequency();
+    fig
 }
 
 /// Fig. 2-style panels: rail line and sleeper markers at t = 0, T/8, T/4, 3T/8.
@@ -380,15 +431,24 @@ pub fn pad_study_figure_of(study: &PadStudy, name: &str) -> Figure {
             ),
         );
     }
+    // Curves that coincide (a pad saturated at low temperature, or preloads alike) must not
+    // hide each other: each is drawn narrower than the one before, every other one dashed.
+    let n = study.values.len();
     let curves = |g: &dyn Fn(&C64) -> f64, rows: &[Vec<C64>]| -> Vec<Series> {
         rows.iter()
             .enumerate()
             .map(|(i, row)| {
-                Series::line(
+                let series = Series::line(
                     value_label(study, i),
                     f.clone(),
                     row.iter().map(g).collect(),
                 )
+                .with_width(overlay_width(i, n));
+                if i % 2 == 1 {
+                    series.with_dashes()
+                } else {
+                    series
+                }
             })
             .collect()
     };
@@ -428,6 +488,12 @@ pub fn pad_study_figure_of(study: &PadStudy, name: &str) -> Figure {
     ]);
     fig.panel_height = 340;
     fig
+}
+
+/// Line width [px] of curve `i` of `n` drawn over each other: 2 px for the last, 1 px more for
+/// each before it (at most 6 px), so that a curve under a later one shows at its sides.
+pub fn overlay_width(i: usize, n: usize) -> u32 {
+    2 + (n.saturating_sub(i + 1)).min(4) as u32
 }
 
 /// Band edges of the undamped track against the varied pad value, one line per edge
@@ -515,5 +581,50 @@ fn plain(v: f64) -> String {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s
+    }
+}
+
+#[cfg(test)]
+mod scale_tests {
+    use super::*;
+    use crate::output::plot::x_axis_range;
+
+    fn sweep_from_zero() -> ReceptanceSweep {
+        // 0, 10, ..., 100 Hz; |H| = 1e-9 m/N: -180 dB re 1 m/N.
+        let f: Vec<f64> = (0..=10).map(|i| 10.0 * i as f64).collect();
+        let h = vec![C64::new(1e-9, 0.0); f.len()];
+        ReceptanceSweep {
+            frequency_hz: f,
+            rail: h.clone(),
+            sleeper: h,
+        }
+    }
+
+    #[test]
+    fn receptance_plots_are_in_decibels_on_a_log_axis_unless_linear_is_asked() {
+        let r = sweep_from_zero();
+        let db = receptance_figure(&r, "t", ReceptanceScale::from_linear_flag(false));
+        assert!(db.log_x);
+        assert_eq!(db.panels[0].y_label, "20 log10 |H| [dB re 1 m/N]");
+        assert!((db.panels[0].series[0].y[3] + 180.0).abs() < 1e-9);
+        // A log axis starts at the first line above 0 Hz.
+        assert_eq!(x_axis_range(&db.panels[0], db.log_x), Some((10.0, 100.0)));
+
+        let linear = receptance_figure(&r, "t", ReceptanceScale::from_linear_flag(true));
+        assert!(!linear.log_x);
+        assert_eq!(linear.panels[0].y_label, "log10 |H| [m/N]");
+        assert!((linear.panels[0].series[0].y[3] + 9.0).abs() < 1e-9);
+        assert_eq!(
+            x_axis_range(&linear.panels[0], linear.log_x),
+            Some((0.0, 100.0))
+        );
+    }
+
+    #[test]
+    fn overlaid_study_curves_narrow_from_first_to_last() {
+        // Four temperatures: 5, 4, 3, 2 px; the last is the 2 px of any line.
+        let widths: Vec<u32> = (0..4).map(|i| overlay_width(i, 4)).collect();
+        assert_eq!(widths, [5, 4, 3, 2]);
+        assert_eq!(overlay_width(0, 1), 2);
     }
 }

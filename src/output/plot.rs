@@ -35,6 +35,20 @@ pub enum Style {
     Markers,
     /// A solid line with filled circles at the points.
     LineMarkers,
+    /// Shaded spans of the x axis, the whole height of the panel: `x` holds the spans' ends
+    /// in pairs (`[lo0, hi0, lo1, hi1, ...]`); `y` is not used (e.g. a track's stop bands).
+    Spans,
+    /// Vertical lines the whole height of the panel at the `x` values; `y` is not used (e.g.
+    /// band edges).
+    Verticals,
+}
+
+impl Style {
+    /// Whether the series is drawn from its points (a line or markers), not across the
+    /// whole panel (spans, verticals): only curves set the axis ranges.
+    pub fn is_curve(self) -> bool {
+        !matches!(self, Style::Spans | Style::Verticals)
+    }
 }
 
 /// One curve.
@@ -51,6 +65,10 @@ pub struct Series {
     /// Index into the colour cycle; `None`: the series' position in its panel. Set it to keep
     /// one colour per object (e.g. per probe) across panels that do not draw every object.
     pub colour: Option<usize>,
+    /// Line width [px]; `None`: 2 px (1 px for a line denser than half the pixels across).
+    pub width: Option<u32>,
+    /// A dashed line (so that a curve drawn over another leaves it visible).
+    pub dashed: bool,
 }
 
 impl Series {
@@ -62,6 +80,8 @@ impl Series {
             y,
             style: Style::Line,
             colour: None,
+            width: None,
+            dashed: false,
         }
     }
     /// A line with markers at the points.
@@ -72,6 +92,8 @@ impl Series {
             y,
             style: Style::LineMarkers,
             colour: None,
+            width: None,
+            dashed: false,
         }
     }
     /// Markers.
@@ -82,7 +104,43 @@ impl Series {
             y,
             style: Style::Markers,
             colour: None,
+            width: None,
+            dashed: false,
         }
+    }
+    /// Shaded spans `[lo, hi]` of the x axis (see [`Style::Spans`]).
+    pub fn spans(label: impl Into<String>, spans: &[[f64; 2]]) -> Self {
+        Series {
+            label: label.into(),
+            x: spans.iter().flatten().copied().collect(),
+            y: Vec::new(),
+            style: Style::Spans,
+            colour: None,
+            width: None,
+            dashed: false,
+        }
+    }
+    /// Vertical lines at `x` (see [`Style::Verticals`]).
+    pub fn verticals(label: impl Into<String>, x: Vec<f64>) -> Self {
+        Series {
+            label: label.into(),
+            x,
+            y: Vec::new(),
+            style: Style::Verticals,
+            colour: None,
+            width: None,
+            dashed: false,
+        }
+    }
+    /// The same series drawn `width` px wide.
+    pub fn with_width(mut self, width: u32) -> Self {
+        self.width = Some(width);
+        self
+    }
+    /// The same series dashed.
+    pub fn with_dashes(mut self) -> Self {
+        self.dashed = true;
+        self
     }
     /// The same series drawn in colour `index` of the cycle.
     pub fn with_colour(mut self, index: usize) -> Self {
@@ -121,6 +179,79 @@ pub struct Figure {
     pub log_x: bool,
     /// Logarithmic y axis (values <= 0 are not drawn); ticks show the values.
     pub log_y: bool,
+    /// The ticks of the x axis (in data units, also on a log axis); `None`: chosen from the
+    /// range (on a log axis 1, 2, 5 times the powers of ten, [`log_ticks`]).
+    pub x_ticks: Option<Ticks>,
+    /// The ticks of the y axis, as `x_ticks`.
+    pub y_ticks: Option<Ticks>,
+}
+
+/// Ticks of an axis, in data units.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Ticks {
+    /// Labelled ticks with a grid line: value and label.
+    pub major: Vec<(f64, String)>,
+    /// Unlabelled fainter grid lines.
+    pub minor: Vec<f64>,
+}
+
+/// Ticks of a logarithmic axis over `[lo, hi]` (both > 0): labelled at 1, 2 and 5 times the
+/// powers of ten (every digit over less than about a decade, the powers of ten alone over
+/// more than five), with the other digits as fainter lines; labels are plain numbers (0.05,
+/// 20, 2000; 1e6 beyond 1e5 and below 1e-3).
+pub fn log_ticks(lo: f64, hi: f64) -> Ticks {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return Ticks::default();
+    }
+    let decades = (hi / lo).log10();
+    let labelled: &[f64] = if decades > 5.0 {
+        &[1.0]
+    } else if decades > 1.3 {
+        &[1.0, 2.0, 5.0]
+    } else {
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    };
+    let mut ticks = Ticks::default();
+    let inside = |v: f64| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9);
+    for k in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
+        let decade = 10f64.powi(k);
+        for digit in 1..=9 {
+            let v = digit as f64 * decade;
+            if !inside(v) {
+                continue;
+            }
+            if labelled.contains(&(digit as f64)) {
+                ticks.major.push((v, format_log_value(v)));
+            } else if decades <= 5.0 || digit == 1 {
+                ticks.minor.push(v);
+            }
+        }
+    }
+    ticks
+}
+
+/// A tick value of a log axis as a plain number: `0.05`, `20`, `2000`; `1e6` outside
+/// [1e-3, 1e5].
+pub fn format_log_value(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() {
+        return format!("{v}");
+    }
+    if !(1e-3..1e5 + 1.0).contains(&a) {
+        let exponent = a.log10().floor() as i32;
+        let mantissa = v / 10f64.powi(exponent);
+        return format!("{}e{exponent}", trim_zeros(&format!("{mantissa:.2}")));
+    }
+    let decimals = (-(a.log10().floor() as i32)).clamp(0, 6) as usize + 1;
+    trim_zeros(&format!("{v:.decimals$}"))
+}
+
+fn trim_zeros(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
 }
 
 impl Figure {
@@ -133,6 +264,8 @@ impl Figure {
             shared_y: false,
             log_x: false,
             log_y: false,
+            x_ticks: None,
+            y_ticks: None,
         }
     }
 }
@@ -289,9 +422,29 @@ fn widened((lo, hi): (f64, f64), fraction: f64) -> (f64, f64) {
 }
 
 fn panel_y_range(panel: &Panel) -> Option<(f64, f64)> {
-    panel
-        .y_range
-        .or_else(|| data_range(panel.series.iter().flat_map(|s| s.y.iter().copied())))
+    panel.y_range.or_else(|| {
+        data_range(
+            panel
+                .series
+                .iter()
+                .filter(|s| s.style.is_curve())
+                .flat_map(|s| s.y.iter().copied()),
+        )
+    })
+}
+
+/// The x range of the curves of `panel` [data units], before any widening: on a log axis
+/// (`log_x`) the positive values only (a frequency axis from 0 starts at the first line
+/// above it); `None` without a drawable value.
+pub fn x_axis_range(panel: &Panel, log_x: bool) -> Option<(f64, f64)> {
+    data_range(
+        panel
+            .series
+            .iter()
+            .filter(|s| s.style.is_curve())
+            .flat_map(|s| s.x.iter().copied())
+            .filter(|x| !log_x || *x > 0.0),
+    )
 }
 
 /// The panel with its data (and fixed range) on log10 axes where asked.
@@ -368,7 +521,7 @@ fn legend_size<DB: DrawingBackend>(
 /// pixels, in backend coordinates.
 fn curve_pixels(panel: &Panel, map: &dyn Fn(f64, f64) -> (i32, i32)) -> Vec<(i32, i32)> {
     let mut pixels = Vec::new();
-    for s in &panel.series {
+    for s in panel.series.iter().filter(|s| s.style.is_curve()) {
         let mut previous: Option<(i32, i32)> = None;
         for (x, y) in s.x.iter().zip(&s.y) {
             if !(x.is_finite() && y.is_finite()) {
@@ -510,10 +663,19 @@ where
     // First pass: ranges, and the headroom a legend needs where it would hide data.
     let mut layouts = Vec::with_capacity(panels.len());
     for (panel, body) in panels.iter().zip(&bodies) {
-        let x =
-            data_range(panel.series.iter().flat_map(|s| s.x.iter().copied())).unwrap_or((0.0, 1.0));
+        let x = data_range(
+            panel
+                .series
+                .iter()
+                .filter(|s| s.style.is_curve())
+                .flat_map(|s| s.x.iter().copied()),
+        )
+        .unwrap_or((0.0, 1.0));
         // Markers at the ends are drawn whole; lines run to the edges.
-        let markers = panel.series.iter().any(|s| s.style != Style::Line);
+        let markers = panel
+            .series
+            .iter()
+            .any(|s| s.style.is_curve() && s.style != Style::Line);
         let x = if x.1 > x.0 && !markers {
             x
         } else {
@@ -548,30 +710,133 @@ where
     for ((panel, body), layout) in panels.iter().zip(&bodies).zip(&layouts) {
         let (x, y) = (layout.x, with_headroom(layout.y, layout.headroom));
         let mut chart = build_chart(body, x, y)?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 15))
-            .max_light_lines(4)
-            .y_label_formatter(&|v| {
+        // Axes with ticks of their own (log axes, or ticks given): the plain mesh leaves them
+        // out and they are drawn below.
+        let x_ticks = axis_ticks(figure.x_ticks.as_ref(), figure.log_x, x);
+        let y_ticks = axis_ticks(figure.y_ticks.as_ref(), figure.log_y, y);
+        {
+            let y_format = |v: &f64| {
                 if figure.log_y {
                     format_log_tick(*v)
                 } else {
                     format_tick(*v, y)
                 }
-            })
-            .x_label_formatter(&|v| {
+            };
+            let x_format = |v: &f64| {
                 if figure.log_x {
                     format_log_tick(*v)
                 } else {
                     format_tick(*v, x)
                 }
-            })
-            .draw()
-            .map_err(|e| err(&e))?;
+            };
+            let mut mesh = chart.configure_mesh();
+            mesh.x_desc(panel.x_label.as_str())
+                .y_desc(panel.y_label.as_str())
+                .label_style(("sans-serif", 14))
+                .axis_desc_style(("sans-serif", 15))
+                .max_light_lines(4)
+                .y_label_formatter(&y_format)
+                .x_label_formatter(&x_format);
+            if x_ticks.is_some() {
+                mesh.x_labels(0);
+            }
+            if y_ticks.is_some() {
+                mesh.y_labels(0);
+            }
+            mesh.draw().map_err(|e| err(&e))?;
+        }
+        let (x_pixels, y_pixels) = chart.plotting_area().get_pixel_range();
+        let label_font = TextStyle::from(("sans-serif", 14).into_font());
+        if let Some(ticks) = &x_ticks {
+            for (v, faint) in ticks.lines() {
+                let shade = if faint {
+                    BLACK.mix(0.06)
+                } else {
+                    BLACK.mix(0.2)
+                };
+                chart
+                    .draw_series(LineSeries::new([(v, y.0), (v, y.1)], shade))
+                    .map_err(|e| err(&e))?;
+            }
+            for (v, label) in &ticks.major {
+                let (px, _) = chart.backend_coord(&(*v, y.0));
+                let bottom = y_pixels.end;
+                area.draw(&PathElement::new(
+                    vec![(px, bottom), (px, bottom + 5)],
+                    BLACK,
+                ))
+                .map_err(|e| err(&e))?;
+                area.draw(&Text::new(
+                    label.as_str(),
+                    (px, bottom + 8),
+                    label_font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
+                ))
+                .map_err(|e| err(&e))?;
+            }
+        }
+        if let Some(ticks) = &y_ticks {
+            for (v, faint) in ticks.lines() {
+                let shade = if faint {
+                    BLACK.mix(0.06)
+                } else {
+                    BLACK.mix(0.2)
+                };
+                chart
+                    .draw_series(LineSeries::new([(x.0, v), (x.1, v)], shade))
+                    .map_err(|e| err(&e))?;
+            }
+            for (v, label) in &ticks.major {
+                let (_, py) = chart.backend_coord(&(x.0, *v));
+                let left = x_pixels.start;
+                area.draw(&PathElement::new(vec![(left - 5, py), (left, py)], BLACK))
+                    .map_err(|e| err(&e))?;
+                area.draw(&Text::new(
+                    label.as_str(),
+                    (left - 8, py),
+                    label_font.clone().pos(Pos::new(HPos::Right, VPos::Center)),
+                ))
+                .map_err(|e| err(&e))?;
+            }
+        }
+        // Spans and verticals first, under the curves.
         for (i, s) in panel.series.iter().enumerate() {
+            let colour = COLOURS[s.colour.unwrap_or(i) % COLOURS.len()];
+            match s.style {
+                Style::Spans => {
+                    let spans: Vec<(f64, f64)> =
+                        s.x.chunks_exact(2)
+                            .filter(|p| p[0].is_finite() && p[1].is_finite())
+                            .map(|p| (p[0].max(x.0), p[1].min(x.1)))
+                            .filter(|(a, b)| a < b)
+                            .collect();
+                    chart
+                        .draw_series(spans.into_iter().map(|(a, b)| {
+                            Rectangle::new([(a, y.0), (b, y.1)], colour.mix(0.12).filled())
+                        }))
+                        .map_err(|e| err(&e))?;
+                }
+                Style::Verticals => {
+                    for v in
+                        s.x.iter()
+                            .filter(|v| v.is_finite() && (x.0..=x.1).contains(*v))
+                    {
+                        chart
+                            .draw_series(DashedLineSeries::new(
+                                [(*v, y.0), (*v, y.1)],
+                                6,
+                                4,
+                                colour.stroke_width(1),
+                            ))
+                            .map_err(|e| err(&e))?;
+                    }
+                }
+                _ => {}
+            }
+        }
+        for (i, s) in panel.series.iter().enumerate() {
+            if !s.style.is_curve() {
+                continue;
+            }
             let colour = COLOURS[s.colour.unwrap_or(i) % COLOURS.len()];
             let points: Vec<(f64, f64)> =
                 s.x.iter()
@@ -583,30 +848,30 @@ where
             // wider polyline is drawn with miter joins, which spike far out of the chart at
             // the sharp turns of a dense, rapidly varying history.
             let pixels_across = chart.plotting_area().get_pixel_range().0.len();
-            let width = if points.len() > pixels_across / 2 {
+            let width = s.width.unwrap_or(if points.len() > pixels_across / 2 {
                 1
             } else {
                 2
-            };
+            });
             match s.style {
-                Style::Line => chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(width)))
-                    .map_err(|e| err(&e))?,
-                Style::Markers => chart
-                    .draw_series(
-                        points
-                            .into_iter()
-                            .map(|p| Circle::new(p, 4, colour.filled())),
-                    )
-                    .map_err(|e| err(&e))?,
+                Style::Line => draw_line(&mut chart, points, colour.stroke_width(width), s.dashed)?,
+                Style::Markers => {
+                    chart
+                        .draw_series(
+                            points
+                                .into_iter()
+                                .map(|p| Circle::new(p, 4, colour.filled())),
+                        )
+                        .map_err(|e| err(&e))?;
+                }
                 Style::LineMarkers => {
                     chart
                         .draw_series(points.iter().map(|p| Circle::new(*p, 4, colour.filled())))
                         .map_err(|e| err(&e))?;
-                    chart
-                        .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                        .map_err(|e| err(&e))?
+                    let style = colour.stroke_width(s.width.unwrap_or(2));
+                    draw_line(&mut chart, points, style, s.dashed)?
                 }
+                Style::Spans | Style::Verticals => {}
             };
         }
         if let Some(size) = legend_size(area, panel) {
@@ -618,6 +883,67 @@ where
     }
     area.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// Draws a polyline, solid or dashed.
+fn draw_line<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    points: Vec<(f64, f64)>,
+    style: ShapeStyle,
+    dashed: bool,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: &dyn std::fmt::Display| Error::Output(format!("plot: {e}"));
+    if dashed {
+        chart
+            .draw_series(DashedLineSeries::new(points, 10, 6, style))
+            .map_err(|e| err(&e))?;
+    } else {
+        chart
+            .draw_series(LineSeries::new(points, style))
+            .map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+impl Ticks {
+    /// Every grid line: (value, faint), the minor ones first.
+    fn lines(&self) -> Vec<(f64, bool)> {
+        self.minor
+            .iter()
+            .map(|v| (*v, true))
+            .chain(self.major.iter().map(|(v, _)| (*v, false)))
+            .collect()
+    }
+}
+
+/// The ticks of an axis spanning `range` (in plot coordinates: log10 of the values on a log
+/// axis), in plot coordinates and inside the range: the given ticks, or on a log axis
+/// [`log_ticks`]; `None` for an axis the mesh labels itself.
+fn axis_ticks(given: Option<&Ticks>, log: bool, (lo, hi): (f64, f64)) -> Option<Ticks> {
+    let ticks = match (given, log) {
+        (Some(t), _) => t.clone(),
+        (None, true) => log_ticks(10f64.powf(lo), 10f64.powf(hi)),
+        (None, false) => return None,
+    };
+    let at = |v: f64| if log { v.log10() } else { v };
+    let inside = |p: f64| p.is_finite() && p >= lo - 1e-9 * (hi - lo) && p <= hi + 1e-9 * (hi - lo);
+    Some(Ticks {
+        major: ticks
+            .major
+            .into_iter()
+            .map(|(v, l)| (at(v), l))
+            .filter(|(p, _)| inside(*p))
+            .collect(),
+        minor: ticks
+            .minor
+            .into_iter()
+            .map(at)
+            .filter(|p| inside(*p))
+            .collect(),
+    })
 }
 
 /// Draws the legend box of `panel` with its upper-left corner at `corner` (backend pixels).
@@ -640,14 +966,45 @@ fn draw_legend<DB: DrawingBackend>(
         }
         let colour = COLOURS[s.colour.unwrap_or(i) % COLOURS.len()];
         let y = y0 + 15 + 20 * row;
-        if s.style != Style::Markers {
-            area.draw(&PathElement::new(
-                vec![(x0 + 8, y), (x0 + 32, y)],
-                colour.stroke_width(2),
-            ))?;
-        }
-        if s.style != Style::Line {
-            area.draw(&Circle::new((x0 + 20, y), 4, colour.filled()))?;
+        match s.style {
+            Style::Spans => {
+                area.draw(&Rectangle::new(
+                    [(x0 + 8, y - 7), (x0 + 32, y + 7)],
+                    colour.mix(0.25).filled(),
+                ))?;
+            }
+            Style::Verticals => {
+                area.draw(&PathElement::new(
+                    vec![(x0 + 20, y - 8), (x0 + 20, y - 3)],
+                    colour.stroke_width(1),
+                ))?;
+                area.draw(&PathElement::new(
+                    vec![(x0 + 20, y + 1), (x0 + 20, y + 8)],
+                    colour.stroke_width(1),
+                ))?;
+            }
+            Style::Markers => {
+                area.draw(&Circle::new((x0 + 20, y), 4, colour.filled()))?;
+            }
+            Style::Line | Style::LineMarkers => {
+                let width = s.width.unwrap_or(2);
+                if s.dashed {
+                    for (a, b) in [(8, 16), (20, 28)] {
+                        area.draw(&PathElement::new(
+                            vec![(x0 + a, y), (x0 + b, y)],
+                            colour.stroke_width(width),
+                        ))?;
+                    }
+                } else {
+                    area.draw(&PathElement::new(
+                        vec![(x0 + 8, y), (x0 + 32, y)],
+                        colour.stroke_width(width),
+                    ))?;
+                }
+                if s.style == Style::LineMarkers {
+                    area.draw(&Circle::new((x0 + 20, y), 4, colour.filled()))?;
+                }
+            }
         }
         area.draw(&Text::new(
             s.label.as_str(),
@@ -783,6 +1140,26 @@ mod tests {
         assert_eq!(stiffness_unit(1.0e10).symbol, "GN/m");
         assert_eq!(time_unit(0.021).symbol, "ms");
         assert_eq!(time_unit(2.5).symbol, "s");
+    }
+
+    #[test]
+    fn log_ticks_are_plain_one_two_five_values() {
+        // 1 Hz to 2.5 kHz (3.4 decades): 1, 2, 5 of each decade, the other digits faint.
+        let t = log_ticks(1.0, 2500.0);
+        let labels: Vec<&str> = t.major.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(
+            labels,
+            ["1", "2", "5", "10", "20", "50", "100", "200", "500", "1000", "2000"]
+        );
+        assert!(t.minor.contains(&300.0) && !t.minor.contains(&200.0));
+        // Decay rates 0.05 to 50 dB/m.
+        let t = log_ticks(0.05, 50.0);
+        assert_eq!(t.major.first().map(|(_, l)| l.as_str()), Some("0.05"));
+        assert_eq!(t.major.last().map(|(_, l)| l.as_str()), Some("50"));
+        // Less than a decade: every digit.
+        assert_eq!(log_ticks(2.0, 8.0).major.len(), 7);
+        assert_eq!(format_log_value(2e6), "2e6");
+        assert_eq!(format_log_value(31.5), "31.5");
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! Plots of a time-domain result file (PNG and SVG through [`plot::write_figure`]).
 //!
 //! The plots are drawn from the file read back after the run (so memory stays bounded while
-//! the run goes):
+//! the run goes), each named after the result file: `NAME_probes.png` and `.svg` for
+//! `NAME.h5` ([`plot_name`]), so that runs of other names share a plot folder; a run replaces
+//! (with `force`) and removes its own older plots only ([`is_plot_of`]):
 //! - `probes`: rail displacement, sleeper displacement (sleeper nearest each probe) and pad
 //!   force against time, one panel each, one curve per probe (a sleeper watched by several
 //!   probes is drawn once). The time window is chosen from the response: up to where it stays
@@ -15,7 +17,8 @@
 //! - `snapshots` (or `snapshots_01`, `snapshots_02`, ... when there are more than
 //!   [`SNAPSHOTS_PER_FIGURE`]): one panel per snapshot time, the rail displacement as a line
 //!   along x and the sleeper displacements as markers (as Fig. 2 of the source paper), all
-//!   panels with the same y range;
+//!   panels with the same y range; under a moving load each panel shows the deflection bowl
+//!   around the load;
 //! - `supports` (runs with hanging sleepers): each sleeper's ballast contact force and
 //!   compression against time ([`crate::output::support_plots`]);
 //! - `vehicle` (runs with vehicles): contact force, wheel and rail displacement and the
@@ -45,88 +48,171 @@ pub use crate::output::plot::HISTORY_BUCKETS;
 /// where every response stays below it, the bowl spans where one is above it.
 pub const QUIET_FRACTION: f64 = 0.01;
 
-/// File stems (without extension) of the figures written for a run with `probes` probes,
-/// `loads` loads (`moving`: one of them moves) and `snapshots` snapshots; each stem gives a
-/// `.png` and a `.svg`.
-pub fn plot_stems(probes: usize, loads: usize, moving: bool, snapshots: usize) -> Vec<String> {
-    let mut stems = Vec::new();
-    if probes > 0 {
-        stems.push("probes".to_string());
-        if moving {
-            stems.push("bowl".to_string());
-        }
-    }
-    if loads > 0 {
-        stems.push("loads".to_string());
-    }
-    let pages = snapshots.div_ceil(SNAPSHOTS_PER_FIGURE);
-    if pages == 1 {
-        stems.push("snapshots".to_string());
-    } else {
-        stems.extend((1..=pages).map(|p| format!("snapshots_{p:02}")));
-    }
-    stems
+/// The kinds of figure a run writes; each is the file `NAME_kind.png` and `.svg` (the
+/// snapshots paged as `NAME_snapshots_01`, `NAME_snapshots_02`, ...), `NAME` being the result
+/// file's stem ([`plot_name`]).
+pub const PLOT_KINDS: [&str; 7] = [
+    "probes",
+    "bowl",
+    "loads",
+    "snapshots",
+    crate::output::envelope_plot::ENVELOPE_STEM,
+    crate::output::vehicle_plots::VEHICLE_STEM,
+    crate::output::support_plots::SUPPORT_STEM,
+];
+
+/// The name the plots of the result file `result` carry: its file stem (`results/a.h5`:
+/// `a`), as the frequency-domain commands name theirs after the scenario (whose stem is a
+/// run's default result name).
+pub fn plot_name(result: &Path) -> String {
+    result
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "run".into())
 }
 
-/// Refuses to go on if a plot file that would be written exists and `force` is not set (to be
-/// called before a long run, so that it does not fail at the end).
-pub fn check_plots_writable(
-    dir: &Path,
+/// File stems (without extension) of the figures written for a run named `name` with
+/// `probes` probes, `loads` loads (`moving`: one of them moves) and `snapshots` snapshots;
+/// each stem gives a `.png` and a `.svg`. (The envelope, vehicle and support figures are
+/// added when the file holds them: `NAME_envelopes`, `NAME_vehicle`, `NAME_supports`.)
+pub fn plot_stems(
+    name: &str,
     probes: usize,
     loads: usize,
     moving: bool,
     snapshots: usize,
-    force: bool,
-) -> Result<()> {
-    let envelopes = crate::output::envelope_plot::ENVELOPE_STEM.to_string();
-    for stem in plot_stems(probes, loads, moving, snapshots)
-        .into_iter()
-        .chain([envelopes])
-    {
-        for ext in ["png", "svg"] {
-            atomic::check_writable(&dir.join(format!("{stem}.{ext}")), force)?;
+) -> Vec<String> {
+    let mut stems = Vec::new();
+    if probes > 0 {
+        stems.push(format!("{name}_probes"));
+        if moving {
+            stems.push(format!("{name}_bowl"));
         }
     }
-    Ok(())
+    if loads > 0 {
+        stems.push(format!("{name}_loads"));
+    }
+    let pages = snapshots.div_ceil(SNAPSHOTS_PER_FIGURE);
+    if pages == 1 {
+        stems.push(format!("{name}_snapshots"));
+    } else {
+        stems.extend((1..=pages).map(|p| format!("{name}_snapshots_{p:02}")));
+    }
+    stems
 }
 
-/// Reads the result file `result` and writes its plots into `dir` (created if needed); an
-/// existing plot file is replaced only with `force`. Returns the files written.
+/// Whether `file_name` is a plot file of the run named `name`: `NAME_KIND.png` or `.svg`
+/// for a kind of [`PLOT_KINDS`], or a snapshot page `NAME_snapshots_NN` (digits). The
+/// plots of another name never match (`a_probes.png` is not a plot of `a_b`, nor
+/// `a_b_probes.png` one of `a`).
+pub fn is_plot_of(name: &str, file_name: &str) -> bool {
+    let Some(stem) = file_name
+        .strip_suffix(".png")
+        .or_else(|| file_name.strip_suffix(".svg"))
+    else {
+        return false;
+    };
+    let Some(kind) = stem
+        .strip_prefix(name)
+        .and_then(|rest| rest.strip_prefix('_'))
+    else {
+        return false;
+    };
+    if PLOT_KINDS.contains(&kind) {
+        return true;
+    }
+    kind.strip_prefix("snapshots_")
+        .is_some_and(|page| !page.is_empty() && page.bytes().all(|b| b.is_ascii_digit()))
+}
+
+/// The plot files of the run named `name` in `dir` (none when `dir` does not exist).
+fn plots_of(dir: &Path, name: &str) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| is_plot_of(name, &e.file_name().to_string_lossy()))
+        .map(|e| e.path())
+        .collect();
+    files.sort();
+    files
+}
+
+/// Refuses to go on if a plot file of the run whose result file is `result` exists in `dir`
+/// and `force` is not set (to be called before a long run, so that it does not fail at the
+/// end): any file of that run's plot names counts, written now or by an earlier run of the
+/// same name.
+pub fn check_plots_writable(dir: &Path, result: &Path, force: bool) -> Result<()> {
+    if force {
+        return Ok(());
+    }
+    match plots_of(dir, &plot_name(result)).into_iter().next() {
+        Some(existing) => Err(Error::OutputExists(existing)),
+        None => Ok(()),
+    }
+}
+
+/// Reads the result file `result` and writes its plots into `dir` (created if needed), named
+/// after the result file ([`plot_name`], [`plot_stems`]); an existing plot file of that name
+/// is replaced only with `force`, and then the run's older plots that this one does not
+/// write (e.g. `NAME_snapshots_07` of a run with more snapshots) are removed; the plots of
+/// other names are never touched. Returns the files written.
 pub fn plot_result_file(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
+    check_plots_writable(dir, result, force)?;
+    let name = plot_name(result);
     let data = read_run(result)?;
-    let mut written = plot_run(&data, dir, force)?;
+    let mut written = plot_run(&data, dir, &name, force)?;
     written.extend(crate::output::envelope_plot::plot_envelopes(
-        result, dir, force,
+        result, dir, &name, force,
     )?);
     written.extend(crate::output::vehicle_plots::plot_vehicles(
-        result, dir, force,
+        result, dir, &name, force,
     )?);
     written.extend(crate::output::support_plots::plot_supports(
-        result, dir, force,
+        result, dir, &name, force,
     )?);
+    for stale in plots_of(dir, &name) {
+        if !written.contains(&stale) {
+            std::fs::remove_file(&stale).map_err(|e| {
+                Error::Output(format!(
+                    "cannot remove the older plot {}: {e}",
+                    stale.display()
+                ))
+            })?;
+        }
+    }
     Ok(written)
 }
 
-/// Writes the plots of `data` into `dir` (see the [module docs](self)). Returns the files
-/// written.
-pub fn plot_run(data: &RunData, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
+/// Writes the plots of `data` into `dir` under the run name `name` (see the
+/// [module docs](self) and [`plot_stems`]). Returns the files written.
+pub fn plot_run(data: &RunData, dir: &Path, name: &str, force: bool) -> Result<Vec<PathBuf>> {
     let p = &data.probes;
     let loads = data.load.force.columns;
     let snapshots = data.snapshots.time.len();
     let moving = moving_load(data);
-    check_plots_writable(dir, p.x.len(), loads, moving.is_some(), snapshots, force)?;
+    for stem in plot_stems(name, p.x.len(), loads, moving.is_some(), snapshots) {
+        for ext in ["png", "svg"] {
+            atomic::check_writable(&dir.join(format!("{stem}.{ext}")), force)?;
+        }
+    }
     let mut written = Vec::new();
     if !p.x.is_empty() {
-        written.extend(write_figure(&probe_figure(data), dir, "probes", force)?);
+        let stem = format!("{name}_probes");
+        written.extend(write_figure(&probe_figure(data), dir, &stem, force)?);
         if let Some(load) = moving {
-            written.extend(write_figure(&bowl_figure(data, load), dir, "bowl", force)?);
+            let stem = format!("{name}_bowl");
+            written.extend(write_figure(&bowl_figure(data, load), dir, &stem, force)?);
         }
     }
     if loads > 0 {
-        written.extend(write_figure(&load_figure(data), dir, "loads", force)?);
+        let stem = format!("{name}_loads");
+        written.extend(write_figure(&load_figure(data), dir, &stem, force)?);
     }
-    let stems = plot_stems(0, 0, false, snapshots);
-    for (page, stem) in snapshot_figures(data)?.iter().zip(stems) {
+    let stems = plot_stems(name, 0, 0, false, snapshots);
+    for (page, stem) in snapshot_figures(data, moving)?.iter().zip(stems) {
         written.extend(write_figure(page, dir, &stem, force)?);
     }
     Ok(written)
@@ -619,26 +705,110 @@ fn snapshot_window(data: &RunData) -> (f64, f64) {
     )
 }
 
-fn snapshot_figures(data: &RunData) -> Result<Vec<Figure>> {
+/// Position [m] of load `load` at time `t` [s], interpolated between the recorded rows.
+fn load_position_at(data: &RunData, load: usize, t: f64) -> f64 {
+    let x = data.load.position.column(load);
+    let time = &data.time;
+    let n = time.len().min(x.len());
+    if n == 0 {
+        return 0.0;
+    }
+    let i = time[..n].partition_point(|&ti| ti <= t);
+    if i == 0 {
+        return x[0];
+    }
+    if i >= n {
+        return x[n - 1];
+    }
+    let (t0, t1) = (time[i - 1], time[i]);
+    let f = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+    x[i - 1] + f * (x[i] - x[i - 1])
+}
+
+/// The window of the snapshots relative to the moving load `load`: the offsets
+/// `x - x_load` where some snapshot's rail displacement reaches 1 % of the largest one,
+/// widened by two sleeper spacings on each side (the deflection bowl travels with the load);
+/// with each snapshot's load position. `None` when the displacement is zero everywhere.
+fn bowl_window(data: &RunData, load: usize) -> Option<((f64, f64), Vec<f64>)> {
+    let s = &data.snapshots;
+    let peak = s.rail_displacement.max_abs();
+    if peak <= 0.0 {
+        return None;
+    }
+    let at: Vec<f64> = s
+        .time
+        .iter()
+        .map(|&t| load_position_at(data, load, t))
+        .collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (k, x_load) in at.iter().enumerate().take(s.rail_displacement.rows) {
+        for (xi, w) in s.x_rail.iter().zip(s.rail_displacement.row(k)) {
+            if w.abs() >= 0.01 * peak {
+                lo = lo.min(xi - x_load);
+                hi = hi.max(xi - x_load);
+            }
+        }
+    }
+    let spacing = match s.x_sleeper.as_slice() {
+        [a, b, ..] => (b - a).abs(),
+        _ => 0.0,
+    };
+    (lo <= hi).then_some(((lo - 2.0 * spacing, hi + 2.0 * spacing), at))
+}
+
+/// The snapshot figures (pages of [`SNAPSHOTS_PER_FIGURE`] panels). With a moving load
+/// (`moving`: its index) each panel shows the deflection bowl around the load
+/// ([`bowl_window`]); otherwise all panels show where the rail moves ([`snapshot_window`]).
+fn snapshot_figures(data: &RunData, moving: Option<usize>) -> Result<Vec<Figure>> {
     let s = &data.snapshots;
     if s.time.is_empty() {
         return Ok(Vec::new());
     }
-    let (lo, hi) = snapshot_window(data);
-    let x_label = match (s.x_rail.first(), s.x_rail.last()) {
-        (Some(&first), Some(&last)) if lo > first || hi < last => format!(
-            "x along the track [m] (shown where |w| >= 1% of its peak; track {} to {} m)",
+    let (first, last) = (
+        s.x_rail.first().copied().unwrap_or(0.0),
+        s.x_rail.last().copied().unwrap_or(0.0),
+    );
+    let bowl = moving.and_then(|load| bowl_window(data, load).map(|w| (load, w)));
+    let fixed = snapshot_window(data);
+    let window = |k: usize| -> (f64, f64) {
+        match &bowl {
+            Some((_, ((lo, hi), at))) => ((at[k] + lo).max(first), (at[k] + hi).min(last)),
+            None => fixed,
+        }
+    };
+    let x_label = match &bowl {
+        Some((load, ((lo, hi), _))) => format!(
+            "x along the track [m] (the bowl around load {}: x_load {} to x_load + {} m, where \
+             |w| >= 1% of its peak; track {} to {} m)",
+            load + 1,
+            if *lo < 0.0 {
+                format!("- {}", format_significant(-lo))
+            } else {
+                format!("+ {}", format_significant(*lo))
+            },
+            format_significant(*hi),
             format_number(first),
             format_number(last)
         ),
-        _ => "x along the track [m]".to_string(),
+        None => {
+            let (lo, hi) = fixed;
+            if lo > first || hi < last {
+                format!(
+                    "x along the track [m] (shown where |w| >= 1% of its peak; track {} to {} m)",
+                    format_number(first),
+                    format_number(last)
+                )
+            } else {
+                "x along the track [m]".to_string()
+            }
+        }
     };
     let unit = length_unit(
         s.rail_displacement
             .max_abs()
             .max(s.sleeper_displacement.max_abs()),
     );
-    let inside = |x: &[f64], row: &[f64]| -> (Vec<f64>, Vec<f64>) {
+    let inside = |(lo, hi): (f64, f64), x: &[f64], row: &[f64]| -> (Vec<f64>, Vec<f64>) {
         x.iter()
             .zip(row)
             .filter(|(xi, _)| (lo..=hi).contains(*xi))
@@ -649,13 +819,14 @@ fn snapshot_figures(data: &RunData) -> Result<Vec<Figure>> {
     let mut panels = Vec::with_capacity(s.time.len());
     let (mut y_lo, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..s.time.len() {
-        let (xr, wr) = inside(&s.x_rail, s.rail_displacement.row(k));
-        let (xs, ws) = inside(&s.x_sleeper, s.sleeper_displacement.row(k));
+        let shown = window(k);
+        let (xr, wr) = inside(shown, &s.x_rail, s.rail_displacement.row(k));
+        let (xs, ws) = inside(shown, &s.x_sleeper, s.sleeper_displacement.row(k));
         // Two rails: the right rail beside the left one, on the same scale.
         let right = s
             .right_rail_displacement
             .as_ref()
-            .map(|right| inside(&s.x_rail, right.row(k)));
+            .map(|right| inside(shown, &s.x_rail, right.row(k)));
         let right_values = right.as_ref().map_or(&[][..], |(_, w)| &w[..]);
         for w in wr
             .iter()
@@ -679,9 +850,15 @@ fn snapshot_figures(data: &RunData) -> Result<Vec<Figure>> {
             "sleepers"
         };
         series.push(Series::markers(sleeper_label, xs, ws));
+        let load_at = match &bowl {
+            Some((load, (_, at))) => {
+                format!(", load {} at x = {} m", load + 1, format_significant(at[k]))
+            }
+            None => String::new(),
+        };
         panels.push(Panel {
             title: format!(
-                "{} and sleepers at t = {} {}",
+                "{} and sleepers at t = {} {}{load_at}",
                 if s.right_rail_displacement.is_some() {
                     "Rails"
                 } else {
@@ -757,17 +934,57 @@ mod tests {
     }
 
     #[test]
-    fn stems_page_the_snapshots() {
-        assert_eq!(plot_stems(2, 1, false, 3), ["probes", "loads", "snapshots"]);
+    fn stems_carry_the_run_name_and_page_the_snapshots() {
         assert_eq!(
-            plot_stems(2, 1, true, 3),
-            ["probes", "bowl", "loads", "snapshots"]
+            plot_stems("a", 2, 1, false, 3),
+            ["a_probes", "a_loads", "a_snapshots"]
         );
-        assert_eq!(plot_stems(0, 0, false, 0), Vec::<String>::new());
         assert_eq!(
-            plot_stems(1, 0, false, 5),
-            ["probes", "snapshots_01", "snapshots_02"]
+            plot_stems("a", 2, 1, true, 3),
+            ["a_probes", "a_bowl", "a_loads", "a_snapshots"]
         );
+        assert_eq!(plot_stems("a", 0, 0, false, 0), Vec::<String>::new());
+        assert_eq!(
+            plot_stems("a", 1, 0, false, 5),
+            ["a_probes", "a_snapshots_01", "a_snapshots_02"]
+        );
+        assert_eq!(
+            plot_name(Path::new("results/moving_load_80kmh.h5")),
+            "moving_load_80kmh"
+        );
+    }
+
+    #[test]
+    fn a_run_owns_only_the_plots_of_its_own_name() {
+        for own in [
+            "a_probes.png",
+            "a_probes.svg",
+            "a_snapshots.svg",
+            "a_snapshots_07.png",
+            "a_envelopes.png",
+            "a_vehicle.svg",
+            "a_supports.png",
+            "a_bowl.png",
+            "a_loads.svg",
+        ] {
+            assert!(is_plot_of("a", own), "{own}");
+        }
+        for other in [
+            "a_b_probes.png",
+            "b_probes.png",
+            "a_probes.h5",
+            "a_snapshots_.png",
+            "a_snapshots_x1.png",
+            "a.png",
+            "a_probes_old.png",
+            "probes.png",
+        ] {
+            assert!(!is_plot_of("a", other), "{other}");
+        }
+        // A run whose name extends another's: neither owns the other's files.
+        assert!(!is_plot_of("a_b", "a_probes.png"));
+        assert!(!is_plot_of("a", "a_snapshots_probes.png"));
+        assert!(is_plot_of("a_snapshots", "a_snapshots_probes.png"));
     }
 
     #[test]

@@ -56,9 +56,10 @@ pub fn support_figure(data: &VehicleData, time: &[f64]) -> Figure {
     Figure::new(panels)
 }
 
-/// Writes `supports.png` and `.svg` of the result file `result` into `dir` when it has
+/// Writes `NAME_supports.png` and `.svg` (`name`: the run's plot name) of the result file
+/// `result` into `dir` when it has
 /// unilateral supports (hanging sleepers); returns the files written (none otherwise).
-pub fn plot_supports(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
+pub fn plot_supports(result: &Path, dir: &Path, name: &str, force: bool) -> Result<Vec<PathBuf>> {
     let data = match read_vehicles(result)? {
         Some(data) if !data.supports.is_empty() && data.rows > 0 => data,
         _ => return Ok(Vec::new()),
@@ -66,5 +67,10 @@ pub fn plot_supports(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathB
     let err = |e: hdf5::Error| Error::Output(format!("HDF5: {}: time: {e}", result.display()));
     let file = File::open(result).map_err(err)?;
     let time: Vec<f64> = file.dataset("time").map_err(err)?.read_raw().map_err(err)?;
-    write_figure(&support_figure(&data, &time), dir, SUPPORT_STEM, force)
+    write_figure(
+        &support_figure(&data, &time),
+        dir,
+        &format!("{name}_{SUPPORT_STEM}"),
+        force,
+    )
 }

@@ -123,6 +123,38 @@ pub fn dispersion_figure(families: &[(Motion, Dispersion)], title: &str) -> Figu
     fig
 }
 
+/// The bands plot: the dispersion of every family ([`dispersion_figure`]) with each family's
+/// stop bands shaded and its band edges marked (dashed lines), from `bands` (in the order of
+/// `families`).
+pub fn bands_figure(
+    families: &[(Motion, Dispersion)],
+    bands: &[(Motion, Bands)],
+    title: &str,
+) -> Figure {
+    let mut fig = dispersion_figure(families, title);
+    let per_family = if is_single(families) {
+        fig.panels.len().max(1)
+    } else {
+        2
+    };
+    for (k, panel) in fig.panels.iter_mut().enumerate() {
+        let Some((_, b)) = bands.get(k / per_family) else {
+            continue;
+        };
+        panel
+            .series
+            .push(Series::spans("stop band", &b.stopping_bands_hz).with_colour(1));
+        panel.series.push(
+            Series::verticals(
+                "band edge",
+                b.band_edges.iter().map(|e| e.frequency_hz).collect(),
+            )
+            .with_colour(3),
+        );
+    }
+    fig
+}
+
 /// Wave shapes of every family: one rail, the shape itself; two rails,
 /// `{"families": [{"motion", <shape>}, ...]}`. In the antisymmetric family the left rail moves
 /// as shown and the right rail opposite; the sleeper values are the seat under the rail,
@@ -236,21 +268,25 @@ pub fn receptance_table(r: &TrackReceptanceSweep) -> String {
 
 /// Receptance plots: one rail, [`single::receptance_figure`]; two rails, |H| and phase of the
 /// loaded and the other rail, the seat and the bounce, the dynamic stiffness of the loaded
-/// rail, and the roll.
-pub fn receptance_figure(r: &TrackReceptanceSweep, title: &str) -> Figure {
+/// rail, and the roll; magnitudes and frequency axis as `scale` says.
+pub fn receptance_figure(
+    r: &TrackReceptanceSweep,
+    title: &str,
+    scale: single::ReceptanceScale,
+) -> Figure {
     let one_rail = crate::floquet::ReceptanceSweep {
         frequency_hz: r.frequency_hz.clone(),
         rail: r.rail.clone(),
         sleeper: r.sleeper.clone(),
     };
-    let mut fig = single::receptance_figure(&one_rail, title);
+    let mut fig = single::receptance_figure(&one_rail, title, scale);
     let (Some(other), Some(bounce), Some(roll)) =
         (&r.other_rail, &r.sleeper_bounce, &r.sleeper_roll)
     else {
         return fig;
     };
     let f = &r.frequency_hz;
-    let log_abs = |v: &[C64]| v.iter().map(|c| c.norm().log10()).collect::<Vec<_>>();
+    let log_abs = |v: &[C64]| v.iter().map(|c| scale.magnitude(*c)).collect::<Vec<_>>();
     fig.panels[0].series = vec![
         Series::line("loaded rail", f.clone(), log_abs(&r.rail)),
         Series::line("other rail", f.clone(), log_abs(other)),
@@ -269,7 +305,7 @@ pub fn receptance_figure(r: &TrackReceptanceSweep, title: &str) -> Figure {
     fig.panels.push(Panel {
         title: format!("{title}: sleeper roll"),
         x_label: "frequency [Hz]".into(),
-        y_label: "log10 |roll / F| [rad/N]".into(),
+        y_label: scale.magnitude_label("roll / F", "rad/N"),
         series: vec![Series::line("sleeper roll", f.clone(), log_abs(roll))],
         y_range: None,
     });

@@ -1,7 +1,8 @@
 //! Plots of the vehicles of a result file (`/vehicle`, [`crate::output::hdf5_vehicle`]), drawn
 //! against the wheels' position along the rail, in one figure `vehicle` (PNG and SVG):
-//! - the contact force of every wheel, with the sleepers marked (markers on the static load's
-//!   level; the static load as a thin line);
+//! - the contact force of each wheel in a panel of its own (the wheels of a vehicle run over
+//!   the same positions: one curve would hide another), all in kN on one scale, with the
+//!   sleepers marked (markers on the static load's level; the static load as a line);
 //! - the displacement of every wheel and of the rail under it (positive down);
 //! - the irregularity under every wheel, `r(x) - e(s)` (rail profile minus a flat's drop).
 //!
@@ -17,7 +18,13 @@ use std::path::{Path, PathBuf};
 use crate::error::Result;
 use crate::output::hdf5_vehicle::{read_vehicles, VehicleData};
 use crate::output::plot::HISTORY_BUCKETS;
-use crate::output::plot::{force_unit, length_unit, max_abs, write_figure, Figure, Panel, Series};
+use crate::output::plot::{length_unit, max_abs, write_figure, Figure, Panel, Series, Unit};
+
+/// The unit of wheel forces in the vehicle figure.
+const KILONEWTON: Unit = Unit {
+    symbol: "kN",
+    per_si: 1e-3,
+};
 
 /// File stem of the vehicle figure.
 pub const VEHICLE_STEM: &str = "vehicle";
@@ -65,38 +72,77 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))
         });
-    let force = force_unit(max_abs(data.contact_force.iter().copied()));
-    let mut force_series = Vec::new();
-    for (w, x) in positions.iter().enumerate() {
-        force_series.extend(curves(
-            data.wheels[w].clone(),
-            x,
-            &data.column(&data.contact_force, w),
-            force.per_si,
-            w,
-        ));
-    }
-    let p0 = data.static_wheel_load.iter().copied().fold(0.0, f64::max) * force.per_si;
+    // Wheel forces in kN (tens to hundreds of kN), whatever their size.
+    let force = KILONEWTON;
     let sleepers: Vec<f64> = data
         .sleeper_x
         .iter()
         .copied()
         .filter(|x| (lo..=hi).contains(x))
         .collect();
-    if hi > lo {
-        force_series.push(
-            Series::line(
-                format!("static load {:.1} kN", p0 / force.per_si / 1e3),
-                vec![lo, hi],
-                vec![p0, p0],
+    // One panel per wheel, on one force scale: the wheels of a vehicle run over the same
+    // positions, and one curve over another would hide it.
+    let force_range = {
+        let (a, b) = data
+            .contact_force
+            .iter()
+            .chain(&data.static_wheel_load)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        (a < b).then_some((a * force.per_si, b * force.per_si))
+    };
+    let force_panels: Vec<(String, Vec<Series>)> = positions
+        .iter()
+        .enumerate()
+        .map(|(w, x)| {
+            let mut series = curves(
+                data.wheels[w].clone(),
+                x,
+                &data.column(&data.contact_force, w),
+                force.per_si,
+                w,
+            );
+            let static_load = data.static_wheel_load.get(w).copied().unwrap_or(0.0) * force.per_si;
+            let (x_lo, x_hi) = x
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            if x_hi > x_lo {
+                series.push(
+                    Series::line(
+                        format!("static load {:.1} kN", static_load),
+                        vec![x_lo, x_hi],
+                        vec![static_load, static_load],
+                    )
+                    .with_colour(n + 1),
+                );
+            }
+            let own: Vec<f64> = sleepers
+                .iter()
+                .copied()
+                .filter(|s| (x_lo..=x_hi).contains(s))
+                .collect();
+            if !own.is_empty() && own.len() <= 400 {
+                let level = vec![static_load; own.len()];
+                series.push(Series::markers("sleepers", own, level).with_colour(n));
+            }
+            let column = data.column(&data.contact_force, w);
+            let peak = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let low = column.iter().copied().fold(f64::INFINITY, f64::min);
+            (
+                format!(
+                    "{}: contact force (peak {:.1} kN, least {:.1} kN)",
+                    data.wheels[w],
+                    peak * force.per_si,
+                    low * force.per_si
+                ),
+                series,
             )
-            .with_colour(n + 1),
-        );
-    }
-    if !sleepers.is_empty() && sleepers.len() <= 400 {
-        let level = vec![p0; sleepers.len()];
-        force_series.push(Series::markers("sleepers", sleepers, level).with_colour(n));
-    }
+        })
+        .collect();
     let displacement = length_unit(max_abs(
         data.wheel_displacement
             .iter()
@@ -143,18 +189,26 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
         .copied()
         .fold(f64::NEG_INFINITY, f64::max);
     let zoom = zoom_panels(data, &positions, force, irregularity);
-    let mut panels = vec![
-        Panel {
-            title: format!(
-                "Wheel-rail contact force against the wheel's position, sleepers marked (peak \
-                 {:.1} kN; {contact_note})",
-                peak / 1e3
-            ),
+    let mut panels: Vec<Panel> = force_panels
+        .into_iter()
+        .enumerate()
+        .map(|(w, (title, series))| Panel {
+            title: if w == 0 {
+                format!(
+                    "Wheel-rail contact force against the wheel's position, sleepers marked \
+                     (peak {:.1} kN; {contact_note}); {title}",
+                    peak / 1e3
+                )
+            } else {
+                title
+            },
             x_label: "wheel position x [m]".into(),
             y_label: format!("contact force [{}], compression", force.symbol),
-            series: force_series,
-            y_range: None,
-        },
+            series,
+            y_range: force_range,
+        })
+        .collect();
+    panels.extend([
         Panel {
             title: "Wheel and rail displacement under the wheel".into(),
             x_label: "wheel position x [m]".into(),
@@ -171,10 +225,10 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
             series: irregularity_series,
             y_range: None,
         },
-    ];
+    ]);
     panels.extend(zoom);
     let mut figure = Figure::new(panels);
-    figure.panel_height = 380;
+    figure.panel_height = if n > 1 { 330 } else { 380 };
     figure
 }
 
@@ -252,13 +306,17 @@ fn zoom_panels(
     ]
 }
 
-/// Writes the vehicle figure of the result file `result` into `dir` when it has a `/vehicle`
+/// Writes the vehicle figure `NAME_vehicle` (`name`: the run's plot name) of the result file
+/// `result` into `dir` when it has a `/vehicle`
 /// group with wheels; returns the files written (none for a run without vehicles).
-pub fn plot_vehicles(result: &Path, dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
+pub fn plot_vehicles(result: &Path, dir: &Path, name: &str, force: bool) -> Result<Vec<PathBuf>> {
     match read_vehicles(result)? {
-        Some(data) if !data.wheels.is_empty() && data.rows > 0 => {
-            write_figure(&vehicle_figure(&data), dir, VEHICLE_STEM, force)
-        }
+        Some(data) if !data.wheels.is_empty() && data.rows > 0 => write_figure(
+            &vehicle_figure(&data),
+            dir,
+            &format!("{name}_{VEHICLE_STEM}"),
+            force,
+        ),
         _ => Ok(Vec::new()),
     }
 }

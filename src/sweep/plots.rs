@@ -35,6 +35,47 @@ fn display<'a>(unit: &'a str, values: &[f64]) -> (f64, &'a str) {
     }
 }
 
+/// The SI unit of a sweep's key path (`pad.stiffness`: `N/m`; `load.0.speed`: `m/s`; the
+/// indices of arrays of tables are skipped), from the scenario schema; `None` for a key the
+/// schema does not declare.
+pub fn key_unit(path: &str) -> Option<&'static str> {
+    let parts: Vec<&str> = path
+        .split('.')
+        .filter(|p| !p.bytes().all(|b| b.is_ascii_digit()))
+        .collect();
+    let (key, table) = parts.split_last()?;
+    crate::scenario::schema::Schema::registered()
+        .key(&table.join("."), key)
+        .map(|decl| decl.unit)
+}
+
+/// Display scale and unit of a parameter axis whose values are in the SI `unit`: stiffness
+/// in MN/m or GN/m, forces in kN, lengths in mm or m, as their size asks; other units as
+/// they are.
+fn axis_display(unit: &str, values: &[f64]) -> (f64, String) {
+    let largest = plot::max_abs(values.iter().copied());
+    let chosen = match unit {
+        "N/m" => Some(plot::stiffness_unit(largest)),
+        "N" => Some(plot::force_unit(largest)),
+        "m" => Some(plot::length_unit(largest)),
+        _ => None,
+    };
+    match chosen {
+        Some(u) => (u.per_si, u.symbol.to_string()),
+        None => (1.0, unit.to_string()),
+    }
+}
+
+/// An axis title: the key path and its unit (`pad.stiffness [MN/m]`), or the key path alone
+/// when the unit is unknown or not a physical one.
+fn axis_title(key: &str, unit: &str) -> String {
+    if unit.is_empty() || matches!(unit, "-" | "name" | "text" | "path" | "bool") {
+        key.to_string()
+    } else {
+        format!("{key} [{unit}]")
+    }
+}
+
 fn numeric(values: &[Value]) -> Option<Vec<f64>> {
     values
         .iter()
@@ -88,11 +129,20 @@ pub fn plot_summary(
         .collect();
     match columns {
         Some(c) if as_maps(true, c.len(), combine) => {
+            let axis = |k: usize| {
+                let key = &summary.parameters[k].key;
+                let (scale, unit) = axis_display(key_unit(key).unwrap_or(""), &c[k]);
+                let shown: Vec<f64> = distinct(&c[k]).iter().map(|v| v * scale).collect();
+                (axis_title(key, &unit), shown)
+            };
+            let ((y_key, y_values), (x_key, x_values)) = (axis(0), axis(1));
             let maps = Maps {
-                y_key: summary.parameters[0].key.clone(),
-                x_key: summary.parameters[1].key.clone(),
-                y_values: distinct(&c[0]),
-                x_values: distinct(&c[1]),
+                y_key,
+                x_key,
+                y_values,
+                x_values,
+                y_index: distinct(&c[0]),
+                x_index: distinct(&c[1]),
                 rows: c[0].clone(),
                 columns: c[1].clone(),
                 metrics: summary.metrics.clone(),
@@ -100,7 +150,10 @@ pub fn plot_summary(
             plot::write_drawing(&maps, dir, "summary_map", force)
         }
         Some(c) if c.len() == 1 => {
-            let x = &c[0];
+            let unit = key_unit(&summary.parameters[0].key).unwrap_or("");
+            let (x_scale, x_unit) = axis_display(unit, &c[0]);
+            let x_label = axis_title(&summary.parameters[0].key, &x_unit);
+            let x: &Vec<f64> = &c[0].iter().map(|v| v * x_scale).collect();
             let ascending = x.windows(2).all(|w| w[0] < w[1]);
             let panels = summary
                 .metrics
@@ -114,7 +167,7 @@ pub fn plot_summary(
                     }
                     Panel {
                         title: m.description.clone(),
-                        x_label: summary.parameters[0].key.clone(),
+                        x_label: x_label.clone(),
                         y_label: format!("{} [{unit}]", m.name),
                         series,
                         y_range: None,
@@ -150,10 +203,15 @@ pub fn plot_summary(
 
 /// One map per metric over the grid of two key paths.
 struct Maps {
+    /// Axis titles, with units.
     y_key: String,
     x_key: String,
+    /// The distinct values of each key path as labelled (in the axis unit).
     y_values: Vec<f64>,
     x_values: Vec<f64>,
+    /// The same in SI, to place the summary rows.
+    y_index: Vec<f64>,
+    x_index: Vec<f64>,
     /// Per summary row: its value of the first (y) and second (x) key path.
     rows: Vec<f64>,
     columns: Vec<f64>,
@@ -161,6 +219,8 @@ struct Maps {
 }
 
 const MAP_WIDTH: u32 = 640;
+/// Width of a map's colour bar with its labels [px].
+const BAR_WIDTH: u32 = 130;
 const MAP_HEIGHT: u32 = 480;
 
 impl Maps {
@@ -249,8 +309,8 @@ impl Maps {
         let (nx, ny) = (self.x_values.len(), self.y_values.len());
         let mut grid = vec![f64::NAN; nx * ny];
         for ((y, x), v) in self.rows.iter().zip(&self.columns).zip(&metric.values) {
-            let i = self.y_values.iter().position(|a| a == y);
-            let j = self.x_values.iter().position(|a| a == x);
+            let i = self.y_index.iter().position(|a| a == y);
+            let j = self.x_index.iter().position(|a| a == x);
             if let (Some(i), Some(j)) = (i, j) {
                 grid[i * nx + j] = v * scale;
             }
@@ -265,7 +325,7 @@ impl Maps {
         let span = if hi > lo { hi - lo } else { 1.0 };
         let t = |v: f64| (v - lo) / span;
 
-        let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 - 120);
+        let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 - BAR_WIDTH);
         // Cell (i, j) spans [j - 1/2, j + 1/2] x [i - 1/2, i + 1/2]; labels at the integers.
         let label = |v: f64, values: &[f64]| {
             let i = v.round();
@@ -322,12 +382,37 @@ impl Maps {
                 chart.draw_series(std::iter::once(Text::new(three_digits(v), (x, y), style)))?;
             }
         }
-        // Colour bar.
+        // Colour bar: a label area wide enough for the widest tick label, its unit above.
+        let bar_ticks: Vec<String> = (0..=6)
+            .map(|k| plot::format_tick(lo + span * k as f64 / 6.0, (lo, lo + span)))
+            .collect();
+        let widest = bar_ticks
+            .iter()
+            .map(|t| {
+                bar_area
+                    .estimate_text_size(t, &("sans-serif", 12).into_font().into())
+                    .map(|(w, _)| w as i32)
+                    .unwrap_or(8 * t.len() as i32)
+            })
+            .max()
+            .unwrap_or(30);
+        let bar_labels = (widest + 14).clamp(30, BAR_WIDTH as i32 - 40) as u32;
+        bar_area.draw(&Text::new(
+            format!("[{unit}]"),
+            (BAR_WIDTH as i32 / 2, 22),
+            TextStyle::from(("sans-serif", 13).into_font()).pos(
+                plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                ),
+            ),
+        ))?;
         let mut bar = ChartBuilder::on(&bar_area)
             .margin_top(45)
             .margin_bottom(65)
-            .margin_right(45)
-            .y_label_area_size(65)
+            .margin_left(6)
+            .margin_right(BAR_WIDTH - bar_labels - 30)
+            .y_label_area_size(bar_labels)
             .build_cartesian_2d(0.0..1.0, lo..(lo + span))?;
         let steps = 100;
         bar.draw_series((0..steps).map(|k| {

@@ -39,7 +39,11 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
         let sweep = TrackReceptance::new(&track)?.sweep(&grid, 0.0, 0.0, None, RailLoad::Left)?;
         context.figure(
             &mut section,
-            &track_report::receptance_figure(&sweep, "two rails, force on the left rail"),
+            &track_report::receptance_figure(
+                &sweep,
+                "two rails, force on the left rail",
+                trackdyn::output::floquet_report::ReceptanceScale::Decibel,
+            ),
             "two_rails_receptance",
             "Two-rail Table 1 track, unit force on the left rail above a sleeper: the loaded \
              and the other rail, the seat, the sleeper's bounce and roll",

@@ -110,7 +110,10 @@ fn overlay_figure(comparisons: &[MovingComparison]) -> plot::Figure {
         });
     }
     panels.push(plot::Panel {
-        title: "deviation (tolerance 1e-3 of the peak)".into(),
+        title: format!(
+            "{}: deviation (tolerance 1e-3 of the peak)",
+            comparisons.first().map_or("", |c| c.label.as_str())
+        ),
         x_label: "load position x_L [m]".into(),
         y_label: "(time domain - steady) / peak [-]".into(),
         series: comparisons

@@ -54,7 +54,14 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
         }
         context.figure(
             &mut section,
-            &overlay_figure(&comparisons),
+            &overlay_figure(
+                &comparisons,
+                if timoshenko {
+                    "Timoshenko rails"
+                } else {
+                    "Euler-Bernoulli rails"
+                },
+            ),
             &format!("two_rails_hammer_{i:02}"),
             &format!(
                 "Hammer blow on the left rail of the two-rail track ({}): FFT receptance of the \
@@ -75,7 +82,7 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
         }
         context.figure(
             &mut section,
-            &overlay_figure(&comparisons),
+            &overlay_figure(&comparisons, "EVA pad (set A, Maxwell branches)"),
             "two_rails_hammer_eva_pad",
             "Hammer blow on the left rail of the two-rail track with the EVA pad (set A, \
              Maxwell branches) under both rails: FFT receptance of both rails over the Floquet \
@@ -87,7 +94,8 @@ pub fn section(context: &Context) -> Result<Section, Failure> {
 
 /// Both rails of a two-rail hammer blow on one figure: magnitude and unwrapped phase (FFT as
 /// markers, every 30th frequency, under the Floquet lines), and the magnitude deviation.
-fn overlay_figure(c: &[ReceptanceComparison; 2]) -> plot::Figure {
+/// `case` names the track in the titles (no two figures of the report share a title).
+fn overlay_figure(c: &[ReceptanceComparison; 2], case: &str) -> plot::Figure {
     let f = &c[0].frequency_hz;
     let mag = |v: &[trackdyn::C64]| {
         v.iter()
@@ -148,7 +156,7 @@ fn overlay_figure(c: &[ReceptanceComparison; 2]) -> plot::Figure {
         );
     }
     let panel = |title: &str, y_label: &str, series: Vec<plot::Series>| plot::Panel {
-        title: format!("two rails, hammer on the left rail: {title}"),
+        title: format!("two rails ({case}), hammer on the left rail: {title}"),
         x_label: "frequency [Hz]".into(),
         y_label: y_label.into(),
         series,
