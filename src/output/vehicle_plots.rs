@@ -134,7 +134,8 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
             let low = column.iter().copied().fold(f64::INFINITY, f64::min);
             (
                 format!(
-                    "{}: contact force (peak {:.1} kN, least {:.1} kN)",
+                    "Contact force of {} against its position, sleepers marked (peak {:.1} kN, \
+                     least {:.1} kN)",
                     data.wheels[w],
                     peak * force.per_si,
                     low * force.per_si
@@ -183,22 +184,13 @@ pub fn vehicle_figure(data: &VehicleData) -> Figure {
     } else {
         format!("contact lost in {lost} wheel-rows")
     };
-    let peak = data
-        .contact_force
-        .iter()
-        .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
     let zoom = zoom_panels(data, &positions, force, irregularity);
     let mut panels: Vec<Panel> = force_panels
         .into_iter()
         .enumerate()
         .map(|(w, (title, series))| Panel {
             title: if w == 0 {
-                format!(
-                    "Wheel-rail contact force against the wheel's position, sleepers marked \
-                     (peak {:.1} kN; {contact_note}); {title}",
-                    peak / 1e3
-                )
+                format!("{title}; {contact_note}")
             } else {
                 title
             },
