@@ -385,7 +385,8 @@ fn shards_and_merge_give_the_local_summary() {
         dir.path().join("plots").to_str().unwrap(),
     ]);
     assert!(said.contains("6 of 6 runs in the summary"), "{said}");
-    assert!(dir.path().join("plots/summary_map.png").exists());
+    // Named after the sweep folder (`shards`).
+    assert!(dir.path().join("plots/shards_summary_map.png").exists());
     let local = dir.path().join("local");
     trackdyn_ok(&["sweep", file, "--out", local.to_str().unwrap(), "-q"]);
     assert_eq!(

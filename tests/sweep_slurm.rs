@@ -382,7 +382,11 @@ fn a_job_array_on_real_slurm_gives_the_summary_of_the_local_sweep() {
         "merge job:\n{jobcomp}\n{task_logs}"
     );
     assert!(out.join("summary.csv").exists(), "no summary:\n{task_logs}");
-    assert!(out.join("plots/summary_map.png").exists(), "{task_logs}");
+    // Named after the sweep folder (`cluster`).
+    assert!(
+        out.join("plots/cluster_summary_map.png").exists(),
+        "{task_logs}"
+    );
 
     // The local run of the same sweep: the same summary, byte for byte.
     let local = work.path().join("local");

@@ -185,10 +185,11 @@ fn progress_bar(quiet: bool, total: usize) -> ProgressBar {
     }
 }
 
-/// Refuses existing plot files (without `--force`) before any work.
-fn check_plot(sweep: &Sweep, plot: Option<&Path>, force: bool) -> CliResult {
+/// Refuses existing plot files of the sweep folder `folder` (without `--force`) before any
+/// work.
+fn check_plot(sweep: &Sweep, folder: &Path, plot: Option<&Path>, force: bool) -> CliResult {
     if let Some(dir) = plot {
-        let stem = sweep_plots::plot_stem(sweep);
+        let stem = sweep_plots::plot_stem(sweep, &sweep_plots::plot_name(folder));
         for ext in ["png", "svg"] {
             atomic::check_writable(&dir.join(format!("{stem}.{ext}")), force)?;
         }
@@ -211,7 +212,9 @@ fn write_summary(
     sweep_summary::write_hdf5(&h5, &collected.summary)?;
     let mut written = format!("{} and {}", csv.display(), h5.display());
     if let Some(dir) = plot {
-        let files = sweep_plots::plot_summary(&collected.summary, sweep.spec.combine, dir, force)?;
+        let name = sweep_plots::plot_name(&folder.dir);
+        let files =
+            sweep_plots::plot_summary(&collected.summary, sweep.spec.combine, dir, &name, force)?;
         written += &format!(", {} plot files in {}", files.len(), dir.display());
     }
     Ok(written)
@@ -269,8 +272,8 @@ fn run(args: SweepArgs) -> CliResult {
              trackdyn sweep merge DIR --plot PLOTS",
         ));
     }
-    check_plot(&sweep, args.plot.as_deref(), args.force)?;
     let out = args.out.clone().unwrap_or_else(|| default_out(&file));
+    check_plot(&sweep, &out, args.plot.as_deref(), args.force)?;
     let folder = Folder::create(&out, &sweep)?;
     let runs: Vec<usize> = match shard {
         Some((k, n)) => execute::shard_runs(sweep.runs.len(), k, n),
@@ -374,7 +377,7 @@ fn run(args: SweepArgs) -> CliResult {
 
 fn merge(args: MergeArgs) -> CliResult {
     let (sweep, folder) = Folder::open(&args.dir)?;
-    check_plot(&sweep, args.plot.as_deref(), args.force)?;
+    check_plot(&sweep, &folder.dir, args.plot.as_deref(), args.force)?;
     let collected = summary::collect(&sweep, &folder)?;
     let written = write_summary(
         &sweep,

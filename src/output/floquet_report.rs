@@ -493,7 +493,7 @@ pub fn pad_study_figure_of(study: &PadStudy, name: &str) -> Figure {
 /// Line width [px] of curve `i` of `n` drawn over each other: 2 px for the last, 1 px more for
 /// each before it (at most 6 px), so that a curve under a later one shows at its sides.
 pub fn overlay_width(i: usize, n: usize) -> u32 {
-    2 + (n.saturating_sub(i + 1)).min(4) as u32
+    2 + n.saturating_sub(i + 1).min(4) as u32
 }
 
 /// Band edges of the undamped track against the varied pad value, one line per edge

@@ -1,10 +1,13 @@
 //! Plots of a sweep summary (PNG and SVG):
 //!
-//! - two numeric key paths combined as a product: `summary_map`, one map per metric (first key
-//!   path down, second across, each cell coloured by the metric and labelled with its value);
-//! - one numeric key path: `summary`, each metric against it (markers; joined by a line when
-//!   the values ascend, as ranges do; random samples stay markers);
-//! - otherwise: `summary`, each metric against the run number.
+//! - two numeric key paths combined as a product: `NAME_summary_map`, one map per metric
+//!   (first key path down, second across, each cell coloured by the metric and labelled with
+//!   its value; both axes and the colour bar with their units);
+//! - one numeric key path: `NAME_summary`, each metric against it (markers; joined by a line
+//!   when the values ascend, as ranges do; random samples stay markers);
+//! - otherwise: `NAME_summary`, each metric against the run number.
+//!
+//! `NAME` is the sweep folder's name ([`plot_name`]), so that sweeps share a plot folder.
 //!
 //! Displacements are shown in mm or µm and forces in kN or N (as their size asks); the summary
 //! files hold SI values.
@@ -103,23 +106,36 @@ fn as_maps(numeric: bool, parameters: usize, combine: Combine) -> bool {
     numeric && parameters == 2 && combine == Combine::Product
 }
 
-/// The file stem of the plot of `sweep`'s summary: `summary_map` or `summary`.
-pub fn plot_stem(sweep: &Sweep) -> &'static str {
+/// The name a sweep's plots carry: its folder's name (`results/pad_stiffness_speed`:
+/// `pad_stiffness_speed`, by default the sweep file's name), as a run's plots carry its result
+/// file's.
+pub fn plot_name(folder: &Path) -> String {
+    folder
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "sweep".into())
+}
+
+/// The file stem of the plot of `sweep`'s summary under the name `name`: `NAME_summary_map`
+/// or `NAME_summary`.
+pub fn plot_stem(sweep: &Sweep, name: &str) -> String {
     let p = &sweep.spec.parameters;
     let numeric = p.iter().all(|p| numeric(&p.values).is_some());
     if as_maps(numeric, p.len(), sweep.spec.combine) {
-        "summary_map"
+        format!("{name}_summary_map")
     } else {
-        "summary"
+        format!("{name}_summary")
     }
 }
 
-/// Writes the plots of `summary` (a sweep combined as `combine`) into `dir`; returns the
-/// files written.
+/// Writes the plots of `summary` (a sweep combined as `combine`) into `dir`, named after
+/// `name` ([`plot_name`], [`plot_stem`]); returns the files written.
 pub fn plot_summary(
     summary: &Summary,
     combine: Combine,
     dir: &Path,
+    name: &str,
     force: bool,
 ) -> Result<Vec<PathBuf>> {
     let columns: Option<Vec<Vec<f64>>> = summary
@@ -147,7 +163,7 @@ pub fn plot_summary(
                 columns: c[1].clone(),
                 metrics: summary.metrics.clone(),
             };
-            plot::write_drawing(&maps, dir, "summary_map", force)
+            plot::write_drawing(&maps, dir, &format!("{name}_summary_map"), force)
         }
         Some(c) if c.len() == 1 => {
             let unit = key_unit(&summary.parameters[0].key).unwrap_or("");
@@ -174,7 +190,7 @@ pub fn plot_summary(
                     }
                 })
                 .collect();
-            plot::write_figure(&Figure::new(panels), dir, "summary", force)
+            plot::write_figure(&Figure::new(panels), dir, &format!("{name}_summary"), force)
         }
         _ => {
             let x: Vec<f64> = summary.runs.iter().map(|&r| r as f64).collect();
@@ -196,7 +212,7 @@ pub fn plot_summary(
                     }
                 })
                 .collect();
-            plot::write_figure(&Figure::new(panels), dir, "summary", force)
+            plot::write_figure(&Figure::new(panels), dir, &format!("{name}_summary"), force)
         }
     }
 }
@@ -221,6 +237,11 @@ struct Maps {
 const MAP_WIDTH: u32 = 640;
 /// Width of a map's colour bar with its labels [px].
 const BAR_WIDTH: u32 = 130;
+/// Left margin and thickness of the colour bar [px] (its labels take the rest of the width).
+const BAR_LEFT: i32 = 12;
+const BAR_THICKNESS: i32 = 24;
+/// Intervals between the colour bar's labelled ticks.
+const BAR_TICKS: usize = 5;
 const MAP_HEIGHT: u32 = 480;
 
 impl Maps {
@@ -382,37 +403,22 @@ impl Maps {
                 chart.draw_series(std::iter::once(Text::new(three_digits(v), (x, y), style)))?;
             }
         }
-        // Colour bar: a label area wide enough for the widest tick label, its unit above.
-        let bar_ticks: Vec<String> = (0..=6)
-            .map(|k| plot::format_tick(lo + span * k as f64 / 6.0, (lo, lo + span)))
-            .collect();
-        let widest = bar_ticks
-            .iter()
-            .map(|t| {
-                bar_area
-                    .estimate_text_size(t, &("sans-serif", 12).into_font().into())
-                    .map(|(w, _)| w as i32)
-                    .unwrap_or(8 * t.len() as i32)
-            })
-            .max()
-            .unwrap_or(30);
-        let bar_labels = (widest + 14).clamp(30, BAR_WIDTH as i32 - 40) as u32;
+        // Colour bar: a narrow bar, its unit above and its tick labels to its right, drawn
+        // here (left-aligned, inside the bar's area, so that none is cut).
+        let centre = plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        );
         bar_area.draw(&Text::new(
             format!("[{unit}]"),
-            (BAR_WIDTH as i32 / 2, 22),
-            TextStyle::from(("sans-serif", 13).into_font()).pos(
-                plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Center,
-                    plotters::style::text_anchor::VPos::Center,
-                ),
-            ),
+            (BAR_LEFT + BAR_THICKNESS / 2, 22),
+            TextStyle::from(("sans-serif", 13).into_font()).pos(centre),
         ))?;
         let mut bar = ChartBuilder::on(&bar_area)
             .margin_top(45)
             .margin_bottom(65)
-            .margin_left(6)
-            .margin_right(BAR_WIDTH - bar_labels - 30)
-            .y_label_area_size(bar_labels)
+            .margin_left(BAR_LEFT as u32)
+            .margin_right(BAR_WIDTH - (BAR_LEFT + BAR_THICKNESS) as u32)
             .build_cartesian_2d(0.0..1.0, lo..(lo + span))?;
         let steps = 100;
         bar.draw_series((0..steps).map(|k| {
@@ -423,14 +429,28 @@ impl Maps {
                 viridis((k as f64 + 0.5) / steps as f64).filled(),
             )
         }))?;
-        // The axis after the colours, so that no label is covered.
-        bar.configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_labels(6)
-            .label_style(("sans-serif", 12))
-            .y_label_formatter(&|v| plot::format_tick(*v, (lo, lo + span)))
-            .draw()?;
+        bar.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, lo), (1.0, lo + span)],
+            BLACK.mix(0.6),
+        )))?;
+        let base = bar_area.get_base_pixel();
+        let left = TextStyle::from(("sans-serif", 12).into_font()).pos(
+            plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            ),
+        );
+        for k in 0..=BAR_TICKS {
+            let v = lo + span * k as f64 / BAR_TICKS as f64;
+            let (px, py) = bar.backend_coord(&(1.0, v));
+            let (x, y) = (px - base.0, py - base.1);
+            bar_area.draw(&PathElement::new(vec![(x, y), (x + 4, y)], BLACK))?;
+            bar_area.draw(&Text::new(
+                plot::format_tick(v, (lo, lo + span)),
+                (x + 7, y),
+                left.clone(),
+            ))?;
+        }
         Ok(())
     }
 }
