@@ -1,10 +1,13 @@
 //! Plots of a sweep summary (PNG and SVG):
 //!
-//! - two numeric key paths combined as a product: `summary_map`, one map per metric (first key
-//!   path down, second across, each cell coloured by the metric and labelled with its value);
-//! - one numeric key path: `summary`, each metric against it (markers; joined by a line when
-//!   the values ascend, as ranges do; random samples stay markers);
-//! - otherwise: `summary`, each metric against the run number.
+//! - two numeric key paths combined as a product: `NAME_summary_map`, one map per metric
+//!   (first key path down, second across, each cell coloured by the metric and labelled with
+//!   its value; both axes and the colour bar with their units);
+//! - one numeric key path: `NAME_summary`, each metric against it (markers; joined by a line
+//!   when the values ascend, as ranges do; random samples stay markers);
+//! - otherwise: `NAME_summary`, each metric against the run number.
+//!
+//! `NAME` is the sweep folder's name ([`plot_name`]), so that sweeps share a plot folder.
 //!
 //! Displacements are shown in mm or µm and forces in kN or N (as their size asks); the summary
 //! files hold SI values.
@@ -35,6 +38,47 @@ fn display<'a>(unit: &'a str, values: &[f64]) -> (f64, &'a str) {
     }
 }
 
+/// The SI unit of a sweep's key path (`pad.stiffness`: `N/m`; `load.0.speed`: `m/s`; the
+/// indices of arrays of tables are skipped), from the scenario schema; `None` for a key the
+/// schema does not declare.
+pub fn key_unit(path: &str) -> Option<&'static str> {
+    let parts: Vec<&str> = path
+        .split('.')
+        .filter(|p| !p.bytes().all(|b| b.is_ascii_digit()))
+        .collect();
+    let (key, table) = parts.split_last()?;
+    crate::scenario::schema::Schema::registered()
+        .key(&table.join("."), key)
+        .map(|decl| decl.unit)
+}
+
+/// Display scale and unit of a parameter axis whose values are in the SI `unit`: stiffness
+/// in MN/m or GN/m, forces in kN, lengths in mm or m, as their size asks; other units as
+/// they are.
+fn axis_display(unit: &str, values: &[f64]) -> (f64, String) {
+    let largest = plot::max_abs(values.iter().copied());
+    let chosen = match unit {
+        "N/m" => Some(plot::stiffness_unit(largest)),
+        "N" => Some(plot::force_unit(largest)),
+        "m" => Some(plot::length_unit(largest)),
+        _ => None,
+    };
+    match chosen {
+        Some(u) => (u.per_si, u.symbol.to_string()),
+        None => (1.0, unit.to_string()),
+    }
+}
+
+/// An axis title: the key path and its unit (`pad.stiffness [MN/m]`), or the key path alone
+/// when the unit is unknown or not a physical one.
+fn axis_title(key: &str, unit: &str) -> String {
+    if unit.is_empty() || matches!(unit, "-" | "name" | "text" | "path" | "bool") {
+        key.to_string()
+    } else {
+        format!("{key} [{unit}]")
+    }
+}
+
 fn numeric(values: &[Value]) -> Option<Vec<f64>> {
     values
         .iter()
@@ -62,23 +106,36 @@ fn as_maps(numeric: bool, parameters: usize, combine: Combine) -> bool {
     numeric && parameters == 2 && combine == Combine::Product
 }
 
-/// The file stem of the plot of `sweep`'s summary: `summary_map` or `summary`.
-pub fn plot_stem(sweep: &Sweep) -> &'static str {
+/// The name a sweep's plots carry: its folder's name (`results/pad_stiffness_speed`:
+/// `pad_stiffness_speed`, by default the sweep file's name), as a run's plots carry its result
+/// file's.
+pub fn plot_name(folder: &Path) -> String {
+    folder
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "sweep".into())
+}
+
+/// The file stem of the plot of `sweep`'s summary under the name `name`: `NAME_summary_map`
+/// or `NAME_summary`.
+pub fn plot_stem(sweep: &Sweep, name: &str) -> String {
     let p = &sweep.spec.parameters;
     let numeric = p.iter().all(|p| numeric(&p.values).is_some());
     if as_maps(numeric, p.len(), sweep.spec.combine) {
-        "summary_map"
+        format!("{name}_summary_map")
     } else {
-        "summary"
+        format!("{name}_summary")
     }
 }
 
-/// Writes the plots of `summary` (a sweep combined as `combine`) into `dir`; returns the
-/// files written.
+/// Writes the plots of `summary` (a sweep combined as `combine`) into `dir`, named after
+/// `name` ([`plot_name`], [`plot_stem`]); returns the files written.
 pub fn plot_summary(
     summary: &Summary,
     combine: Combine,
     dir: &Path,
+    name: &str,
     force: bool,
 ) -> Result<Vec<PathBuf>> {
     let columns: Option<Vec<Vec<f64>>> = summary
@@ -88,19 +145,31 @@ pub fn plot_summary(
         .collect();
     match columns {
         Some(c) if as_maps(true, c.len(), combine) => {
+            let axis = |k: usize| {
+                let key = &summary.parameters[k].key;
+                let (scale, unit) = axis_display(key_unit(key).unwrap_or(""), &c[k]);
+                let shown: Vec<f64> = distinct(&c[k]).iter().map(|v| v * scale).collect();
+                (axis_title(key, &unit), shown)
+            };
+            let ((y_key, y_values), (x_key, x_values)) = (axis(0), axis(1));
             let maps = Maps {
-                y_key: summary.parameters[0].key.clone(),
-                x_key: summary.parameters[1].key.clone(),
-                y_values: distinct(&c[0]),
-                x_values: distinct(&c[1]),
+                y_key,
+                x_key,
+                y_values,
+                x_values,
+                y_index: distinct(&c[0]),
+                x_index: distinct(&c[1]),
                 rows: c[0].clone(),
                 columns: c[1].clone(),
                 metrics: summary.metrics.clone(),
             };
-            plot::write_drawing(&maps, dir, "summary_map", force)
+            plot::write_drawing(&maps, dir, &format!("{name}_summary_map"), force)
         }
         Some(c) if c.len() == 1 => {
-            let x = &c[0];
+            let unit = key_unit(&summary.parameters[0].key).unwrap_or("");
+            let (x_scale, x_unit) = axis_display(unit, &c[0]);
+            let x_label = axis_title(&summary.parameters[0].key, &x_unit);
+            let x: &Vec<f64> = &c[0].iter().map(|v| v * x_scale).collect();
             let ascending = x.windows(2).all(|w| w[0] < w[1]);
             let panels = summary
                 .metrics
@@ -114,14 +183,14 @@ pub fn plot_summary(
                     }
                     Panel {
                         title: m.description.clone(),
-                        x_label: summary.parameters[0].key.clone(),
+                        x_label: x_label.clone(),
                         y_label: format!("{} [{unit}]", m.name),
                         series,
                         y_range: None,
                     }
                 })
                 .collect();
-            plot::write_figure(&Figure::new(panels), dir, "summary", force)
+            plot::write_figure(&Figure::new(panels), dir, &format!("{name}_summary"), force)
         }
         _ => {
             let x: Vec<f64> = summary.runs.iter().map(|&r| r as f64).collect();
@@ -143,17 +212,22 @@ pub fn plot_summary(
                     }
                 })
                 .collect();
-            plot::write_figure(&Figure::new(panels), dir, "summary", force)
+            plot::write_figure(&Figure::new(panels), dir, &format!("{name}_summary"), force)
         }
     }
 }
 
 /// One map per metric over the grid of two key paths.
 struct Maps {
+    /// Axis titles, with units.
     y_key: String,
     x_key: String,
+    /// The distinct values of each key path as labelled (in the axis unit).
     y_values: Vec<f64>,
     x_values: Vec<f64>,
+    /// The same in SI, to place the summary rows.
+    y_index: Vec<f64>,
+    x_index: Vec<f64>,
     /// Per summary row: its value of the first (y) and second (x) key path.
     rows: Vec<f64>,
     columns: Vec<f64>,
@@ -161,6 +235,13 @@ struct Maps {
 }
 
 const MAP_WIDTH: u32 = 640;
+/// Width of a map's colour bar with its labels [px].
+const BAR_WIDTH: u32 = 130;
+/// Left margin and thickness of the colour bar [px] (its labels take the rest of the width).
+const BAR_LEFT: i32 = 12;
+const BAR_THICKNESS: i32 = 24;
+/// Intervals between the colour bar's labelled ticks.
+const BAR_TICKS: usize = 5;
 const MAP_HEIGHT: u32 = 480;
 
 impl Maps {
@@ -249,8 +330,8 @@ impl Maps {
         let (nx, ny) = (self.x_values.len(), self.y_values.len());
         let mut grid = vec![f64::NAN; nx * ny];
         for ((y, x), v) in self.rows.iter().zip(&self.columns).zip(&metric.values) {
-            let i = self.y_values.iter().position(|a| a == y);
-            let j = self.x_values.iter().position(|a| a == x);
+            let i = self.y_index.iter().position(|a| a == y);
+            let j = self.x_index.iter().position(|a| a == x);
             if let (Some(i), Some(j)) = (i, j) {
                 grid[i * nx + j] = v * scale;
             }
@@ -265,7 +346,7 @@ impl Maps {
         let span = if hi > lo { hi - lo } else { 1.0 };
         let t = |v: f64| (v - lo) / span;
 
-        let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 - 120);
+        let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 - BAR_WIDTH);
         // Cell (i, j) spans [j - 1/2, j + 1/2] x [i - 1/2, i + 1/2]; labels at the integers.
         let label = |v: f64, values: &[f64]| {
             let i = v.round();
@@ -322,12 +403,22 @@ impl Maps {
                 chart.draw_series(std::iter::once(Text::new(three_digits(v), (x, y), style)))?;
             }
         }
-        // Colour bar.
+        // Colour bar: a narrow bar, its unit above and its tick labels to its right, drawn
+        // here (left-aligned, inside the bar's area, so that none is cut).
+        let centre = plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        );
+        bar_area.draw(&Text::new(
+            format!("[{unit}]"),
+            (BAR_LEFT + BAR_THICKNESS / 2, 22),
+            TextStyle::from(("sans-serif", 13).into_font()).pos(centre),
+        ))?;
         let mut bar = ChartBuilder::on(&bar_area)
             .margin_top(45)
             .margin_bottom(65)
-            .margin_right(45)
-            .y_label_area_size(65)
+            .margin_left(BAR_LEFT as u32)
+            .margin_right(BAR_WIDTH - (BAR_LEFT + BAR_THICKNESS) as u32)
             .build_cartesian_2d(0.0..1.0, lo..(lo + span))?;
         let steps = 100;
         bar.draw_series((0..steps).map(|k| {
@@ -338,14 +429,28 @@ impl Maps {
                 viridis((k as f64 + 0.5) / steps as f64).filled(),
             )
         }))?;
-        // The axis after the colours, so that no label is covered.
-        bar.configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_labels(6)
-            .label_style(("sans-serif", 12))
-            .y_label_formatter(&|v| plot::format_tick(*v, (lo, lo + span)))
-            .draw()?;
+        bar.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, lo), (1.0, lo + span)],
+            BLACK.mix(0.6),
+        )))?;
+        let base = bar_area.get_base_pixel();
+        let left = TextStyle::from(("sans-serif", 12).into_font()).pos(
+            plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            ),
+        );
+        for k in 0..=BAR_TICKS {
+            let v = lo + span * k as f64 / BAR_TICKS as f64;
+            let (px, py) = bar.backend_coord(&(1.0, v));
+            let (x, y) = (px - base.0, py - base.1);
+            bar_area.draw(&PathElement::new(vec![(x, y), (x + 4, y)], BLACK))?;
+            bar_area.draw(&Text::new(
+                plot::format_tick(v, (lo, lo + span)),
+                (x + 7, y),
+                left.clone(),
+            ))?;
+        }
         Ok(())
     }
 }
