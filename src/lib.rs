@@ -62,6 +62,7 @@ pub mod timedomain;
 pub mod track;
 pub mod validation;
 pub mod vehicle;
+pub mod warning;
 
 pub use error::{Error, Result};
 pub use num_complex::Complex64 as C64;

@@ -230,7 +230,7 @@ fn streamed_file_has_every_dataset_and_attribute_with_shapes_units_and_values() 
     let data = read_run(&path).unwrap();
     assert_eq!(data.time, time);
     assert_eq!(data.scenario, layout.scenario_text);
-    assert_eq!(data.warnings, layout.warnings);
+    assert_eq!(data.warnings, trackdyn::warning::texts(&layout.warnings));
     assert_eq!(data.warnings.len(), 2);
     assert_eq!(data.program_version, env!("CARGO_PKG_VERSION"));
     assert_eq!(data.time_step, run.time_step);
@@ -498,6 +498,8 @@ assert f.attrs["program"] == "trackdyn"
 warnings = list(f.attrs["warnings"])
 assert all(isinstance(w, str) for w in warnings), [type(w) for w in warnings]
 assert warnings == sys.argv[2:], (warnings, sys.argv[2:])
+kinds = list(f.attrs["warning_kinds"])
+assert kinds == ["coarse_time_step"] * len(warnings), kinds
 t = f["time"][:]
 w = f["probes/rail_displacement"][:]
 x = f["probes/x"][:]

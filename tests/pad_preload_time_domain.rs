@@ -467,7 +467,9 @@ fn two_rails_and_hanging_sleepers_keep_the_uniform_linearisation_with_a_warning(
         let sim = simulation(&format!("{track}\n{}", run_tables(0.01, STANDING)));
         assert!(sim.pad_preload().is_none(), "{label}");
         assert!(
-            sim.warnings().iter().any(|w| w.contains(needle)),
+            sim.warnings()
+                .iter()
+                .any(|w| w.to_string().contains(needle)),
             "{label}: {:?}",
             sim.warnings()
         );

@@ -31,7 +31,7 @@ every = 1
 
 fn warnings_of(run_tables: &str) -> Vec<String> {
     let scenario = common::parse(run_tables).unwrap_or_else(|e| panic!("{e}"));
-    let warnings = scenario.run.unwrap().warnings;
+    let warnings = trackdyn::warning::texts(&scenario.run.unwrap().warnings);
     for w in &warnings {
         println!("warning: {w}");
     }

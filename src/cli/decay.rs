@@ -112,6 +112,7 @@ fn wave_values(rates: &DecayRates, frequency_hz: &[f64], wave: &[f64]) -> Vec<f6
 
 fn from_scenario(a: DecayArgs) -> CliResult {
     let scenario = Scenario::from_file(&a.input)?;
+    super::print_scenario_warnings(&scenario);
     scenario.require_periodic()?;
     a.output.check_writable()?;
     let receptance = TrackReceptance::new(&scenario.track)?;

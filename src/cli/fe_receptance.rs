@@ -33,6 +33,7 @@ pub struct FeReceptanceArgs {
 pub fn execute(a: FeReceptanceArgs) -> CliResult {
     a.output.check_writable()?;
     let scenario = Scenario::from_file(&a.scenario)?;
+    super::print_scenario_warnings(&scenario);
     let Some(spec) = &scenario.run else {
         return Err(Failure::input(format!(
             "{}: `fe-receptance` needs a run scenario ([mesh], [time], [[load]]): the meshed \

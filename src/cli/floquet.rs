@@ -232,6 +232,7 @@ pub struct PadStudyArgs {
 /// rail; symmetric and antisymmetric for two).
 fn load(common: &Common, preload: Option<f64>) -> Result<(Scenario, Vec<Family>), Failure> {
     let mut scenario = Scenario::from_file(&common.scenario)?;
+    super::print_scenario_warnings(&scenario);
     scenario.require_periodic()?;
     common.output.check_writable()?;
     scenario.track.pad = scenario

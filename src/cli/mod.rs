@@ -103,6 +103,14 @@ pub const SPEED_FLAGS: &[(&str, &str)] = &[
     ("speed_step", "--step"),
 ];
 
+/// Prints the scenario's implausible values on stderr (`warning: ...`), as every command that
+/// reads a scenario does before its work (a run prints them with its other warnings).
+pub fn print_scenario_warnings(scenario: &trackdyn::scenario::Scenario) {
+    for w in &scenario.warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
 /// Writes to stdout; a closed pipe (`trackdyn ... | head`) is not an error.
 pub fn print_stdout(text: &str) {
     use std::io::Write;

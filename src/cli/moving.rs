@@ -133,6 +133,7 @@ impl MovingOutput {
     /// Reads the scenario, refuses an existing output file, builds the solver.
     fn solver(&self) -> Result<(Scenario, MovingSolver), Failure> {
         let scenario = Scenario::from_file(&self.scenario)?;
+        super::print_scenario_warnings(&scenario);
         scenario.require_periodic()?;
         if let Some(out) = &self.out {
             atomic::check_writable(out, self.overwrite)?;

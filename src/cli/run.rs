@@ -79,8 +79,63 @@ pub struct Prepared {
     pub moving_load: bool,
     /// The checkpoints of the run (`--checkpoint-every`, `--resume`); `None`: none.
     pub checkpoint: Option<CheckpointPlan>,
+    /// What the summary line repeats of the run (speeds, loads, warnings before the run).
+    pub facts: RunFacts,
     /// Runs the simulation.
     pub run: RunFn,
+}
+
+/// What the summary line repeats of a run: its speeds and loads (so that a unit slip shows)
+/// and the number of warnings printed before it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunFacts {
+    /// The distinct speeds of the moving loads and vehicles [m/s].
+    pub speeds: Vec<f64>,
+    /// The distinct loads [N]: forces of the loads (peak, amplitude) and static wheel loads of
+    /// the vehicles (per wheel).
+    pub loads: Vec<f64>,
+    /// The warnings printed before the run.
+    pub warnings: usize,
+}
+
+impl RunFacts {
+    /// The facts of `simulation`'s run.
+    pub fn of(simulation: &Simulation) -> RunFacts {
+        use trackdyn::fe::loads::LoadKind;
+        let spec = simulation.spec();
+        let mut facts = RunFacts {
+            warnings: simulation.warnings().len(),
+            ..RunFacts::default()
+        };
+        let push = |list: &mut Vec<f64>, v: f64| {
+            if !list.iter().any(|&x| (x - v).abs() <= 1e-9 * v.abs()) {
+                list.push(v);
+            }
+        };
+        for load in &spec.loads {
+            let force = match load.kind {
+                LoadKind::Impulse { peak, .. } => peak,
+                LoadKind::Harmonic { amplitude, .. } => amplitude,
+                LoadKind::Moving { force, speed, .. } => {
+                    push(&mut facts.speeds, speed.abs());
+                    force
+                }
+            };
+            push(&mut facts.loads, force.abs());
+        }
+        for setup in &spec.interaction.vehicles {
+            push(&mut facts.speeds, setup.vehicle.speed);
+            for f in setup
+                .vehicle
+                .model()
+                .static_wheel_loads()
+                .unwrap_or_default()
+            {
+                push(&mut facts.loads, f);
+            }
+        }
+        facts
+    }
 }
 
 /// Parses and checks the run scenario of `args` and builds the simulation (the library's
@@ -103,6 +158,7 @@ fn simulate(args: &RunArgs) -> Result<Prepared, Failure> {
     for warning in simulation.warnings() {
         eprintln!("warning: {warning}");
     }
+    let facts = RunFacts::of(&simulation);
     if simulation.model().pad.is_fitted() {
         eprintln!("{}", simulation.pad_note());
     }
@@ -111,6 +167,7 @@ fn simulate(args: &RunArgs) -> Result<Prepared, Failure> {
         load_count: spec.loads.len(),
         moving_load: spec.loads.iter().any(|l| l.travels()),
         checkpoint: plan,
+        facts,
         run: Box::new(move |recorder, progress, cancel| {
             simulation.run_resumable(resume.as_ref(), every, recorder, progress, cancel)
         }),
@@ -209,6 +266,7 @@ pub fn run_prepared(
         load_count,
         moving_load,
         checkpoint,
+        facts,
         run,
     } = prepared;
     let file = args.out.clone().unwrap_or_else(|| output.file.clone());
@@ -273,6 +331,10 @@ pub fn run_prepared(
         }
         Ok(summary) => summary,
     };
+    // What the results say is absurd (recorded in the result file too).
+    for warning in &summary.warnings {
+        eprintln!("warning: {warning}");
+    }
 
     let plots = match &args.plot {
         Some(dir) => run_plots::plot_result_file(&file, dir, args.force).map_err(|e| {
@@ -288,6 +350,7 @@ pub fn run_prepared(
     };
     Ok(summary_line(
         &summary,
+        &facts,
         &file,
         args.plot.as_deref(),
         plots.len(),
@@ -310,8 +373,11 @@ fn progress_bar(quiet: bool) -> ProgressBar {
 }
 
 /// `steps, wall time, max rail displacement, output file` in one line.
+/// Then the speeds in m/s and km/h, the loads in kN and the number of warnings (before and
+/// after the run).
 pub fn summary_line(
     summary: &RunSummary,
+    facts: &RunFacts,
     file: &Path,
     plot_dir: Option<&Path>,
     plot_files: usize,
@@ -326,7 +392,39 @@ pub fn summary_line(
     if let Some(dir) = plot_dir {
         line.push_str(&format!(", {plot_files} plot files in {}", dir.display()));
     }
+    line.push_str(&facts_text(facts, summary.warnings.len()));
     line
+}
+
+/// `, speed 33.33 m/s (120 km/h), load 100 kN, 1 warning` (the speeds and loads when the
+/// run has any; `no warnings` else).
+fn facts_text(facts: &RunFacts, warnings_after: usize) -> String {
+    use trackdyn::warning::number;
+    let plural = |n: usize, one: &str| {
+        if n == 1 {
+            one.to_string()
+        } else {
+            format!("{one}s")
+        }
+    };
+    let mut text = String::new();
+    if !facts.speeds.is_empty() {
+        let speeds: Vec<String> = facts
+            .speeds
+            .iter()
+            .map(|v| format!("{} m/s ({} km/h)", number(*v), number(v * 3.6)))
+            .collect();
+        text += &format!(", {} {}", plural(speeds.len(), "speed"), speeds.join(", "));
+    }
+    if !facts.loads.is_empty() {
+        let loads: Vec<String> = facts.loads.iter().map(|f| number(f * 1e-3)).collect();
+        text += &format!(", {} {} kN", plural(loads.len(), "load"), loads.join(", "));
+    }
+    match facts.warnings + warnings_after {
+        0 => text += ", no warnings",
+        n => text += &format!(", {n} {} (on stderr)", plural(n, "warning")),
+    }
+    text
 }
 
 #[cfg(test)]
@@ -362,6 +460,7 @@ mod tests {
             load_count: run.loads,
             moving_load: true,
             checkpoint: None,
+            facts: RunFacts::default(),
             run: Box::new(move |recorder, progress, cancel| {
                 flag.set(true);
                 run.run(recorder, progress, cancel)
@@ -496,6 +595,7 @@ mod tests {
                 load_count: run.loads,
                 moving_load: true,
                 checkpoint: None,
+                facts: RunFacts::default(),
                 run: Box::new(move |recorder, _, _| {
                     recorder.begin(&layout)?;
                     Err(error)
@@ -511,11 +611,13 @@ mod tests {
             load_count: run.loads,
             moving_load: true,
             checkpoint: None,
+            facts: RunFacts::default(),
             run: Box::new(|_, _, _| {
                 Ok(RunSummary {
                     steps: 0,
                     wall_time: 0.0,
                     max_rail_displacement: 0.0,
+                    warnings: Vec::new(),
                 })
             }),
         };

@@ -41,6 +41,7 @@ use crate::error::{Error, Result};
 use crate::fe::compact::AssembledMatrix;
 use crate::linalg::LoadSink;
 use crate::pad::{FitOptions, Pad, PadLaw, Prony, PronyFit};
+use crate::warning::Warning;
 
 /// The band [Hz] a run with time step `time_step` [s] and duration `duration` [s] needs a fitted
 /// pad law over: from the lowest frequency the record resolves, `1 / duration` (at most a
@@ -63,7 +64,7 @@ pub struct TimeDomainPad {
     pub note: String,
     /// What is legal but unwise about it (a branch faster than the step, a table extrapolated,
     /// a temperature shift outside the known band).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 impl TimeDomainPad {
@@ -124,7 +125,7 @@ impl TimeDomainPad {
                     } else {
                         format!("fitted branch {i}'s relaxation time")
                     };
-                    warnings.push(format!(
+                    warnings.push(Warning::FastPadRelaxation(format!(
                         "{key} = {:.4e} s (at the pad's temperature) is shorter than half the \
                          time step ({dt} s / 2): a_i = {a:.3}, so the branch force changes sign \
                          from step to step (the trapezoidal rule rings on relaxations faster \
@@ -132,12 +133,12 @@ impl TimeDomainPad {
                          keep time.step < 2 tau_min = {:.4e} s",
                         b.relaxation_time,
                         2.0 * b.relaxation_time
-                    ));
+                    )));
                 }
             }
         }
         if let Some(w) = pad.shift_warning(band.0, band.1) {
-            warnings.push(w);
+            warnings.push(Warning::PadTemperatureShift(w));
         }
         let note = if fit.exact {
             format!(
@@ -182,7 +183,7 @@ impl TimeDomainPad {
 
 /// The band a fitted law is fitted over: the run's band, cut to a table's measured band (at the
 /// pad's temperature) with a warning.
-fn fitted_band(pad: &Pad, band: (f64, f64), warnings: &mut Vec<String>) -> Result<(f64, f64)> {
+fn fitted_band(pad: &Pad, band: (f64, f64), warnings: &mut Vec<Warning>) -> Result<(f64, f64)> {
     let PadLaw::Table(_) = pad.law else {
         return Ok(band);
     };
@@ -200,13 +201,13 @@ fn fitted_band(pad: &Pad, band: (f64, f64), warnings: &mut Vec<String>) -> Resul
         ));
     }
     if cut != band {
-        warnings.push(format!(
+        warnings.push(Warning::PadTableBand(format!(
             "the measured pad table covers {lo:.4}-{hi:.4} Hz (at the pad's temperature), less \
              than the run's band {:.4}-{:.4} Hz: the Prony series is fitted over {:.4}-{:.4} Hz \
              and outside it is the series' own extrapolation (flat: relaxed below, glassy \
              above), not a measured pad",
             band.0, band.1, cut.0, cut.1
-        ));
+        )));
     }
     Ok(cut)
 }

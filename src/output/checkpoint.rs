@@ -37,7 +37,7 @@ use crate::timedomain::{
 };
 
 /// First bytes of a checkpoint file (with the format's version).
-const MAGIC: &[u8] = b"trackdyn checkpoint 1\n";
+const MAGIC: &[u8] = b"trackdyn checkpoint 2\n";
 /// Tags of the row log's records.
 const PROBE_ROW: u8 = 1;
 const VEHICLE_ROW: u8 = 2;
@@ -680,6 +680,7 @@ impl Encoder {
         self.usize(r.rows);
         self.usize(r.snapshots);
         self.f64(r.max_rail_displacement);
+        self.f64(r.max_contact_force);
         self.f64(r.wall_time);
     }
 }
@@ -783,6 +784,7 @@ impl Decoder<'_> {
             rows: self.usize()?,
             snapshots: self.usize()?,
             max_rail_displacement: self.f64()?,
+            max_contact_force: self.f64()?,
             wall_time: self.f64()?,
         };
         Some(RunState {
@@ -839,6 +841,7 @@ mod tests {
                 rows: 9,
                 snapshots: 1,
                 max_rail_displacement: 1.5e-3,
+                max_contact_force: 8.5e4,
                 wall_time: 0.25,
             },
         }

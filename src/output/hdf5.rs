@@ -40,6 +40,7 @@ use crate::output::layout::{self, AxisSizes, ChunkLengths};
 use crate::timedomain::{
     ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot, VehicleLayout, VehicleRow,
 };
+use crate::warning::{self, Warning};
 
 /// Value of the root attribute `program`.
 pub const PROGRAM: &str = "trackdyn";
@@ -189,6 +190,9 @@ pub struct Hdf5Recorder {
     finished: bool,
     /// The `/vehicle` group ([`crate::output::hdf5_vehicle`]) in a run with vehicles.
     vehicles: Option<VehicleSets>,
+    /// The run's warnings as written by `begin` (the run's own warnings after the run are
+    /// added to them in `finish`).
+    warnings: Vec<Warning>,
 }
 
 impl std::fmt::Debug for Hdf5Recorder {
@@ -228,6 +232,7 @@ impl Hdf5Recorder {
             snapshots_written: 0,
             finished: false,
             vehicles: None,
+            warnings: Vec::new(),
         })
     }
 
@@ -309,6 +314,16 @@ impl Hdf5Recorder {
                 "max_rail_displacement",
                 &summary.max_rail_displacement,
             )?;
+            if !summary.warnings.is_empty() {
+                // The warnings found after the run follow the run's own: both attributes are
+                // written again (the file is still the temporary one).
+                let mut all = self.warnings.clone();
+                all.extend(summary.warnings.iter().cloned());
+                for name in ["warnings", "warning_kinds"] {
+                    file.delete_attr(name).map_err(h5err(name))?;
+                }
+                warning_attrs(file, &all)?;
+            }
             file.flush().map_err(h5err("flush"))?;
         }
         // Close every object before the file itself so that the file is really closed.
@@ -356,6 +371,13 @@ fn check_len(what: &str, got: usize, expected: usize, of: &str) -> Result<()> {
     }
 }
 
+/// Writes the root attributes `warnings` (their texts) and `warning_kinds` (their
+/// [`Warning::kind`]s, in the same order).
+fn warning_attrs(file: &File, warnings: &[Warning]) -> Result<()> {
+    string_list_attr(file, "warnings", &warning::texts(warnings))?;
+    string_list_attr(file, "warning_kinds", &warning::kinds(warnings))
+}
+
 /// Writes the fixed 1-D dataset at `path` of the table.
 fn fixed(file: &File, path: &str, rails: usize, values: &[f64]) -> Result<Dataset> {
     layout::write_fixed(file, layout::dataset(path, rails)?, values)
@@ -400,6 +422,7 @@ impl Recorder for Hdf5Recorder {
         };
         // Small runs get small chunks; an unknown row count (0) the full chunk length.
         let chunks = ChunkLengths::of_run(layout.expected_rows, layout.expected_snapshots);
+        self.warnings = layout.warnings.clone();
         let file = self.file()?;
 
         string_attr(file, "program", PROGRAM)?;
@@ -412,7 +435,7 @@ impl Recorder for Hdf5Recorder {
             "SI: s, m, m/s, N; root attributes time_step and wall_time in s, max_rail_displacement in m",
         )?;
         write_scalar_attr(file, "time_step", &layout.time_step)?;
-        string_list_attr(file, "warnings", &layout.warnings)?;
+        warning_attrs(file, &layout.warnings)?;
         if !layout.pad.is_empty() {
             string_attr(file, "pad", &layout.pad)?;
         }

@@ -1023,6 +1023,17 @@ pub static ATTRIBUTES: &[AttributeSpec] = &[
     ),
     attr(
         "",
+        "warning_kinds",
+        TextList,
+        "-",
+        Always,
+        "the kind of each warning, in the order of `warnings`: `implausible_value`, \
+         `absurd_result`, `coarse_time_step`, `coarse_load_path`, `coarse_record`, \
+         `fast_pad_relaxation`, `pad_temperature_shift`, `pad_table_band`, \
+         `pad_preload_uniform`",
+    ),
+    attr(
+        "",
         "pad",
         Text,
         "-",

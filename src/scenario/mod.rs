@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 pub mod keypath;
 pub mod pad;
+pub mod plausible;
 pub mod run;
 pub mod schema;
 pub mod supports;
@@ -34,6 +35,9 @@ pub struct Scenario {
     pub track: Track,
     /// The time-domain run, when the file has a `[time]` table.
     pub run: Option<RunSpec>,
+    /// The implausible values of the file ([`plausible::check`]), in the order of its keys:
+    /// printed by every command that reads the scenario (a run also records them).
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 impl Scenario {
@@ -82,6 +86,7 @@ impl Scenario {
             text: text.to_string(),
             track: parts.track,
             run,
+            warnings: plausible::check(&doc),
         })
     }
 }

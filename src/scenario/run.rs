@@ -230,10 +230,12 @@ pub fn read_run(
         hanging_sleepers: Vec::new(),
         spans: spans.map(<[f64]>::to_vec),
         warnings: Vec::new(),
+        scenario_warnings: super::plausible::check(root.document()),
     };
-    spec.warnings = spec.validate(track)?;
+    spec.validate(track)?;
     spec.supports = supports::support_spec(root)?;
     spec.hanging_sleepers = supports::hanging_sleepers(root)?;
-    spec.warnings = spec.validate(track)?;
+    spec.warnings = spec.scenario_warnings.clone();
+    spec.warnings.extend(spec.validate(track)?);
     Ok(Some(spec))
 }

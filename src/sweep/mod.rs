@@ -21,6 +21,7 @@ use toml::{Table, Value};
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
+use crate::warning::Warning;
 
 pub mod execute;
 pub mod folder;
@@ -44,7 +45,7 @@ pub struct Variant {
     pub text: String,
     /// What is legal but unwise in this run (as `trackdyn run` would warn; the result file
     /// records them too).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 /// A sweep file with its base scenario, expanded into runs, every run checked.
@@ -134,9 +135,10 @@ impl Sweep {
         let mut out: Vec<(String, Vec<usize>)> = Vec::new();
         for &run in runs {
             for w in &self.runs[run].warnings {
-                match out.iter_mut().find(|(text, _)| text == w) {
+                let w = w.to_string();
+                match out.iter_mut().find(|(text, _)| *text == w) {
                     Some((_, list)) => list.push(run),
-                    None => out.push((w.clone(), vec![run])),
+                    None => out.push((w, vec![run])),
                 }
             }
         }
@@ -183,8 +185,7 @@ fn variant(spec: &SweepSpec, base: &Table, base_path: &Path, run: usize) -> Resu
     let warnings = scenario
         .run
         .as_ref()
-        .map(|r| r.warnings.clone())
-        .unwrap_or_default();
+        .map_or_else(|| scenario.warnings.clone(), |r| r.warnings.clone());
     Ok(Variant {
         run,
         values,

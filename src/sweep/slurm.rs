@@ -9,6 +9,7 @@ use super::folder::Folder;
 use super::Sweep;
 use crate::error::{Error, Result};
 use crate::output::atomic;
+use crate::warning::Warning;
 
 /// Options of the job array.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -24,7 +25,7 @@ pub struct SlurmOptions {
 }
 
 /// The scripts written.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scripts {
     /// The job array.
     pub array: PathBuf,
@@ -33,7 +34,7 @@ pub struct Scripts {
     /// The submit script (`sh submit.sh`).
     pub submit: PathBuf,
     /// Legal but unwise choices, each with what it costs.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 /// Whether `text` is a Slurm time limit: `minutes`, `minutes:seconds`,
@@ -222,12 +223,12 @@ pub fn write_scripts(
     atomic::write_bytes(&scripts.submit, force, submit.as_bytes())?;
     let mut scripts = scripts;
     if n > sweep.runs.len() {
-        scripts.warnings.push(format!(
+        scripts.warnings.push(Warning::IdleArrayTasks(format!(
             "--tasks {n} is more than the {} runs of the sweep: {} array tasks will have nothing \
              to do (each still takes a slot and a scheduler cycle)",
             sweep.runs.len(),
             n - sweep.runs.len()
-        ));
+        )));
     }
     Ok(scripts)
 }

@@ -10,6 +10,7 @@ use crate::mesh::Mesh;
 use crate::newmark::NewmarkParameters;
 use crate::timedomain::interaction::VehicleSetup;
 use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
+use crate::warning::Warning;
 
 /// A unilateral support of one sleeper of the run's mesh (a hanging sleeper on its ballast):
 /// its compression is the sleeper's displacement minus `gap`, its force pushes the sleeper up.
@@ -124,7 +125,7 @@ pub fn validate(
     duration: f64,
     newmark: &NewmarkParameters,
     sleeper_spacing: f64,
-) -> Result<Vec<String>> {
+) -> Result<Vec<Warning>> {
     let mut warnings = Vec::new();
     if let (1, Some(i)) = (rails, spec.sided_irregularity) {
         return Err(Error::invalid(
@@ -174,7 +175,7 @@ pub fn validate(
         let h = mesh.shortest_element();
         let per_step = vehicle.speed * newmark.time_step / h;
         if per_step > 1.0 {
-            warnings.push(format!(
+            warnings.push(Warning::CoarseLoadPath(format!(
                 "time.step = {} s: {key} moving at {} m/s crosses {per_step:.2} rail elements \
                  ({h} m) per step: its contact point jumps past elements, which forces the rail \
                  at the element-passing frequency and folds it back into the computed band; a \
@@ -182,7 +183,7 @@ pub fn validate(
                 newmark.time_step,
                 vehicle.speed,
                 h / vehicle.speed
-            ));
+            )));
         }
     }
     for (v, duration, what, frequency) in excitation_scales(spec, sleeper_spacing) {
@@ -203,12 +204,12 @@ pub fn validate(
             ));
         }
         if per < ADVISED_STEPS_PER_LOAD_SCALE {
-            warnings.push(format!(
+            warnings.push(Warning::CoarseTimeStep(format!(
                 "time.step = {dt} s gives vehicle[{v}] only {per:.1} steps per {what} \
                  ({duration:.3e} s; {ADVISED_STEPS_PER_LOAD_SCALE} advised): the trapezoidal \
                  rule lengthens the period at {frequency:.1} Hz by {:.1} %",
                 100.0 * newmark.period_error(frequency)
-            ));
+            )));
         }
     }
     Ok(warnings)

@@ -6,6 +6,7 @@
 //! one row, which the recorder streams to disk.
 
 use crate::error::Result;
+use crate::warning::Warning;
 
 pub mod envelope;
 pub mod interaction;
@@ -62,7 +63,7 @@ pub struct RecordLayout {
     /// The scenario file's text (provenance attribute).
     pub scenario_text: String,
     /// The run's warnings ([`RunSpec::warnings`]): what is legal but unwise and what it costs.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
     /// How the pad is integrated (root attribute `pad`; empty: not said).
     pub pad: String,
     /// Fit error of a fitted pad law's Prony series over the run's band: largest relative
@@ -175,6 +176,9 @@ pub struct RunSummary {
     pub wall_time: f64,
     /// Largest absolute rail displacement seen at any probe row or snapshot [m].
     pub max_rail_displacement: f64,
+    /// What the results say is absurd ([`Warning::AbsurdResult`]), found after the run and
+    /// added to the run's warnings in the result file; empty: nothing absurd.
+    pub warnings: Vec<Warning>,
 }
 
 /// A [`Recorder`] that keeps everything in memory, row by row: for short runs (validation,

@@ -45,6 +45,7 @@ use crate::pad::{Prony, StaticCurve};
 use crate::timedomain::interaction::VehicleSetup;
 use crate::timedomain::scenario::RunSpec;
 use crate::track::Track;
+use crate::warning::Warning;
 
 /// Newton iterations allowed for the static state on the curve.
 const MAX_ITERATIONS: usize = 200;
@@ -295,7 +296,7 @@ impl PadPreload {
         spec: &RunSpec,
         model: &mut TrackModel,
         hanging_supports: bool,
-        warnings: &mut Vec<String>,
+        warnings: &mut Vec<Warning>,
     ) -> Result<Option<Self>> {
         let Some(preload) = &track.pad.preload else {
             return Ok(None);
@@ -312,19 +313,19 @@ impl PadPreload {
             )
         })?;
         if model.two_rails.is_some() {
-            warnings.push(format!(
+            warnings.push(Warning::PadPreloadUniform(format!(
                 "pad.preload: on two rails every pad is linearised about value = {at_rest} N (the \
                  per-pad linearisation about the static forces under the loads at t = 0 is \
                  one-rail in this version): the loaded pads are as soft as the others"
-            ));
+            )));
             return Ok(None);
         }
         if hanging_supports {
-            warnings.push(format!(
+            warnings.push(Warning::PadPreloadUniform(format!(
                 "pad.preload: with hanging sleepers every pad is linearised about value = \
                  {at_rest} N (the static state on the pads' curve with the sleepers' unilateral \
                  contacts is not in this version): the loaded pads are as soft as the others"
-            ));
+            )));
             return Ok(None);
         }
         let load = load_at_start(model, spec)?;

@@ -17,6 +17,7 @@ use crate::timedomain::interaction_spec::{self, InteractionSpec};
 use crate::timedomain::OutputSettings;
 use crate::track::Rails;
 use crate::track::Track;
+use crate::warning::Warning;
 
 pub use crate::timedomain::time_step::{ADVISED_STEPS_PER_LOAD_SCALE, MIN_STEPS_PER_LOAD_SCALE};
 
@@ -92,7 +93,11 @@ pub struct RunSpec {
     /// What is legal but unwise in this run, one sentence each that says what it costs (see
     /// [`RunSpec::validate`]); set by [`RunSpec::from_tables`], printed by the CLI on stderr and
     /// recorded in the result file. The library never prints them.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
+    /// The warnings about the scenario's values themselves (implausible values, given by the
+    /// scenario layer, [`crate::scenario::plausible`]): the first of [`RunSpec::warnings`] and
+    /// of the run's warnings.
+    pub scenario_warnings: Vec<Warning>,
 }
 
 /// The mesh of `settings` on `track`'s spacing, or with the span lengths `spans` [m].
@@ -175,7 +180,7 @@ impl RunSpec {
     /// [`ADVISED_STEPS_PER_LOAD_SCALE`] steps per load time scale, a moving load that crosses
     /// more than one rail element per step, a record (`output.every`) too coarse for the
     /// loads' highest frequency.
-    pub fn validate(&self, track: &Track) -> Result<Vec<String>> {
+    pub fn validate(&self, track: &Track) -> Result<Vec<Warning>> {
         let mut warnings = Vec::new();
         for (key, value) in [
             ("rail.loss_factor", track.rail.loss_factor),
@@ -256,7 +261,7 @@ impl RunSpec {
                     let h = mesh.shortest_element();
                     let per_step = speed.abs() * time.step / h;
                     if per_step > 1.0 {
-                        warnings.push(format!(
+                        warnings.push(Warning::CoarseLoadPath(format!(
                             "time.step = {} s: load[{i}] moving at {speed} m/s crosses \
                              {per_step:.2} rail elements ({h} m) per step, so its path is \
                              sampled every {:.4} m, coarser than the mesh, and its consistent \
@@ -270,7 +275,7 @@ impl RunSpec {
                             hz(speed.abs() / h),
                             hz(1.0 / time.step),
                             seconds(h / speed.abs())
-                        ));
+                        )));
                     }
                     let end = start + speed * duration;
                     if !inside(end) {
@@ -368,7 +373,7 @@ impl RunSpec {
 
     /// A warning when the record (every `output.every`-th step) is too coarse for the loads:
     /// its Nyquist frequency `1 / (2 every dt)` below a load's highest frequency.
-    fn record_warning(&self, track: &Track) -> Option<String> {
+    fn record_warning(&self, track: &Track) -> Option<Warning> {
         if self.output.every <= 1 {
             return None;
         }
@@ -385,7 +390,7 @@ impl RunSpec {
             .flat_map(|(i, load)| load.time_scales(spacing).into_iter().map(move |s| (i, s)))
             .max_by(|a, b| a.1.highest_frequency.total_cmp(&b.1.highest_frequency))?;
         (scale.highest_frequency > nyquist).then(|| {
-            format!(
+            Warning::CoarseRecord(format!(
                 "output.every = {} records every {} s: the record's Nyquist \
                  frequency 1 / (2 every step) = {} lies below the highest frequency of load[{i}], \
                  {} ({}): the recorded histories alias what the run computes above {} (an FFT \
@@ -397,7 +402,7 @@ impl RunSpec {
                 scale.highest_frequency_is,
                 hz(nyquist),
                 ((0.5 / (scale.highest_frequency * self.time.step)).floor() as usize).max(1)
-            )
+            ))
         })
     }
 }
@@ -409,7 +414,7 @@ fn check_load_scale(
     index: usize,
     scale: &LoadTimeScale,
     newmark: &NewmarkParameters,
-) -> Result<Option<String>> {
+) -> Result<Option<Warning>> {
     let dt = newmark.time_step;
     // Steps per scale, with a round-off allowance so that exactly 20 (or 4) counts as 20.
     let per = scale.duration / dt * (1.0 + 1e-9);
@@ -453,7 +458,7 @@ fn check_load_scale(
     if per >= ADVISED_STEPS_PER_LOAD_SCALE {
         return Ok(None);
     }
-    Ok(Some(format!(
+    Ok(Some(Warning::CoarseTimeStep(format!(
         "time.step = {dt} s gives load[{index}] only {per:.1} steps per {what} ({} s; \
          {ADVISED_STEPS_PER_LOAD_SCALE} advised): {scheme} lengthens the period by {} at {}, the \
          load's highest frequency ({}); the period error stays below {} only up to {}",
@@ -463,7 +468,7 @@ fn check_load_scale(
         scale.highest_frequency_is,
         percent(ACCURATE_PERIOD_ERROR),
         hz(newmark.accurate_band(ACCURATE_PERIOD_ERROR))
-    )))
+    ))))
 }
 
 /// "the trapezoidal rule" for average acceleration, else the Newmark parameters.

@@ -18,6 +18,7 @@ use crate::timedomain::two_rail_branches::FamilyPadBranches;
 use crate::timedomain::vehicle_record::{self, VehicleBuffers};
 use crate::timedomain::{PadPreloadRecord, ProbeRow, RecordLayout, Recorder, RunSummary, Snapshot};
 use crate::track::Track;
+use crate::warning::{Absurd, Warning};
 
 /// A probe: where it interpolates the rail (DOFs of the only or the left rail) and which
 /// sleeper it watches.
@@ -80,7 +81,9 @@ pub struct Simulation {
     snapshot_bounce: Vec<f64>,
     two_rails: Option<TwoRailProbe>,
     step: usize,
-    warnings: Vec<String>,
+    warnings: Vec<Warning>,
+    /// Largest wheel-rail contact force seen at a probe row of the current run [N].
+    max_contact_force: f64,
     /// The local nonlinearities (vehicles' wheels, sleepers' unilateral supports), solved in
     /// each step; `None` in a linear run.
     interaction: Option<Interaction>,
@@ -166,6 +169,7 @@ impl Simulation {
             ballast_force: vec![0.0; n_probes],
             step: 0,
             warnings,
+            max_contact_force: 0.0,
             interaction,
         };
         if simulation.interaction.is_none() && spec.time.start_from_static {
@@ -244,7 +248,7 @@ impl Simulation {
 
     /// The run's warnings, as [`RunSpec::validate`] gives them and the pad's (recorded in the
     /// layout).
-    pub fn warnings(&self) -> &[String] {
+    pub fn warnings(&self) -> &[Warning] {
         &self.warnings
     }
 
@@ -506,6 +510,12 @@ impl Simulation {
         for x in &self.rail_displacement {
             *max = max.max(x.abs());
         }
+        if let Some(interaction) = &self.interaction {
+            let wheels = &interaction.forces()[..interaction.wheel_count()];
+            for &f in wheels {
+                self.max_contact_force = self.max_contact_force.max(f);
+            }
+        }
         recorder.probe_row(&ProbeRow {
             time: t,
             load_force: &self.load_force,
@@ -674,6 +684,7 @@ impl Simulation {
         let report_every = (total / 500).max(1);
         let mut envelopes = EnvelopeTracker::new(&self.model, &self.hanging);
         let mut wall_before = 0.0;
+        self.max_contact_force = 0.0;
         match resume {
             None => {
                 self.update_loads(0.0)?;
@@ -705,6 +716,7 @@ impl Simulation {
                     )));
                 }
                 max = position.max_rail_displacement;
+                self.max_contact_force = position.max_contact_force;
                 next_snapshot = position.snapshots;
                 wall_before = position.wall_time;
             }
@@ -742,6 +754,7 @@ impl Simulation {
                     rows: k / every + 1,
                     snapshots: next_snapshot,
                     max_rail_displacement: max,
+                    max_contact_force: self.max_contact_force,
                     wall_time: wall_before + started.elapsed().as_secs_f64(),
                 };
                 recorder.checkpoint(&saved)?;
@@ -758,11 +771,51 @@ impl Simulation {
             steps: total,
             wall_time: wall_before + started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
+            warnings: absurd_results(max, self.max_contact_force),
         };
         recorder.envelopes(envelopes.envelopes())?;
         recorder.finish(&summary)?;
         Ok(summary)
     }
+}
+
+/// A rail deflection beyond which a result is absurd [m]: real track deflects 0.5-5 mm under a
+/// wheel (Esveld, "Modern Railway Track" 2001, ch. 5; Knothe & Grassie 1993), a hanging
+/// sleeper or a soft subgrade a few more; 50 mm is ten times the softest.
+pub const ABSURD_RAIL_DISPLACEMENT: f64 = 0.05;
+
+/// A wheel-rail contact force beyond which a result is absurd [N]: static wheel loads are
+/// 50-150 kN and the P1 force of a severe dipped joint or wheel flat reaches 3-5 times that
+/// (Jenkins et al. 1974; Thompson, "Railway Noise and Vibration" 2009), below 1 MN; 10 MN is
+/// ten times that.
+pub const ABSURD_CONTACT_FORCE: f64 = 1.0e7;
+
+/// The [`Warning::AbsurdResult`]s of a run whose largest rail displacement is
+/// `max_rail_displacement` [m] and largest wheel-rail contact force `max_contact_force` [N]
+/// (over [`ABSURD_RAIL_DISPLACEMENT`], over [`ABSURD_CONTACT_FORCE`]).
+pub fn absurd_results(max_rail_displacement: f64, max_contact_force: f64) -> Vec<Warning> {
+    let mut warnings = Vec::new();
+    if max_rail_displacement > ABSURD_RAIL_DISPLACEMENT {
+        warnings.push(Warning::AbsurdResult(Absurd {
+            quantity: "the largest rail displacement".into(),
+            value: max_rail_displacement,
+            limit: ABSURD_RAIL_DISPLACEMENT,
+            unit: "m".into(),
+            hint: "check the stiffnesses and loads for a unit slip (the warnings above may \
+                   name one)"
+                .into(),
+        }));
+    }
+    if max_contact_force > ABSURD_CONTACT_FORCE {
+        warnings.push(Warning::AbsurdResult(Absurd {
+            quantity: "the largest wheel-rail contact force".into(),
+            value: max_contact_force,
+            limit: ABSURD_CONTACT_FORCE,
+            unit: "N".into(),
+            hint: "check the wheel loads, masses, irregularity depths and the time step".into(),
+        }));
+    }
+    warnings
 }
 
 /// The assembled model of a run, complete before anything is factored: the track's model
@@ -777,7 +830,7 @@ pub struct RunModel {
     /// The pads' linearisation about their static state (`None`: as assembled).
     pub pad_preload: Option<PadPreload>,
     /// The run's warnings ([`RunSpec::validate`]'s, the pad's, the linearisation's).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 impl RunModel {
@@ -785,7 +838,8 @@ impl RunModel {
     /// with its hanging sleepers ([`run_supports`]) and its pads linearised about their static
     /// state under the loads at t = 0 ([`PadPreload::for_run`]).
     pub fn assemble(track: &Track, spec: &RunSpec) -> Result<RunModel> {
-        let mut warnings = spec.validate(track)?;
+        let mut warnings = spec.scenario_warnings.clone();
+        warnings.extend(spec.validate(track)?);
         let mesh = spec.mesh(track)?;
         let line = spec.support_line(track, &mesh)?;
         let dt = spec.time.step;

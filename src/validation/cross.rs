@@ -98,6 +98,7 @@ pub(crate) fn spec(
         hanging_sleepers: Vec::new(),
         spans: None,
         warnings: Vec::new(),
+        scenario_warnings: Vec::new(),
     }
 }
 

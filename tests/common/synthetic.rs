@@ -164,7 +164,10 @@ impl SyntheticRun {
             expected_snapshots: self.snapshot_times.len(),
             time_step: self.time_step,
             scenario_text: "# synthetic test scenario\n[time]\nstep = 1e-4\n".into(),
-            warnings: WARNINGS.iter().map(|w| w.to_string()).collect(),
+            warnings: WARNINGS
+                .iter()
+                .map(|w| trackdyn::warning::Warning::CoarseTimeStep(w.to_string()))
+                .collect(),
             pad: String::new(),
             pad_fit_error: None,
             pad_preload: None,
@@ -256,6 +259,7 @@ impl SyntheticRun {
             steps: self.steps,
             wall_time: 0.0,
             max_rail_displacement: max_w,
+            warnings: Vec::new(),
         };
         recorder.finish(&summary)?;
         Ok(summary)

@@ -43,10 +43,17 @@ static TABLES: &[TableDecl] = &[
     },
 ];
 
+// Plausible ranges (warnings only): the pad, ballast and sleeper ranges of the track tables
+// (`schema::track`); positions within 2 km of x = 0 (a model is a few hundred metres long); gaps
+// of hanging sleepers up to 20 mm (measured gaps are 0.5-5 mm).
 static KEYS: &[KeyDecl] = &[
     // [[zone]]
-    KeyDecl::new("zone", "from", "m", "start of the zone (with to)").optional(),
-    KeyDecl::new("zone", "to", "m", "end of the zone (with from)").optional(),
+    KeyDecl::new("zone", "from", "m", "start of the zone (with to)")
+        .optional()
+        .plausible(-2.0e3, 2.0e3),
+    KeyDecl::new("zone", "to", "m", "end of the zone (with from)")
+        .optional()
+        .plausible(-2.0e3, 2.0e3),
     KeyDecl::new(
         "zone",
         "sleepers",
@@ -69,42 +76,48 @@ static KEYS: &[KeyDecl] = &[
         "m",
         "length of a linear or cosine ramp",
     )
-    .or("0"),
+    .or("0")
+    .plausible(0.0, 5.0e2),
     KeyDecl::new(
         "zone.pad",
         "stiffness",
         "N/m",
         "pad stiffness per rail seat in the zone",
     )
-    .optional(),
+    .optional()
+    .plausible(1.0e7, 1.0e10),
     KeyDecl::new(
         "zone.pad",
         "damping",
         "N s/m",
         "pad viscous damping per rail seat in the zone",
     )
-    .optional(),
+    .optional()
+    .plausible(1.0e3, 1.0e6),
     KeyDecl::new(
         "zone.ballast",
         "stiffness",
         "N/m",
         "ballast stiffness under the whole sleeper in the zone",
     )
-    .optional(),
+    .optional()
+    .plausible(5.0e6, 2.0e9),
     KeyDecl::new(
         "zone.ballast",
         "damping",
         "N s/m",
         "ballast viscous damping under the whole sleeper in the zone",
     )
-    .optional(),
+    .optional()
+    .plausible(1.0e3, 1.0e6),
     KeyDecl::new(
         "zone.sleeper",
         "mass",
         "kg",
         "mass of the whole sleeper in the zone",
     )
-    .optional(),
+    .optional()
+    .plausible(30.0, 500.0),
     // [variation]
     KeyDecl::new(
         "variation",
@@ -128,7 +141,8 @@ static KEYS: &[KeyDecl] = &[
         "correlation length of the factors along the track (0: independent sleepers)",
     )
     .or("0")
-    .allow(Allowed::NonNegative),
+    .allow(Allowed::NonNegative)
+    .plausible(0.0, 1.0e2),
     KeyDecl::new("variation", "seed", "-", "seed of the random generator")
         .of(ValueKind::Int)
         .or("1")
@@ -155,7 +169,8 @@ static KEYS: &[KeyDecl] = &[
         "m",
         "gap the sleeper moves down before its ballast carries it",
     )
-    .allow(Allowed::NonNegative),
+    .allow(Allowed::NonNegative)
+    .plausible(1.0e-6, 2.0e-2),
     KeyDecl::new(
         "hanging_sleeper",
         "tensionless",

@@ -60,6 +60,21 @@ static TABLES: &[TableDecl] = &[
     table("ballast", "the ballast under the sleepers"),
 ];
 
+// Plausible ranges (`.plausible`, warnings only) from published track data:
+// - rail: EN 13674-1 profiles (UIC 60 / 60E1: I = 3.04e-5 m^4, A = 7.67e-3 m^2, 60.2 kg/m;
+//   54E1: I = 2.35e-5 m^4, A = 6.98e-3 m^2, 54.8 kg/m; light rails down to ~30 kg/m), steel
+//   E = 2.1e11 Pa, G = 8.1e10 Pa;
+// - pads: EN 13481-2 and EN 13146-9 classes (very soft < 80 MN/m, stiff > 150 MN/m; stiff
+//   HDPE and studded pads up to 1-3 GN/m; a pad's high-frequency stiffness a few times its
+//   static one), pad damping 1e4-1e5 N s/m (Knothe & Grassie 1993, table 2; Thompson,
+//   "Railway Noise and Vibration" 2009, table 3.2); Prony branches and relaxation times wide,
+//   as fitted; pad temperatures of track in service -40 to +70 degC; clamp forces of a
+//   fastening ~20 kN per rail seat, static wheel loads up to ~250 kN;
+// - sleepers: spacing 0.5-0.75 m (0.6 m on main lines), concrete monoblocks 250-320 kg and
+//   2.3-2.6 m long, timber 80-100 kg (a one-rail model's half sleeper half that); gauges
+//   1.0-1.676 m;
+// - ballast: 20-200 MN/m and 2e4-1e5 N s/m per sleeper (Knothe & Grassie 1993; Thompson 2009;
+//   Esveld, "Modern Railway Track" 2001).
 static KEYS: &[KeyDecl] = &[
     // [track]
     KeyDecl::new(
@@ -78,34 +93,41 @@ static KEYS: &[KeyDecl] = &[
         .allow(Allowed::Positive)
         .plausible(1.9e11, 2.2e11),
     KeyDecl::new("rail", "second_moment", "m^4", "second moment of area I of the rail section (bending about the horizontal axis)")
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(5.0e-6, 1.0e-4),
     KeyDecl::new("rail", "mass_per_length", "kg/m", "rail mass per unit length")
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(20.0, 80.0),
     KeyDecl::new("rail", "damping_per_length", "N s/m^2", "viscous damping of the rail per unit length")
         .or("0")
-        .allow(Allowed::NonNegative),
+        .allow(Allowed::NonNegative)
+        .plausible(0.0, 1.0e5),
     KeyDecl::new("rail", "loss_factor", "-", "hysteretic loss factor on E and G (frequency domain only; a run needs 0)")
         .or("0")
         .allow(Allowed::Rule("must be a finite number in [0, 1)")),
     KeyDecl::new("rail", "shear_modulus", "Pa", "shear modulus G of a Timoshenko rail")
         .allow(Allowed::Positive)
-        .kinds(&["timoshenko"]),
+        .kinds(&["timoshenko"])
+        .plausible(7.0e10, 9.0e10),
     KeyDecl::new("rail", "shear_coefficient", "-", "shear coefficient kappa of a Timoshenko rail's section")
         .allow(Allowed::Rule("must be in (0, 1]"))
         .kinds(&["timoshenko"]),
     KeyDecl::new("rail", "area", "m^2", "cross-section area of a Timoshenko rail")
         .allow(Allowed::Positive)
-        .kinds(&["timoshenko"]),
+        .kinds(&["timoshenko"])
+        .plausible(3.0e-3, 1.0e-2),
     // [pad]
     KeyDecl::new("pad", "model", "name", "the pad's law")
         .of(ValueKind::Choice(PAD_MODELS))
         .or("\"kelvin-voigt\""),
     KeyDecl::new("pad", "stiffness", "N/m", "pad stiffness per rail seat (kelvin-voigt); long-term stiffness k_inf (maxwell)")
         .allow(Allowed::Rule("must be a finite number > 0 [N/m]"))
-        .kinds(&["kelvin-voigt", "maxwell"]),
+        .kinds(&["kelvin-voigt", "maxwell"])
+        .plausible(1.0e7, 1.0e10),
     KeyDecl::new("pad", "damping", "N s/m", "pad viscous damping per rail seat (kelvin-voigt, required); parallel dashpot (maxwell, default 0)")
         .allow(Allowed::Rule("must be a finite number >= 0 [N s/m]"))
-        .kinds(&["kelvin-voigt", "maxwell"]),
+        .kinds(&["kelvin-voigt", "maxwell"])
+        .plausible(1.0e3, 1.0e6),
     KeyDecl::new("pad", "loss_factor", "-", "hysteretic loss factor (kelvin-voigt, default 0); measured loss factors, one per frequency (table)")
         .of(ValueKind::FloatOrList)
         .default(DefaultValue::Value("0"))
@@ -113,103 +135,133 @@ static KEYS: &[KeyDecl] = &[
         .kinds(&["kelvin-voigt", "table"]),
     KeyDecl::new("pad", "static_stiffness", "N/m", "static (zero-frequency) stiffness of a fractional-zener or table pad")
         .allow(Allowed::Rule("must be a finite number > 0 [N/m]"))
-        .kinds(&["fractional-zener", "table"]),
+        .kinds(&["fractional-zener", "table"])
+        .plausible(1.0e7, 1.0e10),
     KeyDecl::new("pad", "high_frequency_stiffness", "N/m", "high-frequency stiffness of a fractional-zener pad")
         .allow(Allowed::Rule("must be a finite number > static_stiffness [N/m]"))
-        .kinds(&["fractional-zener"]),
+        .kinds(&["fractional-zener"])
+        .plausible(1.0e7, 3.0e10),
     KeyDecl::new("pad", "relaxation_time", "s", "relaxation time of a fractional-zener pad")
         .allow(Allowed::Rule("must be a finite number > 0 [s]"))
-        .kinds(&["fractional-zener"]),
+        .kinds(&["fractional-zener"])
+        .plausible(1.0e-9, 1.0e2),
     KeyDecl::new("pad", "order", "-", "fractional order of a fractional-zener pad")
         .allow(Allowed::Rule("in (0, 1]"))
         .kinds(&["fractional-zener"]),
     KeyDecl::new("pad", "frequency", "Hz", "frequencies of a measured (table) pad, ascending")
         .of(ValueKind::FloatList)
-        .kinds(&["table"]),
+        .kinds(&["table"])
+        .plausible(1.0e-3, 1.0e5),
     KeyDecl::new("pad", "storage_stiffness", "N/m", "measured storage stiffness of a table pad, one per frequency")
         .of(ValueKind::FloatList)
-        .kinds(&["table"]),
+        .kinds(&["table"])
+        .plausible(1.0e7, 3.0e10),
     KeyDecl::new("pad", "fitted_band", "Hz", "the band [lo, hi] where a maxwell or fractional-zener law was fitted (temperature warnings)")
         .of(ValueKind::FloatList)
         .optional()
         .allow(Allowed::Rule("two frequencies [lo, hi] [Hz]"))
-        .kinds(&["maxwell", "fractional-zener"]),
+        .kinds(&["maxwell", "fractional-zener"])
+        .plausible(1.0e-3, 1.0e5),
     // [[pad.branch]]
-    KeyDecl::new("pad.branch", "stiffness", "N/m", "branch stiffness k_i of a Maxwell pad"),
-    KeyDecl::new("pad.branch", "relaxation_time", "s", "branch relaxation time tau_i of a Maxwell pad"),
+    KeyDecl::new("pad.branch", "stiffness", "N/m", "branch stiffness k_i of a Maxwell pad")
+        .plausible(1.0e4, 3.0e10),
+    KeyDecl::new("pad.branch", "relaxation_time", "s", "branch relaxation time tau_i of a Maxwell pad")
+        .plausible(1.0e-9, 1.0e3),
     // [pad.temperature]
-    KeyDecl::new("pad.temperature", "value", "degC", "pad temperature"),
-    KeyDecl::new("pad.temperature", "reference", "degC", "temperature at which the pad's law was given"),
+    KeyDecl::new("pad.temperature", "value", "degC", "pad temperature")
+        .plausible(-50.0, 80.0),
+    KeyDecl::new("pad.temperature", "reference", "degC", "temperature at which the pad's law was given")
+        .plausible(-50.0, 80.0),
     KeyDecl::new("pad.temperature", "wlf_c1", "-", "Williams-Landel-Ferry constant C1 (with wlf_c2)")
         .optional(),
     KeyDecl::new("pad.temperature", "wlf_c2", "K", "Williams-Landel-Ferry constant C2 (with wlf_c1)")
-        .optional(),
+        .optional()
+        .plausible(10.0, 500.0),
     KeyDecl::new("pad.temperature", "activation_energy", "J/mol", "Arrhenius activation energy (instead of the WLF constants)")
-        .optional(),
+        .optional()
+        .plausible(1.0e4, 1.0e6),
     // [pad.preload]
     KeyDecl::new("pad.preload", "law", "name", "the static curve's law")
         .of(ValueKind::Choice(PRELOAD_LAWS)),
-    KeyDecl::new("pad.preload", "reference", "N", "preload at which the pad's dynamic law was given"),
+    KeyDecl::new("pad.preload", "reference", "N", "preload at which the pad's dynamic law was given")
+        .plausible(1.0e2, 3.0e5),
     KeyDecl::new("pad.preload", "value", "N", "preload the pad carries (frequency domain; --preload overrides)")
-        .optional(),
+        .optional()
+        .plausible(1.0e2, 3.0e5),
     KeyDecl::new("pad.preload", "tangent_stiffness", "N/m", "unloaded tangent stiffness k0 of the exponential curve k_t = k0 (1 + F / F*)")
-        .kinds(&["exponential"]),
+        .kinds(&["exponential"])
+        .plausible(1.0e6, 1.0e10),
     KeyDecl::new("pad.preload", "force_scale", "N", "force scale F* of the exponential curve")
-        .kinds(&["exponential"]),
+        .kinds(&["exponential"])
+        .plausible(1.0e2, 1.0e6),
     KeyDecl::new("pad.preload", "coefficient", "N/m^m", "coefficient c of the power curve F = c u^m")
         .kinds(&["power"]),
     KeyDecl::new("pad.preload", "exponent", "-", "exponent m of the power curve F = c u^m")
         .kinds(&["power"]),
     KeyDecl::new("pad.preload", "deflection", "m", "deflections of a measured (table) static curve")
         .of(ValueKind::FloatList)
-        .kinds(&["table"]),
+        .kinds(&["table"])
+        .plausible(1.0e-7, 1.0e-2),
     KeyDecl::new("pad.preload", "force", "N", "forces of a measured (table) static curve, one per deflection")
         .of(ValueKind::FloatList)
-        .kinds(&["table"]),
+        .kinds(&["table"])
+        .plausible(1.0, 1.0e6),
     // [sleeper]
     KeyDecl::new("sleeper", "spacing", "m", "sleeper spacing (the track's period); a list: the length of every span, left to right (uneven spacing, runs only)")
         .of(ValueKind::FloatOrList)
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(0.4, 1.0),
     KeyDecl::new("sleeper", "mass", "kg", "mass of the whole sleeper (or mass_per_length with length)")
         .default(DefaultValue::Derived("mass_per_length length"))
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(30.0, 500.0),
     KeyDecl::new("sleeper", "mass_per_length", "kg/m", "sleeper mass per unit length (with length), instead of mass")
         .optional()
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(20.0, 200.0),
     KeyDecl::new("sleeper", "length", "m", "sleeper length l_S")
         .optional()
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(1.5, 3.2),
     KeyDecl::new("sleeper", "rail_seat_distance", "m", "distance l_P between the two rail seats (two rails)")
         .or("1.435")
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(0.9, 1.8),
     KeyDecl::new("sleeper", "roll", "bool", "whether the sleeper rolls (two rails)")
         .of(ValueKind::Bool)
         .or("true"),
     KeyDecl::new("sleeper", "rotational_inertia", "kg m^2", "roll inertia of the sleeper about its centre (two rails)")
         .derived("m l_S^2 / 12")
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(5.0, 500.0),
     // [ballast]
     KeyDecl::new("ballast", "stiffness", "N/m", "ballast stiffness under the whole sleeper (or stiffness_per_length)")
         .derived("stiffness_per_length sleeper.length")
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(5.0e6, 2.0e9),
     KeyDecl::new("ballast", "damping", "N s/m", "ballast viscous damping under the whole sleeper (or damping_per_length)")
         .derived("damping_per_length sleeper.length")
-        .allow(Allowed::NonNegative),
+        .allow(Allowed::NonNegative)
+        .plausible(1.0e3, 1.0e6),
     KeyDecl::new("ballast", "stiffness_per_length", "N/m^2", "ballast stiffness per unit length of sleeper (with sleeper.length)")
         .optional()
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(2.0e6, 1.0e9),
     KeyDecl::new("ballast", "damping_per_length", "N s/m^2", "ballast viscous damping per unit length of sleeper (with sleeper.length)")
         .optional()
-        .allow(Allowed::NonNegative),
+        .allow(Allowed::NonNegative)
+        .plausible(1.0e2, 1.0e6),
     KeyDecl::new("ballast", "loss_factor", "-", "hysteretic loss factor of the ballast (frequency domain only; a run needs 0)")
         .or("0")
         .allow(Allowed::Rule("must be a finite number in [0, 1)")),
     KeyDecl::new("ballast", "rotational_stiffness", "N m/rad", "ballast stiffness against the sleeper's roll (two rails)")
         .derived("k l_S^2 / 12")
-        .allow(Allowed::Positive),
+        .allow(Allowed::Positive)
+        .plausible(1.0e5, 1.0e9),
     KeyDecl::new("ballast", "rotational_damping", "N m s/rad", "ballast damping against the sleeper's roll (two rails)")
         .derived("c l_S^2 / 12")
-        .allow(Allowed::NonNegative),
+        .allow(Allowed::NonNegative)
+        .plausible(1.0e2, 1.0e6),
 ];
 
 /// The track family.

@@ -103,6 +103,16 @@ static TABLES: &[TableDecl] = &[
     ),
 ];
 
+// Plausible ranges (warnings only) from published vehicle and contact data: speeds up to
+// 100 m/s (the fastest service trains run at 350 km/h = 97 m/s); static wheel loads 1-250 kN
+// (a 25 t axle load is 123 kN per wheel, heavy haul 40 t: 196 kN); unsprung masses 100-2500 kg
+// per wheel (a wheelset is 1-2.5 t); primary suspensions 0.1-50 MN/m per wheel, secondary
+// 0.1-50 MN/m; bogies 0.3-10 t, car bodies up to 120 t; bogie spacings 5-25 m, wheelbases
+// 1.5-4 m (Knothe & Grassie 1993; Thompson, "Railway Noise and Vibration" 2009; Iwnicki,
+// "Handbook of Railway Vehicle Dynamics" 2006); the Hertz constant of a 0.46 m wheel 1.15e11
+// N/m^1.5 (Jenkins et al. 1974), wheel radii 0.25-0.65 m; roughness amplitudes 0.1 um-20 mm
+// (ISO 3095 limit spectrum up to long-wave geometry), dipped joints 0.01-20 mm deep and
+// 0.1-50 mrad (Kabo et al. 2006; Jenkins et al. 1974), wheel flats 5-150 mm long.
 static KEYS: &[KeyDecl] = &[
     // [[vehicle]]: the order of declaration is the order of "a car takes ...".
     choice(
@@ -118,25 +128,29 @@ static KEYS: &[KeyDecl] = &[
         "m/s",
         Allowed::Rule("must be a finite number > 0 [m/s] (vehicles move towards +x)"),
         "speed",
-    ),
+    )
+    .plausible(0.1, 1.0e2),
     number(
         "vehicle",
         "start",
         "m",
         Allowed::Rule("must be a finite position [m]"),
         "position of the leading wheel at t = 0",
-    ),
+    )
+    .plausible(-2.0e3, 2.0e3),
     KeyDecl {
         default: DefaultValue::Value("9.81"),
         ..number("vehicle", "gravity", "m/s^2", POSITIVE, "gravity")
-    },
+    }
+    .plausible(9.7, 9.9),
     number(
         "vehicle",
         "unsprung_mass",
         "kg",
         POSITIVE,
         "mass of one wheel, with its share of the axle",
-    ),
+    )
+    .plausible(1.0e2, 2.5e3),
     KeyDecl {
         kinds: &["wheel"],
         ..number(
@@ -146,7 +160,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "the total static wheel load (static_load - m g is carried as a constant force)",
         )
-    },
+    }
+    .plausible(1.0e3, 2.5e5),
     KeyDecl {
         kinds: SUSPENDED,
         ..number(
@@ -156,7 +171,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "primary suspension stiffness per wheel",
         )
-    },
+    }
+    .plausible(1.0e5, 5.0e7),
     KeyDecl {
         kinds: SUSPENDED,
         default: DefaultValue::Value("0"),
@@ -167,7 +183,8 @@ static KEYS: &[KeyDecl] = &[
             NON_NEGATIVE,
             "primary suspension damping per wheel",
         )
-    },
+    }
+    .plausible(1.0e2, 1.0e6),
     KeyDecl {
         kinds: SUSPENDED,
         ..number(
@@ -177,7 +194,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "mass of one bogie (of a quarter-car: its share)",
         )
-    },
+    }
+    .plausible(3.0e2, 1.0e4),
     KeyDecl {
         kinds: CAR,
         ..number(
@@ -187,7 +205,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "pitch inertia of one bogie",
         )
-    },
+    }
+    .plausible(1.0e2, 1.0e4),
     KeyDecl {
         kinds: SUSPENDED,
         ..number(
@@ -197,7 +216,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "secondary suspension stiffness, per bogie (of a quarter-car: per wheel)",
         )
-    },
+    }
+    .plausible(1.0e5, 5.0e7),
     KeyDecl {
         kinds: SUSPENDED,
         default: DefaultValue::Value("0"),
@@ -208,7 +228,8 @@ static KEYS: &[KeyDecl] = &[
             NON_NEGATIVE,
             "secondary suspension damping, per bogie (of a quarter-car: per wheel)",
         )
-    },
+    }
+    .plausible(1.0e2, 1.0e6),
     KeyDecl {
         kinds: SUSPENDED,
         ..number(
@@ -218,7 +239,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "mass of the body (of a quarter-car: its share)",
         )
-    },
+    }
+    .plausible(5.0e2, 1.2e5),
     KeyDecl {
         kinds: CAR,
         ..number(
@@ -228,7 +250,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "pitch inertia of the body",
         )
-    },
+    }
+    .plausible(1.0e4, 1.0e7),
     KeyDecl {
         kinds: CAR,
         ..number(
@@ -238,7 +261,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "distance between the bogie centres",
         )
-    },
+    }
+    .plausible(5.0, 25.0),
     KeyDecl {
         kinds: CAR,
         ..number(
@@ -248,7 +272,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Rule("must be a finite number > 0 [m], shorter than bogie_spacing"),
             "distance between the wheels of a bogie",
         )
-    },
+    }
+    .plausible(1.5, 4.0),
     KeyDecl {
         kinds: CAR,
         unit: "count",
@@ -273,7 +298,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Rule("must be longer than a car (bogie_spacing + wheelbase) [m]"),
             "distance between the centres of neighbouring cars of a train",
         )
-    },
+    }
+    .plausible(10.0, 40.0),
     // [contact]
     choice(
         "contact",
@@ -292,7 +318,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "Hertz constant C_H of F = C_H delta^(3/2)",
         )
-    },
+    }
+    .plausible(5.0e10, 3.0e11),
     KeyDecl {
         kinds: &["hertz"],
         default: DefaultValue::Value("0.46"),
@@ -303,7 +330,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "wheel radius giving C_H = (3.86e-8 R^-0.115)^(-3/2) (new tread, Jenkins et al. 1974)",
         )
-    },
+    }
+    .plausible(0.25, 0.65),
     KeyDecl {
         kinds: &["linear"],
         ..number(
@@ -313,7 +341,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "linear contact stiffness",
         )
-    },
+    }
+    .plausible(1.0e8, 1.0e10),
     KeyDecl {
         kinds: &["linear"],
         unit: "bool",
@@ -344,7 +373,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "wavelength of the sinusoid",
         )
-    },
+    }
+    .plausible(5.0e-3, 3.0e2),
     KeyDecl {
         kinds: &["sinusoid"],
         ..number(
@@ -354,7 +384,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Finite,
             "amplitude of the sinusoid (half the peak-to-peak height)",
         )
-    },
+    }
+    .plausible(1.0e-7, 2.0e-2),
     KeyDecl {
         kinds: &["sinusoid"],
         default: DefaultValue::None,
@@ -365,7 +396,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Rule("must be a finite position [m]"),
             "start of the sinusoid (phase 0 there); unbounded when absent",
         )
-    },
+    }
+    .plausible(-2.0e3, 2.0e3),
     KeyDecl {
         kinds: &["sinusoid"],
         default: DefaultValue::None,
@@ -376,7 +408,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Rule("must be a finite position [m] after from"),
             "end of the sinusoid; unbounded when absent",
         )
-    },
+    }
+    .plausible(-2.0e3, 2.0e3),
     KeyDecl {
         kinds: &["spectrum"],
         unit: "name",
@@ -402,7 +435,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "shortest wavelength of the random profile",
         )
-    },
+    }
+    .plausible(5.0e-3, 3.0e2),
     KeyDecl {
         kinds: &["spectrum"],
         default: DefaultValue::Derived("the standard's fitted range"),
@@ -413,7 +447,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "longest wavelength of the random profile",
         )
-    },
+    }
+    .plausible(5.0e-3, 3.0e2),
     KeyDecl {
         kinds: &["spectrum"],
         unit: "-",
@@ -449,7 +484,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Finite,
             "position of the joint",
         )
-    },
+    }
+    .plausible(-2.0e3, 2.0e3),
     KeyDecl {
         kinds: &["dipped-joint"],
         default: DefaultValue::Derived("give depth or angle"),
@@ -460,7 +496,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Any,
             "depth of the dip at the joint",
         )
-    },
+    }
+    .plausible(1.0e-5, 2.0e-2),
     KeyDecl {
         kinds: &["dipped-joint"],
         ..number(
@@ -470,7 +507,8 @@ static KEYS: &[KeyDecl] = &[
             POSITIVE,
             "reach of the dip on each side of the joint",
         )
-    },
+    }
+    .plausible(5.0e-2, 3.0),
     KeyDecl {
         kinds: &["dipped-joint"],
         default: DefaultValue::Derived("give depth or angle"),
@@ -481,7 +519,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Any,
             "total kink angle 2 alpha of the dip at the joint",
         )
-    },
+    }
+    .plausible(1.0e-4, 5.0e-2),
     KeyDecl {
         kinds: &["dipped-joint"],
         ..choice(
@@ -537,7 +576,8 @@ static KEYS: &[KeyDecl] = &[
         "m",
         Allowed::Rule("must be a finite number > 0 [m] that fits the wheel"),
         "chord of a new flat, or length of a rounded one",
-    ),
+    )
+    .plausible(5.0e-3, 0.15),
     choice(
         "wheel_defect",
         "shape",
@@ -551,7 +591,8 @@ static KEYS: &[KeyDecl] = &[
         "m",
         POSITIVE,
         "radius of the wheel",
-    ),
+    )
+    .plausible(0.25, 0.65),
     KeyDecl {
         default: DefaultValue::Value("0"),
         ..number(
@@ -561,7 +602,8 @@ static KEYS: &[KeyDecl] = &[
             Allowed::Rule("must be in [0, 2 pi) rad"),
             "turn of the wheel before the flat's centre first reaches the rail",
         )
-    },
+    }
+    .plausible(0.0, 6.2832),
 ];
 
 /// The vehicle tables and their keys.
