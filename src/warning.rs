@@ -139,14 +139,20 @@ impl fmt::Display for Implausible {
         if unit == "m/s" {
             write!(f, " ({} km/h)", number(self.value * 3.6))?;
         }
-        let (side, ratio) = if self.value < lo {
-            ("below", lo / self.value)
+        // A range from 0 up is one of magnitudes (a force up or down, a dip or a bump).
+        let magnitude = if lo >= 0.0 {
+            self.value.abs()
         } else {
-            ("above", self.value / hi)
+            self.value
+        };
+        let (side, ratio) = if magnitude < lo {
+            ("below", lo / magnitude)
+        } else {
+            ("above", magnitude / hi)
         };
         let range = format!("{}–{} {unit}", number(lo), number(hi));
         // A factor of ten or more is a power of ten; a smaller one is said as a factor.
-        if self.value != 0.0 && ratio.is_finite() && ratio >= 10.0 {
+        if magnitude > 0.0 && ratio.is_finite() && ratio >= 10.0 {
             write!(
                 f,
                 " is {} {side} {} ({range})",
@@ -280,6 +286,23 @@ mod tests {
             w.to_string(),
             "vehicle[0].speed = 120 m/s (432 km/h) is above real trains (0.1–100 m/s): km/h \
              meant? 33.33 m/s"
+        );
+    }
+
+    #[test]
+    fn a_force_upward_is_compared_by_its_magnitude() {
+        let w = Warning::ImplausibleValue(Implausible {
+            key: "load[0].peak".into(),
+            value: -5e7,
+            unit: "N".into(),
+            what: "real loads".into(),
+            range: (1.0, 2e6),
+            slip: None,
+        });
+        assert_eq!(
+            w.to_string(),
+            "load[0].peak = -5e7 N is 25x above real loads (1–2e6 N): legal, but check the unit \
+             (SI: N) and the value"
         );
     }
 

@@ -29,9 +29,13 @@ probes = [0.0, 0.3]
 every = 1
 "#;
 
+/// The run's warnings on its time step and record (the speeds of these runs, up to 1000 m/s,
+/// are implausible on purpose: their implausible-value warnings are left out).
 fn warnings_of(run_tables: &str) -> Vec<String> {
     let scenario = common::parse(run_tables).unwrap_or_else(|e| panic!("{e}"));
-    let warnings = trackdyn::warning::texts(&scenario.run.unwrap().warnings);
+    let mut warnings = scenario.run.unwrap().warnings;
+    warnings.retain(|w| w.kind() != "implausible_value");
+    let warnings = trackdyn::warning::texts(&warnings);
     for w in &warnings {
         println!("warning: {w}");
     }

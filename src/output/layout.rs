@@ -1018,8 +1018,9 @@ pub static ATTRIBUTES: &[AttributeSpec] = &[
         TextList,
         "-",
         Always,
-        "the run's warnings, as printed on stderr (possibly none): what is legal but unwise and \
-         what it costs",
+        "the run's warnings, as printed on stderr (possibly none): implausible scenario values \
+         with the unit probably meant, what is legal but unwise and what it costs, then what \
+         the results say is absurd (found after the run)",
     ),
     attr(
         "",
