@@ -603,7 +603,7 @@ static KEYS: &[KeyDecl] = &[
             "turn of the wheel before the flat's centre first reaches the rail",
         )
     }
-    .plausible(0.0, 6.2832),
+    .plausible(0.0, std::f64::consts::TAU),
 ];
 
 /// The vehicle tables and their keys.
