@@ -79,8 +79,63 @@ pub struct Prepared {
     pub output: OutputSettings,
     /// The checkpoints of the run (`--checkpoint-every`, `--resume`); `None`: none.
     pub checkpoint: Option<CheckpointPlan>,
+    /// What the summary line repeats of the run (speeds, loads, warnings before the run).
+    pub facts: RunFacts,
     /// Runs the simulation.
     pub run: RunFn,
+}
+
+/// What the summary line repeats of a run: its speeds and loads (so that a unit slip shows)
+/// and the number of warnings printed before it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunFacts {
+    /// The distinct speeds of the moving loads and vehicles [m/s].
+    pub speeds: Vec<f64>,
+    /// The distinct loads [N]: forces of the loads (peak, amplitude) and static wheel loads of
+    /// the vehicles (per wheel).
+    pub loads: Vec<f64>,
+    /// The warnings printed before the run.
+    pub warnings: usize,
+}
+
+impl RunFacts {
+    /// The facts of `simulation`'s run.
+    pub fn of(simulation: &Simulation) -> RunFacts {
+        use trackdyn::fe::loads::LoadKind;
+        let spec = simulation.spec();
+        let mut facts = RunFacts {
+            warnings: simulation.warnings().len(),
+            ..RunFacts::default()
+        };
+        let push = |list: &mut Vec<f64>, v: f64| {
+            if !list.iter().any(|&x| (x - v).abs() <= 1e-9 * v.abs()) {
+                list.push(v);
+            }
+        };
+        for load in &spec.loads {
+            let force = match load.kind {
+                LoadKind::Impulse { peak, .. } => peak,
+                LoadKind::Harmonic { amplitude, .. } => amplitude,
+                LoadKind::Moving { force, speed, .. } => {
+                    push(&mut facts.speeds, speed.abs());
+                    force
+                }
+            };
+            push(&mut facts.loads, force.abs());
+        }
+        for setup in &spec.interaction.vehicles {
+            push(&mut facts.speeds, setup.vehicle.speed);
+            for f in setup
+                .vehicle
+                .model()
+                .static_wheel_loads()
+                .unwrap_or_default()
+            {
+                push(&mut facts.loads, f);
+            }
+        }
+        facts
+    }
 }
 
 /// Parses and checks the run scenario of `args` and builds the simulation (the library's
@@ -104,12 +159,14 @@ fn simulate(args: &RunArgs) -> Result<Prepared, Failure> {
     for warning in simulation.warnings() {
         eprintln!("warning: {warning}");
     }
+    let facts = RunFacts::of(&simulation);
     if simulation.model().pad.is_fitted() {
         eprintln!("{}", simulation.pad_note());
     }
     Ok(Prepared {
         output: spec.output.clone(),
         checkpoint: plan,
+        facts,
         run: Box::new(move |recorder, progress, cancel| {
             simulation.run_resumable(resume.as_ref(), every, recorder, progress, cancel)
         }),
@@ -206,6 +263,7 @@ pub fn run_prepared(
     let Prepared {
         output,
         checkpoint,
+        facts,
         run,
     } = prepared;
     let file = args.out.clone().unwrap_or_else(|| output.file.clone());
@@ -263,6 +321,10 @@ pub fn run_prepared(
         }
         Ok(summary) => summary,
     };
+    // What the results say is absurd (recorded in the result file too).
+    for warning in &summary.warnings {
+        eprintln!("warning: {warning}");
+    }
 
     let plots = match &args.plot {
         Some(dir) => run_plots::plot_result_file(&file, dir, args.force).map_err(|e| {
@@ -276,7 +338,13 @@ pub fn run_prepared(
         })?,
         None => Vec::new(),
     };
-    let line = summary_line(&summary, &file, args.plot.as_deref(), plots.len());
+    let line = summary_line(
+        &summary,
+        &facts,
+        &file,
+        args.plot.as_deref(),
+        plots.len(),
+    );
     Ok(line + &wheels::wheel_lines(&summary))
 }
 
@@ -296,8 +364,11 @@ fn progress_bar(quiet: bool) -> ProgressBar {
 }
 
 /// `steps, wall time, max rail displacement, output file` in one line.
+/// Then the speeds in m/s and km/h, the loads in kN and the number of warnings (before and
+/// after the run).
 pub fn summary_line(
     summary: &RunSummary,
+    facts: &RunFacts,
     file: &Path,
     plot_dir: Option<&Path>,
     plot_files: usize,
@@ -312,7 +383,39 @@ pub fn summary_line(
     if let Some(dir) = plot_dir {
         line.push_str(&format!(", {plot_files} plot files in {}", dir.display()));
     }
+    line.push_str(&facts_text(facts, summary.warnings.len()));
     line
+}
+
+/// `, speed 33.33 m/s (120 km/h), load 100 kN, 1 warning` (the speeds and loads when the
+/// run has any; `no warnings` else).
+fn facts_text(facts: &RunFacts, warnings_after: usize) -> String {
+    use trackdyn::warning::number;
+    let plural = |n: usize, one: &str| {
+        if n == 1 {
+            one.to_string()
+        } else {
+            format!("{one}s")
+        }
+    };
+    let mut text = String::new();
+    if !facts.speeds.is_empty() {
+        let speeds: Vec<String> = facts
+            .speeds
+            .iter()
+            .map(|v| format!("{} m/s ({} km/h)", number(*v), number(v * 3.6)))
+            .collect();
+        text += &format!(", {} {}", plural(speeds.len(), "speed"), speeds.join(", "));
+    }
+    if !facts.loads.is_empty() {
+        let loads: Vec<String> = facts.loads.iter().map(|f| number(f * 1e-3)).collect();
+        text += &format!(", {} {} kN", plural(loads.len(), "load"), loads.join(", "));
+    }
+    match facts.warnings + warnings_after {
+        0 => text += ", no warnings",
+        n => text += &format!(", {n} {} (on stderr)", plural(n, "warning")),
+    }
+    text
 }
 
 #[cfg(test)]
@@ -346,6 +449,7 @@ mod tests {
         let p = Prepared {
             output: settings(file, &run),
             checkpoint: None,
+            facts: RunFacts::default(),
             run: Box::new(move |recorder, progress, cancel| {
                 flag.set(true);
                 run.run(recorder, progress, cancel)
@@ -478,6 +582,7 @@ mod tests {
             let p = Prepared {
                 output: settings(&file, &run),
                 checkpoint: None,
+                facts: RunFacts::default(),
                 run: Box::new(move |recorder, _, _| {
                     recorder.begin(&layout)?;
                     Err(error)
@@ -491,12 +596,14 @@ mod tests {
         let p = Prepared {
             output: settings(&file, &run),
             checkpoint: None,
+            facts: RunFacts::default(),
             run: Box::new(|_, _, _| {
                 Ok(RunSummary {
                     steps: 0,
                     wall_time: 0.0,
                     max_rail_displacement: 0.0,
                     wheels: Vec::new(),
+                    warnings: Vec::new(),
                 })
             }),
         };

@@ -1018,8 +1018,20 @@ pub static ATTRIBUTES: &[AttributeSpec] = &[
         TextList,
         "-",
         Always,
-        "the run's warnings, as printed on stderr (possibly none): what is legal but unwise and \
-         what it costs",
+        "the run's warnings, as printed on stderr (possibly none): implausible scenario values \
+         with the unit probably meant, what is legal but unwise and what it costs, then what \
+         the results say is absurd (found after the run)",
+    ),
+    attr(
+        "",
+        "warning_kinds",
+        TextList,
+        "-",
+        Always,
+        "the kind of each warning, in the order of `warnings`: `implausible_value`, \
+         `absurd_result`, `coarse_time_step`, `coarse_load_path`, `coarse_record`, \
+         `fast_pad_relaxation`, `pad_temperature_shift`, `pad_table_band`, \
+         `pad_preload_uniform`",
     ),
     attr(
         "",

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 pub mod keypath;
 pub mod pad;
+pub mod plausible;
 pub mod run;
 pub mod schema;
 pub mod supports;
@@ -35,6 +36,9 @@ pub struct Scenario {
     pub track: Track,
     /// The time-domain run, when the file has a `[time]` table.
     pub run: Option<RunSpec>,
+    /// The implausible values of the file ([`plausible::check`]), in the order of its keys:
+    /// printed by every command that reads the scenario (a run also records them).
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 impl Scenario {
@@ -94,6 +98,7 @@ impl Scenario {
             text: text.to_string(),
             track: parts.track,
             run,
+            warnings: plausible::check(&doc),
         })
     }
 }
