@@ -312,6 +312,7 @@ impl Track {
         self.pad.validate()?;
         self.sleeper.validate().map_err(|e| e.within("sleeper"))?;
         self.ballast.validate().map_err(|e| e.within("ballast"))?;
+        require_width_fits(self.pad.width, &[self.sleeper.spacing], "sleeper.spacing")?;
         if self.rails == Rails::Two && self.sleeper.roll {
             let from_length = "a rolling sleeper (sleeper.roll = true, the default on two \
                                rails) needs it: give it, or give sleeper.length so that the \
@@ -504,5 +505,32 @@ impl Track {
         self.rail.loss_factor != 0.0
             || self.pad.hysteretic_loss_factor() != 0.0
             || self.ballast.loss_factor != 0.0
+    }
+}
+
+/// An error naming `pad.width` unless the pad's length along the rail `width` [m] is smaller
+/// than every span of `spans` [m] (given as `key`): a seat must leave rail free between two
+/// sleepers.
+pub fn require_width_fits(width: f64, spans: &[f64], key: &str) -> Result<()> {
+    match spans
+        .iter()
+        .position(|&span| width >= span || width.is_nan())
+    {
+        None => Ok(()),
+        Some(i) => {
+            let which = if spans.len() == 1 {
+                format!("{key} = {} m", spans[0])
+            } else {
+                format!("span {} of {key} ({} m)", i + 1, spans[i])
+            };
+            Err(Error::invalid(
+                "pad.width",
+                width,
+                &format!(
+                    "must be smaller than every sleeper span [m]: the pad does not fit in \
+                     {which}"
+                ),
+            ))
+        }
     }
 }

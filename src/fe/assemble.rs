@@ -111,6 +111,7 @@ impl TrackModel {
         run: Option<((f64, f64), f64)>,
     ) -> Result<Self> {
         track.validate()?;
+        track.pad.require_point("the time-domain model")?;
         absorbing.validate(mesh.start(), mesh.end())?;
         if line.sleepers() != mesh.sleepers {
             return Err(Error::Numerical(format!(

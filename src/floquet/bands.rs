@@ -141,6 +141,7 @@ pub fn bands(problem: &PeriodicRail, to_hz: f64) -> Result<Bands> {
 /// first band starts at `from_hz`): for a pad law known only from some frequency up (a
 /// measured table). The pad's storage stiffness `Re k*(w)` is used at each frequency.
 pub fn bands_between(problem: &PeriodicRail, from_hz: f64, to_hz: f64) -> Result<Bands> {
+    problem.support.pad.require_point("the band structure")?;
     if !(to_hz.is_finite() && to_hz > 0.0 && to_hz <= 1e5) {
         return Err(Error::invalid(
             "to",

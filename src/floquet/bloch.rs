@@ -30,6 +30,10 @@ pub fn transfer_receptance(
 ) -> Result<C64> {
     check_frequency(frequency_hz)?;
     track.support.pad.check_frequency(frequency_hz)?;
+    track
+        .support
+        .pad
+        .require_point("the Brillouin-zone receptance")?;
     check_position("force position", force_x)?;
     check_position("response position", response_x)?;
     let cell = Cell::new(track, frequency_hz);

@@ -26,6 +26,10 @@ pub fn cos_lambda_l(track: &PeriodicRail, frequency_hz: f64) -> Result<[C64; 2]>
             "the closed form (3.11) holds for an Euler-Bernoulli rail only",
         ));
     }
+    track
+        .support
+        .pad
+        .require_point("the closed form (3.11), a rail on point supports,")?;
     if !(frequency_hz.is_finite() && frequency_hz > 0.0) {
         return Err(Error::invalid(
             "frequency",

@@ -56,6 +56,7 @@ pub struct Dispersion {
 pub fn propagation_constants(track: &PeriodicRail, frequency_hz: f64) -> Result<[C64; 2]> {
     receptance::check_frequency(frequency_hz)?;
     track.support.pad.check_frequency(frequency_hz)?;
+    track.support.pad.require_point("the Floquet solver")?;
     Ok(Cell::new(track, frequency_hz).propagation_constants())
 }
 
@@ -72,6 +73,7 @@ pub fn dispersion(track: &PeriodicRail, frequencies_hz: &[f64]) -> Result<Disper
         ));
     }
     track.support.pad.check_frequencies(frequencies_hz)?;
+    track.support.pad.require_point("the Floquet solver")?;
     let pairs: Vec<[C64; 2]> = frequencies_hz
         .par_iter()
         .with_min_len(256)

@@ -683,6 +683,7 @@ impl MovingSolver {
     /// speed).
     pub fn with_load(track: &Track, load: RailLoad) -> Result<Self> {
         track.validate()?;
+        track.pad.require_point("the moving-load solver")?;
         if track.rails == Rails::One && load == RailLoad::Left {
             return Err(Error::invalid(
                 "rail",

@@ -57,6 +57,7 @@ impl LoadedTrack {
     pub fn new(track: &PeriodicRail, frequency_hz: f64, force_x: f64) -> Result<Self> {
         check_frequency(frequency_hz)?;
         track.support.pad.check_frequency(frequency_hz)?;
+        track.support.pad.require_point("the Floquet receptance")?;
         check_position("force position", force_x)?;
         let cell = Cell::new(track, frequency_hz);
         let force = CellPosition::of(force_x, cell.spacing);

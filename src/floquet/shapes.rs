@@ -46,6 +46,7 @@ pub fn wave_shape(
 ) -> Result<WaveShape> {
     super::receptance::check_frequency(frequency_hz)?;
     track.support.pad.check_frequency(frequency_hz)?;
+    track.support.pad.require_point("the Floquet wave shapes")?;
     if wave > 1 {
         return Err(Error::invalid(
             "wave",

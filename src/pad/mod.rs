@@ -176,6 +176,11 @@ pub struct Pad {
     /// When true only the storage stiffness `Re k*(w)` is used (loss removed): the undamped
     /// pad of a band-structure calculation.
     pub storage_only: bool,
+    /// The pad's length along the rail, `b` [m] (`pad.width`): its stiffness and damping (the
+    /// whole law) spread uniformly over `[x_s - b/2, x_s + b/2]` around the sleeper at `x_s`,
+    /// a distributed foundation `k*(w) / b` per length between rail and sleeper. 0 (the
+    /// default): a point support.
+    pub width: f64,
 }
 
 impl Pad {
@@ -187,6 +192,38 @@ impl Pad {
             temperature: None,
             preload: None,
             storage_only: false,
+            width: 0.0,
+        }
+    }
+
+    /// The same pad spread over the length `width` [m] along the rail ([`Pad::width`]).
+    pub fn with_width(&self, width: f64) -> Self {
+        Pad {
+            width,
+            ..self.clone()
+        }
+    }
+
+    /// True for a pad of zero width (a point support).
+    pub fn is_point(&self) -> bool {
+        self.width == 0.0
+    }
+
+    /// An error naming `pad.width` when the pad has a width and `what` (a solver or feature,
+    /// e.g. "the time-domain model") supports only point supports: the one place where a
+    /// feature that does not take the width yet refuses it, rather than ignoring it.
+    pub fn require_point(&self, what: &str) -> Result<()> {
+        if self.is_point() {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                "pad.width",
+                self.width,
+                &format!(
+                    "{what} does not support a pad width yet (a pad spread along the rail); \
+                     give pad.width = 0 (a point support) for it"
+                ),
+            ))
         }
     }
 
@@ -230,11 +267,20 @@ impl Pad {
         )
     }
 
-    /// Checks the law, the fitted band, the temperature and the preload; errors name the
-    /// scenario keys (`pad.stiffness`, `pad.branch[1].relaxation_time`,
+    /// Checks the law, the width (finite, `>= 0`; that it fits between the sleepers is
+    /// [`crate::track::Track::validate`]'s check), the fitted band, the temperature and the
+    /// preload; errors name the scenario keys (`pad.width`, `pad.stiffness`, `pad.branch[1].relaxation_time`,
     /// `pad.temperature.wlf_c2`, `pad.preload.force_scale`, ...).
     pub fn validate(&self) -> Result<()> {
         self.law.validate()?;
+        if !(self.width.is_finite() && self.width >= 0.0) {
+            return Err(Error::invalid(
+                "pad.width",
+                self.width,
+                "must be a finite length >= 0 [m] (the pad's length along the rail; 0: a point \
+                 support; typical 0.15-0.20 m)",
+            ));
+        }
         if let Some((lo, hi)) = self.fitted_band_hz {
             if matches!(self.law, PadLaw::KelvinVoigt { .. } | PadLaw::Table(_)) {
                 return Err(Error::invalid(

@@ -143,6 +143,7 @@ pub fn read_pad(r: &mut Reader<'_>) -> Result<Pad> {
         temperature,
         preload,
         storage_only: false,
+        width: r.f64("width")?.unwrap_or(0.0),
     };
     pad.validate()?;
     Ok(pad)

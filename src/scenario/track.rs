@@ -4,7 +4,10 @@
 use super::pad::read_pad;
 use super::schema::{FloatOrList, Reader};
 use crate::error::{Error, Result};
-use crate::track::{Ballast, BeamTheory, Rail, Rails, Sleeper, Track, DEFAULT_RAIL_SEAT_DISTANCE};
+use crate::track::{
+    require_width_fits, Ballast, BeamTheory, Rail, Rails, Sleeper, Track,
+    DEFAULT_RAIL_SEAT_DISTANCE,
+};
 
 /// The track of a scenario and, for an uneven spacing, its span lengths [m].
 #[derive(Debug, Clone)]
@@ -139,6 +142,9 @@ pub fn read_track(root: &Reader<'_>) -> Result<TrackParts> {
         rotational_damping: b.f64("rotational_damping")?.or(bar.map(|x| damping * x)),
     };
     ballast.validate().map_err(|e| b.within(e))?;
+    if let Some(spans) = &spans {
+        require_width_fits(pad.width, spans, "sleeper.spacing")?;
+    }
     Ok(TrackParts {
         track: Track::new(rails, rail, pad, sleeper, ballast)?,
         spans,

@@ -134,6 +134,10 @@ static KEYS: &[KeyDecl] = &[
         .optional()
         .allow(Allowed::Rule("two frequencies [lo, hi] [Hz]"))
         .kinds(&["maxwell", "fractional-zener"]),
+    KeyDecl::new("pad", "width", "m", "the pad's length along the rail: its stiffness and damping spread uniformly over [x_s - width/2, x_s + width/2] around each sleeper; 0: a point support")
+        .or("0")
+        .allow(Allowed::Rule("must be a finite length >= 0, smaller than every sleeper span [m]"))
+        .plausible(0.1, 0.25),
     // [[pad.branch]]
     KeyDecl::new("pad.branch", "stiffness", "N/m", "branch stiffness k_i of a Maxwell pad"),
     KeyDecl::new("pad.branch", "relaxation_time", "s", "branch relaxation time tau_i of a Maxwell pad"),
