@@ -53,6 +53,17 @@ impl Support {
         self.pad.stiffness(omega)
     }
 
+    /// The pad's length along the rail `b` [m] ([`Pad::width`]; 0: a point support).
+    pub fn width(&self) -> f64 {
+        self.pad.width
+    }
+
+    /// The pad of a width `b > 0` as a distributed foundation: its stiffness per length of
+    /// seat, `k_p*(w) / b` [N/m^2] (every pad law spread uniformly over the seat).
+    pub fn pad_per_length(&self, omega: f64) -> C64 {
+        self.pad_impedance(omega) / self.pad.width
+    }
+
     /// Complex dynamic stiffness of the seat, `k_b* - w^2 m_s + i w c_b` [N/m]; `None` for a
     /// fixed seat (infinitely stiff).
     pub fn sleeper_on_ballast(&self, omega: f64) -> Option<C64> {

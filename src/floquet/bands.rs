@@ -102,6 +102,16 @@ enum EdgeKind {
 /// The three pole-free edge functions at `frequency_hz`: `D P(1)`, `D P(-1)`, `D^2 disc`.
 fn edge_functions(problem: &PeriodicRail, frequency_hz: f64) -> [f64; 3] {
     let cell = Cell::new(problem, frequency_hz);
+    if let Some(seat) = &cell.seat {
+        // A seat with a width: T is linear in 1 / closure (a rank-one term), so the quadratic
+        // times the closure (its discriminant times its square) has no pole.
+        let d = seat.closure();
+        let trace = cell.transfer.trace();
+        let minors = super::cell::principal_minor_sum(&cell.transfer);
+        let p = |c: f64| (d * (c * c - trace * c / 2.0 + (minors - 2.0) / 4.0)).re;
+        let disc = (d * d * (trace * trace / 16.0 - (minors - 2.0) / 4.0)).re;
+        return [p(1.0), p(-1.0), disc];
+    }
     let f = &cell.span;
     let alpha0 = f.trace();
     let alpha1 = f[(0, 3)];
@@ -141,7 +151,6 @@ pub fn bands(problem: &PeriodicRail, to_hz: f64) -> Result<Bands> {
 /// first band starts at `from_hz`): for a pad law known only from some frequency up (a
 /// measured table). The pad's storage stiffness `Re k*(w)` is used at each frequency.
 pub fn bands_between(problem: &PeriodicRail, from_hz: f64, to_hz: f64) -> Result<Bands> {
-    problem.support.pad.require_point("the band structure")?;
     if !(to_hz.is_finite() && to_hz > 0.0 && to_hz <= 1e5) {
         return Err(Error::invalid(
             "to",
@@ -261,14 +270,24 @@ fn classify(
     };
     let mode = null_vector(&(cell.transfer - super::beam::Mat4::identity() * z));
     // Largest rail displacement along the span, to judge whether the sleeper point is a node.
-    let after_support = cell.across_support(&mode);
-    let span_max = (1..16)
-        .map(|k| (cell.field.matrix(cell.spacing * k as f64 / 16.0) * after_support)[0].norm())
-        .fold(0.0f64, f64::max);
-    let rail_node_at_sleeper = mode[0].norm() < 1e-6 * span_max;
+    let rail_node_at_sleeper = if cell.seat.is_some() {
+        // From the seat's left edge: the sleeper at -origin = b/2.
+        let at_sleeper = cell.state_at(&mode, -cell.origin(), None)[0].norm();
+        let span_max = (0..16)
+            .map(|k| cell.state_at(&mode, cell.spacing * k as f64 / 16.0, None)[0].norm())
+            .fold(0.0f64, f64::max);
+        at_sleeper < 1e-6 * span_max
+    } else {
+        let after_support = cell.across_support(&mode);
+        let span_max = (1..16)
+            .map(|k| (cell.field.matrix(cell.spacing * k as f64 / 16.0) * after_support)[0].norm())
+            .fold(0.0f64, f64::max);
+        mode[0].norm() < 1e-6 * span_max
+    };
     // In the mode the sleeper moves u = T(w) w_rail with the support's transmissibility T
     // (real for the undamped track): its sign is the phase of sleeper vs rail, defined even
-    // when the rail point is a node.
+    // when the rail point is a node. With a width, `u = T(w)` times the rail's mean deflection
+    // over the seat (the sleeper's equation: `(D_s + k_p*) u = kappa int w`), the same sign.
     let transmissibility = cell.transmissibility;
     let sleeper_vs_rail = if transmissibility.re >= 0.0 {
         Phase::InPhase

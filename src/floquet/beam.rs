@@ -111,6 +111,75 @@ fn field_coefficients(za: C64, zb: C64) -> [(C64, C64); 2] {
     }
 }
 
+/// `(cosh(sqrt z) - 1) / z`: entire in `z` (1/2 at 0); by its series for `|z| < 1`.
+fn coshm1c_sqrt(z: C64) -> C64 {
+    if z.norm() < 1.0 {
+        return series(z, &taylor_tail(2));
+    }
+    (cosh_sqrt(z) - 1.0) / z
+}
+
+/// `(sinh(sqrt z) / sqrt z - 1) / z`: entire in `z` (1/6 at 0); by its series for `|z| < 1`.
+fn sinhm1c_sqrt(z: C64) -> C64 {
+    if z.norm() < 1.0 {
+        return series(z, &taylor_tail(3));
+    }
+    (sinhc_sqrt(z) - 1.0) / z
+}
+
+/// `sinh(sqrt z) / sqrt z` by its series for `|z| < 1`, else directly.
+fn sinhc_sqrt_accurate(z: C64) -> C64 {
+    if z.norm() < 1.0 {
+        return series(z, &taylor_tail(1));
+    }
+    sinhc_sqrt(z)
+}
+
+/// `1/(2n + k)!`, n = 0..20: the Taylor coefficients of `cosh(sqrt z)` (k = 0), `sinh(sqrt
+/// z)/sqrt z` (1), `coshm1c` (2) and `sinhm1c` (3).
+fn taylor_tail(k: usize) -> [f64; 20] {
+    let mut out = [0.0; 20];
+    let mut factorial = 1.0f64;
+    for n in 1..=(2 * 19 + k) {
+        factorial *= n as f64;
+        if n >= k && (n - k) % 2 == 0 {
+            out[(n - k) / 2] = 1.0 / factorial;
+        }
+    }
+    if k == 0 {
+        out[0] = 1.0;
+    }
+    out
+}
+
+/// `sum coefficients[n] z^n` (Horner).
+fn series(z: C64, coefficients: &[f64]) -> C64 {
+    coefficients
+        .iter()
+        .rev()
+        .fold(C64::new(0.0, 0.0), |acc, &c| acc * z + c)
+}
+
+/// Divided differences `(E0, E1)` at `za, zb` of `sinh(sqrt z)/sqrt z`, `coshm1c` and
+/// `sinhm1c` (the coefficients of [`BeamField::integrals`]): by series where both are small,
+/// else directly from the functions (each accurate at small arguments too).
+fn integral_coefficients(za: C64, zb: C64) -> [(C64, C64); 3] {
+    if za.norm().max(zb.norm()) <= 1.0 {
+        [1, 2, 3].map(|k| divided_differences_series(za, zb, &taylor_tail(k)))
+    } else {
+        let d = za - zb;
+        let direct = |g: fn(C64) -> C64| {
+            let (ga, gb) = (g(za), g(zb));
+            ((za * gb - zb * ga) / d, (ga - gb) / d)
+        };
+        [
+            direct(sinhc_sqrt_accurate),
+            direct(coshm1c_sqrt),
+            direct(sinhm1c_sqrt),
+        ]
+    }
+}
+
 /// The rail's first-order system at one angular frequency, in scaled state.
 ///
 /// The scaled system matrix has six non-zero entries,
@@ -129,16 +198,34 @@ impl BeamField {
     /// The system matrix of `rail` at angular frequency `omega` [rad/s], scaled with the
     /// sleeper spacing `spacing` [m].
     pub fn new(rail: &Rail, spacing: f64, omega: f64) -> Self {
+        let m = C64::new(
+            rail.mass_per_length * omega * omega,
+            -omega * rail.damping_per_length,
+        );
+        Self::with_mass_term(rail, spacing, omega, m)
+    }
+
+    /// The system matrix of `rail` resting on a distributed (Winkler) foundation of complex
+    /// stiffness `foundation` per length [N/m^2] (to a fixed base), at `omega` [rad/s],
+    /// scaled with `spacing` [m]: `V' = -(m - k_f) w`, the foundation term in the
+    /// characteristic equation (`docs/models/physics.md`, "Pads with a width"). For a
+    /// Timoshenko rail the foundation acts on the deflection `w`.
+    pub fn on_foundation(rail: &Rail, spacing: f64, omega: f64, foundation: C64) -> Self {
+        let m = C64::new(
+            rail.mass_per_length * omega * omega,
+            -omega * rail.damping_per_length,
+        ) - foundation;
+        Self::with_mass_term(rail, spacing, omega, m)
+    }
+
+    /// The system matrix with the term `m` [N/m^2] of `V' = -m w` given.
+    fn with_mass_term(rail: &Rail, spacing: f64, omega: f64, m: C64) -> Self {
         let ei = rail.bending_stiffness();
         let loss = C64::new(1.0, rail.loss_factor);
         let ei_c = ei * loss;
         let inv_k = rail
             .shear_stiffness()
             .map_or(C64::new(0.0, 0.0), |k| 1.0 / (k * loss));
-        let m = C64::new(
-            rail.mass_per_length * omega * omega,
-            -omega * rail.damping_per_length,
-        );
         let j = rail.rotary_inertia() * omega * omega;
         let l = spacing;
         // A_s[i][j] = A[i][j] S_i / S_j with S = diag(1, l, l^2/EI, l^3/EI).
@@ -168,6 +255,27 @@ impl BeamField {
         let x2 = x * x;
         let [(c0, c2), (c1, c3)] = field_coefficients(self.roots[0] * x2, self.roots[1] * x2);
         let (c1, c2, c3) = (c1 * x, c2 * x2, c3 * x2 * x);
+        self.combination(c0, c1, c2, c3)
+    }
+
+    /// The integrals of the field matrix over a segment of length `x` [m] (scaled state):
+    /// `G(x) = int_0^x exp(A s) ds` [m] and `H(x) = int_0^x G(s) ds` [m^2]. With `Z = A^2`
+    /// (whose eigenvalues are the roots `r1, r2`), `G = x sinhc(Z x^2) + x^2 A coshm1c(Z x^2)`
+    /// and `H = x^2 coshm1c(Z x^2) + x^3 A sinhm1c(Z x^2)`, where `coshm1c(z) = (cosh sqrt z -
+    /// 1) / z` and `sinhm1c(z) = (sinh(sqrt z)/sqrt z - 1) / z` (entire, Taylor coefficients
+    /// `1/(2n+2)!` and `1/(2n+3)!`), each a divided difference at `r1 x^2, r2 x^2` as in
+    /// [`BeamField::matrix`].
+    pub fn integrals(&self, x: f64) -> (Mat4, Mat4) {
+        let x2 = x * x;
+        let (za, zb) = (self.roots[0] * x2, self.roots[1] * x2);
+        let [(s0, s1), (h0, h1), (m0, m1)] = integral_coefficients(za, zb);
+        let g = self.combination(s0 * x, h0 * x2, s1 * x2 * x, h1 * x2 * x2);
+        let h = self.combination(h0 * x2, m0 * x2 * x, h1 * x2 * x2, m1 * x2 * x2 * x);
+        (g, h)
+    }
+
+    /// `c0 I + c1 A + c2 A^2 + c3 A^3`, written out entry by entry.
+    fn combination(&self, c0: C64, c1: C64, c2: C64, c3: C64) -> Mat4 {
         let [a, b, c, d, e, f] = self.entries;
         let (bf, cd) = (b * f, c * d);
         Mat4::new(

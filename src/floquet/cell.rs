@@ -1,5 +1,11 @@
 //! One periodic cell: a support at its left end followed by one span of rail.
 //!
+//! For a pad with a width `b` ([`crate::pad::Pad::width`]) the cell starts at the left edge of
+//! a seat, `x = n l - b/2`: `T = F(l - b) S` with the seat's transfer matrix `S`
+//! ([`super::seat`], the sleeper eliminated) followed by the free rail up to the next seat;
+//! `T` is still a 4x4 matrix of determinant 1 with pairs `z, 1/z`, and everything below holds
+//! unchanged. A pad of width 0 (a point support) takes the point matrix as described next.
+//!
 //! The cell transfer matrix `T = F(l) P` maps the (scaled) state just left of a support to the
 //! state just left of the next one: `P = I + d e_V e_w^T` is the support's point matrix (the
 //! shear force jumps by `Delta(w) w`, scaled `d = Delta l^3 / EI`) and `F(l)` the field matrix
@@ -23,6 +29,8 @@
 use num_complex::Complex64 as C64;
 
 use super::beam::{BeamField, Mat4, Vec4};
+use super::receptance::CellPosition;
+use super::seat::SeatSegment;
 use crate::track::PeriodicRail;
 
 /// `20 log10(e)`: dB per neper.
@@ -46,16 +54,24 @@ pub struct Cell {
     pub transmissibility: C64,
     /// Field of the rail.
     pub field: BeamField,
-    /// Field matrix over one span, `F(l)`.
+    /// Field matrix of the free rail over one span, `F(l)` (with a seat of width `b`: from
+    /// seat to seat, `F(l - b)`).
     pub span: Mat4,
-    /// Cell transfer matrix `T = F(l) P`.
+    /// Cell transfer matrix `T = F(l) P` (with a seat: `F(l - b) S`).
     pub transfer: Mat4,
+    /// The seat of a pad with a width, from `x = -b/2` to `b/2` around the sleeper; `None` for
+    /// a point support (then `support_stiffness` and `transmissibility` describe the support;
+    /// with a seat they are those of the whole pad as a point, not used by the cell).
+    pub seat: Option<SeatSegment>,
 }
 
 impl Cell {
     /// The cell of the periodic rail `problem` at frequency `frequency_hz` [Hz].
     pub fn new(problem: &PeriodicRail, frequency_hz: f64) -> Self {
         let omega = 2.0 * std::f64::consts::PI * frequency_hz;
+        if problem.support.width() != 0.0 {
+            return Self::with_seat(problem, omega);
+        }
         let spacing = problem.spacing;
         let field = BeamField::new(&problem.rail, spacing, omega);
         let span = field.matrix(spacing);
@@ -79,6 +95,107 @@ impl Cell {
             field,
             span,
             transfer,
+            seat: None,
+        }
+    }
+
+    /// The cell of a pad with a width `b > 0`: from a seat's left edge, `T = F(l - b) S`.
+    fn with_seat(problem: &PeriodicRail, omega: f64) -> Self {
+        let spacing = problem.spacing;
+        let seat = SeatSegment::new(problem, omega);
+        let field = BeamField::new(&problem.rail, spacing, omega);
+        let span = field.matrix(spacing - seat.width);
+        let transfer = span * seat.matrix;
+        let support_fraction = problem.support.stiffness_fraction(omega);
+        Cell {
+            omega,
+            spacing,
+            bending_stiffness: problem.rail.bending_stiffness(),
+            support_fraction,
+            support_stiffness: support_fraction.0 / support_fraction.1,
+            transmissibility: problem.support.transmissibility(omega),
+            field,
+            span,
+            transfer,
+            seat: Some(seat),
+        }
+    }
+
+    /// Where the cell starts relative to its sleeper [m]: 0 for a point support (the state
+    /// just left of it), `-b/2` for a seat of width `b` (its left edge).
+    pub fn origin(&self) -> f64 {
+        self.seat.as_ref().map_or(0.0, |s| -0.5 * s.width)
+    }
+
+    /// The cell index and local coordinate (from the cell's start, [`Cell::origin`]) of the
+    /// position `x` [m] on the track with sleepers at `x = n l`.
+    pub fn position(&self, x: f64) -> CellPosition {
+        match &self.seat {
+            None => CellPosition::of(x, self.spacing),
+            Some(seat) => CellPosition::of(x + 0.5 * seat.width, self.spacing),
+        }
+    }
+
+    /// Scaled rail state at local coordinate `xi` in `[0, l)` of the cell whose state at its
+    /// start is `start`, with a unit downward force at local `force` when given (the state
+    /// just right of it at `xi = force`): point support `F(xi) P start`; a seat as in
+    /// [`super::seat`], its sleeper moving with the whole seat.
+    pub fn state_at(&self, start: &Vec4, xi: f64, force: Option<f64>) -> Vec4 {
+        // The force's own field from it to `xi`, when it lies in `(after, xi]`.
+        let force_field = |after: f64| match force {
+            Some(xf) if xf > after && xi >= xf => {
+                Some(self.field.matrix(xi - xf) * self.unit_force_jump())
+            }
+            _ => None,
+        };
+        match &self.seat {
+            None => {
+                let mut state = self.field.matrix(xi) * self.across_support(start);
+                if let Some(extra) = force_field(f64::NEG_INFINITY) {
+                    state += extra;
+                }
+                state
+            }
+            Some(seat) => {
+                let b = seat.width;
+                let on_seat = force.filter(|&xf| xf <= b);
+                let u = seat.sleeper(start, on_seat);
+                if xi <= b {
+                    return seat.state(start, u, on_seat, xi);
+                }
+                let mut state = self.field.matrix(xi - b) * seat.state(start, u, on_seat, b);
+                if let Some(extra) = force_field(b) {
+                    state += extra;
+                }
+                state
+            }
+        }
+    }
+
+    /// The sleeper's (seat's) displacement [m] of the cell whose state at its start is
+    /// `start`, with a unit downward force at local `force` when given: `T(w) w_rail` at a
+    /// point support, the seat's `u` with a width.
+    pub fn sleeper_at(&self, start: &Vec4, force: Option<f64>) -> C64 {
+        match &self.seat {
+            None => start[0] * self.transmissibility,
+            Some(seat) => seat.sleeper(start, force.filter(|&xf| xf <= seat.width)),
+        }
+    }
+
+    /// Scaled state at the end of the cell (the start of the next) with a zero state at its
+    /// start and a unit downward force at local `force` [m].
+    pub fn forced_end(&self, force: f64) -> Vec4 {
+        match &self.seat {
+            None => self.field.matrix(self.spacing - force) * self.unit_force_jump(),
+            Some(seat) => {
+                let zero = Vec4::zeros();
+                if force <= seat.width {
+                    let u = seat.sleeper(&zero, Some(force));
+                    self.span * seat.state(&zero, u, Some(force), seat.width)
+                } else {
+                    self.field.matrix(self.spacing - force) * self.unit_force_jump()
+                }
+            }
         }
     }
 
@@ -87,7 +204,7 @@ impl Cell {
         self.support_stiffness * self.spacing.powi(3) / self.bending_stiffness
     }
 
-    /// Applies the support's point matrix to a state just left of it.
+    /// Applies the support's point matrix to a state just left of it (a point support).
     pub fn across_support(&self, state: &Vec4) -> Vec4 {
         let mut s = *state;
         s[3] += self.scaled_support_stiffness() * state[0];

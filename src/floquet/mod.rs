@@ -22,6 +22,7 @@ pub mod closed_form;
 pub mod decay;
 pub mod moving;
 pub mod receptance;
+pub mod seat;
 pub mod shapes;
 pub mod study;
 pub mod track_receptance;
@@ -56,7 +57,6 @@ pub struct Dispersion {
 pub fn propagation_constants(track: &PeriodicRail, frequency_hz: f64) -> Result<[C64; 2]> {
     receptance::check_frequency(frequency_hz)?;
     track.support.pad.check_frequency(frequency_hz)?;
-    track.support.pad.require_point("the Floquet solver")?;
     Ok(Cell::new(track, frequency_hz).propagation_constants())
 }
 
@@ -73,7 +73,6 @@ pub fn dispersion(track: &PeriodicRail, frequencies_hz: &[f64]) -> Result<Disper
         ));
     }
     track.support.pad.check_frequencies(frequencies_hz)?;
-    track.support.pad.require_point("the Floquet solver")?;
     let pairs: Vec<[C64; 2]> = frequencies_hz
         .par_iter()
         .with_min_len(256)

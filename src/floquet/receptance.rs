@@ -44,11 +44,20 @@ impl CellPosition {
 }
 
 /// The harmonic field of the infinite track under a unit force at one frequency.
+///
+/// With a pad of width `b` the sleeper of the cell that carries the force moves with the whole
+/// seat, so the field there is not a sum of free waves: the waves are matched across that
+/// whole cell instead (`docs/models/physics.md`, "Pads with a width"): the state at the start
+/// of the next cell is `T y_0 + t_F` (`t_F`: the cell's response to the force from rest), the
+/// waves decaying towards `-x` give `y_0`, those decaying towards `+x` the next cell's state.
 #[derive(Debug, Clone)]
 pub struct LoadedTrack {
     basis: WaveBasis,
     force: CellPosition,
-    /// Amplitudes of the waves right (0, 1) and left (2, 3) of the force.
+    /// Amplitudes of the waves right (0, 1) and left (2, 3) of the force. With a seat of
+    /// width: the waves' states at the start of the cell after the force's, `y = sum_j a_j
+    /// z_j^(n-1) psi_j` in cell `n` (relative to the force's cell; the right waves for
+    /// `n >= 1`, the left ones for `n <= 0`).
     amplitudes: [C64; 4],
 }
 
@@ -57,15 +66,21 @@ impl LoadedTrack {
     pub fn new(track: &PeriodicRail, frequency_hz: f64, force_x: f64) -> Result<Self> {
         check_frequency(frequency_hz)?;
         track.support.pad.check_frequency(frequency_hz)?;
-        track.support.pad.require_point("the Floquet receptance")?;
         check_position("force position", force_x)?;
         let cell = Cell::new(track, frequency_hz);
-        let force = CellPosition::of(force_x, cell.spacing);
+        let force = cell.position(force_x);
         let basis = WaveBasis::new(cell)?;
-        let psi: [Vec4; 4] = std::array::from_fn(|j| basis.state_in_cell(j, force.local));
-        // a0 psi0 + a1 psi1 - b0 psi2 - b1 psi3 = jump
+        let (psi, jump): ([Vec4; 4], Vec4) = if basis.cell.seat.is_some() {
+            // a0 psi0 + a1 psi1 - b0 psi2 - b1 psi3 = t_F, the states at the next cell's start
+            (basis.states, basis.cell.forced_end(force.local))
+        } else {
+            // a0 psi0 + a1 psi1 - b0 psi2 - b1 psi3 = jump, the states at the force
+            (
+                std::array::from_fn(|j| basis.state_in_cell(j, force.local)),
+                basis.cell.unit_force_jump(),
+            )
+        };
         let system = Matrix4::from_columns(&[psi[0], psi[1], -psi[2], -psi[3]]);
-        let jump = basis.cell.unit_force_jump();
         let solution = system.lu().solve(&jump).ok_or_else(|| {
             Error::Numerical(format!(
                 "at {frequency_hz} Hz the Floquet waves are not independent (an undamped band edge): the infinite track has no finite harmonic response there"
@@ -87,6 +102,9 @@ impl LoadedTrack {
     /// Scaled rail state at `x` [m] carried by each of the two waves present there (the least
     /// attenuated first).
     fn wave_states(&self, x: f64) -> [Vec4; 2] {
+        if self.basis.cell.seat.is_some() {
+            return self.seat_wave_states(x);
+        }
         let spacing = self.basis.cell.spacing;
         let at = CellPosition::of(x, spacing);
         let n = at.cell - self.force.cell;
@@ -98,6 +116,34 @@ impl LoadedTrack {
         })
     }
 
+    /// The state at the start of cell `n` (relative to the force's cell) of each wave present
+    /// there, for a pad with a width.
+    fn seat_cell_starts(&self, n: i64) -> [Vec4; 2] {
+        let waves = if n >= 1 { [0, 1] } else { [2, 3] };
+        waves.map(|j| {
+            self.basis.states[j]
+                * (self.amplitudes[j] * self.basis.multipliers[j].powi((n - 1) as i32))
+        })
+    }
+
+    /// [`LoadedTrack::wave_states`] for a pad with a width; in the force's cell the whole
+    /// field comes first (it is not a sum of free waves there) and the second is zero.
+    fn seat_wave_states(&self, x: f64) -> [Vec4; 2] {
+        let cell = &self.basis.cell;
+        let at = cell.position(x);
+        let n = at.cell - self.force.cell;
+        let starts = self.seat_cell_starts(n);
+        if n == 0 {
+            let start = starts[0] + starts[1];
+            [
+                cell.state_at(&start, at.local, Some(self.force.local)),
+                Vec4::zeros(),
+            ]
+        } else {
+            starts.map(|s| cell.state_at(&s, at.local, None))
+        }
+    }
+
     /// Scaled rail state at `x` [m].
     fn state(&self, x: f64) -> Vec4 {
         let [a, b] = self.wave_states(x);
@@ -105,7 +151,9 @@ impl LoadedTrack {
     }
 
     /// The rail receptance at `x` [m] split into the parts of the two Floquet waves that carry
-    /// it there, the least attenuated first [m/N]; they add up to [`LoadedTrack::rail`].
+    /// it there, the least attenuated first [m/N]; they add up to [`LoadedTrack::rail`]. With
+    /// a pad of width, in the cell that carries the force (from the seat's left edge before it
+    /// to the next one) the field is not a sum of free waves: the first part is all of it.
     pub fn rail_by_wave(&self, x: f64) -> [C64; 2] {
         self.wave_states(x).map(|s| s[0])
     }
@@ -117,6 +165,13 @@ impl LoadedTrack {
 
     /// Receptance of sleeper `n` (at `x = n l`), `u_n / F` [m/N].
     pub fn sleeper(&self, index: i64) -> C64 {
+        let cell = &self.basis.cell;
+        if cell.seat.is_some() {
+            let n = cell.position(index as f64 * cell.spacing).cell - self.force.cell;
+            let [a, b] = self.seat_cell_starts(n);
+            let force = (n == 0).then_some(self.force.local);
+            return cell.sleeper_at(&(a + b), force);
+        }
         let x = index as f64 * self.basis.cell.spacing;
         self.rail(x) * self.basis.cell.transmissibility
     }

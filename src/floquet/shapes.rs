@@ -46,7 +46,6 @@ pub fn wave_shape(
 ) -> Result<WaveShape> {
     super::receptance::check_frequency(frequency_hz)?;
     track.support.pad.check_frequency(frequency_hz)?;
-    track.support.pad.require_point("the Floquet wave shapes")?;
     if wave > 1 {
         return Err(Error::invalid(
             "wave",
@@ -69,6 +68,9 @@ pub fn wave_shape(
     let lambda = super::cell::lambda_from_multiplier(z, spacing);
     let mut x_rail = Vec::new();
     let mut complex_rail = Vec::new();
+    if basis.cell.seat.is_some() {
+        return seat_wave_shape(&basis, frequency_hz, wave, cells, points_per_cell);
+    }
     let local: Vec<C64> = (0..points_per_cell)
         .map(|k| basis.state_in_cell(wave, spacing * k as f64 / points_per_cell as f64)[0])
         .collect();
@@ -84,6 +86,66 @@ pub fn wave_shape(
     let complex_sleeper: Vec<C64> = (0..=cells)
         .map(|n| local[0] * z.powi(n as i32) * transmissibility)
         .collect();
+    normalised(
+        frequency_hz,
+        wave,
+        lambda,
+        x_rail,
+        complex_rail,
+        x_sleeper,
+        complex_sleeper,
+    )
+}
+
+/// The shape of a wave with a pad of width: the rail at `x = n l + k l / points` from the
+/// wave's state at the seat's left edge, the sleeper moving with its whole seat.
+fn seat_wave_shape(
+    basis: &WaveBasis,
+    frequency_hz: f64,
+    wave: usize,
+    cells: usize,
+    points_per_cell: usize,
+) -> Result<WaveShape> {
+    let cell = &basis.cell;
+    let spacing = cell.spacing;
+    let z = basis.multipliers[wave];
+    let mut x_rail = Vec::new();
+    let mut complex_rail = Vec::new();
+    for n in 0..=cells {
+        let count = if n == cells { 1 } else { points_per_cell };
+        for k in 0..count {
+            let x = spacing * (n as f64 + k as f64 / points_per_cell as f64);
+            let at = cell.position(x);
+            x_rail.push(x);
+            complex_rail.push(basis.state_in_cell(wave, at.local)[0] * z.powi(at.cell as i32));
+        }
+    }
+    let x_sleeper: Vec<f64> = (0..=cells).map(|n| n as f64 * spacing).collect();
+    let sleeper = cell.sleeper_at(&basis.states[wave], None);
+    let complex_sleeper: Vec<C64> = (0..=cells).map(|n| sleeper * z.powi(n as i32)).collect();
+    normalised(
+        frequency_hz,
+        wave,
+        super::cell::lambda_from_multiplier(z, spacing),
+        x_rail,
+        complex_rail,
+        x_sleeper,
+        complex_sleeper,
+    )
+}
+
+/// The wave shape from its complex rail and sleeper displacements, normalised: largest rail
+/// amplitude 1, the rail above the first sleeper real positive (or the largest point, if that
+/// one is a node), at the times of [`FIG2_TIME_FRACTIONS`].
+fn normalised(
+    frequency_hz: f64,
+    wave: usize,
+    lambda: C64,
+    x_rail: Vec<f64>,
+    complex_rail: Vec<C64>,
+    x_sleeper: Vec<f64>,
+    complex_sleeper: Vec<C64>,
+) -> Result<WaveShape> {
     // Normalise: largest rail amplitude 1, and the rail above the first sleeper real positive
     // (or the largest point, if that one is a node).
     let (peak_index, peak) = complex_rail

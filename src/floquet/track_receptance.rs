@@ -267,7 +267,6 @@ impl TrackReceptance {
     /// i.e. the roll data when the sleeper rolls).
     pub fn new(track: &Track) -> Result<Self> {
         track.validate()?;
-        track.pad.require_point("the Floquet receptance")?;
         let mut symmetric = None;
         let mut antisymmetric = None;
         for family in track.families() {

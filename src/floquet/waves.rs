@@ -15,7 +15,8 @@ pub struct WaveBasis {
     pub cell: Cell,
     /// Floquet multipliers `z_j = exp(i lambda_j l)` per cell.
     pub multipliers: [C64; 4],
-    /// Scaled state of each wave just left of the support at `x = 0` (unit norm).
+    /// Scaled state of each wave at the start of cell 0 (unit norm): just left of the support
+    /// at `x = 0`, or at the seat's left edge `x = -b/2` for a pad with a width.
     pub states: [Vec4; 4],
 }
 
@@ -38,8 +39,12 @@ impl WaveBasis {
     }
 
     /// Scaled state of wave `j` at local coordinate `xi` in `[0, l)` of cell 0 (just right of
-    /// the support at `xi = 0`).
+    /// the support at `xi = 0`; for a pad with a width, from the seat's left edge).
     pub fn state_in_cell(&self, j: usize, xi: f64) -> Vec4 {
+        if self.cell.seat.is_some() {
+            // From the seat's left edge (the cell's start), its sleeper moving with the wave.
+            return self.cell.state_at(&self.states[j], xi, None);
+        }
         let right_of_support = self.cell.across_support(&self.states[j]);
         if xi == 0.0 {
             right_of_support
