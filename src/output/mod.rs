@@ -12,6 +12,7 @@ pub mod hdf5_envelopes;
 pub mod hdf5_vehicle;
 pub mod layout;
 pub mod moving_report;
+pub mod pad_width_plots;
 pub mod plot;
 pub mod run_file;
 pub mod run_plots;

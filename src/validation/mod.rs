@@ -5,6 +5,7 @@
 pub mod cross;
 pub mod floquet_two_rails;
 pub mod moving;
+pub mod pad_width;
 pub mod pads;
 pub mod pads_time;
 pub mod two_rails_fe;

@@ -16,6 +16,7 @@ use trackdyn::validation::CheckRow;
 mod cross;
 mod floquet_two_rails;
 mod moving;
+mod pad_width;
 mod pads;
 mod paper;
 mod two_rails_time;
@@ -87,6 +88,7 @@ const SECTIONS: &[SectionFn] = &[
     cross::section,
     two_rails_time::section,
     pads::section,
+    pad_width::section,
     moving::section,
     vehicle::section,
 ];
