@@ -85,3 +85,38 @@ fn width_that_does_not_fit_a_span_of_a_spacing_list_is_rejected() {
         &["pad.width", "0.4", "span 6 of sleeper.spacing (0.3 m)"],
     );
 }
+
+/// The Floquet commands take a width: `receptance` and `bands` with 0.15 m pads run (exit
+/// 0), and the receptance above a sleeper differs from the point support's (the seat carries
+/// the rail over its length); `bands` says the pad is spread.
+#[test]
+fn floquet_commands_take_a_width() {
+    let args = [
+        "receptance",
+        "--from",
+        "1000",
+        "--to",
+        "1500",
+        "--step",
+        "250",
+        "--json",
+    ];
+    let point = cli::run(PAPER, &args);
+    let wide = cli::run(&with_width("0.15"), &args);
+    for o in [&point, &wide] {
+        assert_eq!(o.code, 0, "{}", o.stderr);
+    }
+    let magnitude = |o: &cli::Outcome| o.out_json().unwrap().to_string();
+    assert_ne!(magnitude(&point), magnitude(&wide));
+    let bands = cli::run(&with_width("0.15"), &["bands", "--to", "2000", "--json"]);
+    assert_eq!(bands.code, 0, "{}", bands.stderr);
+    assert!(
+        bands
+            .out_json()
+            .unwrap()
+            .to_string()
+            .contains("spread over 0.15 m"),
+        "{}",
+        bands.stdout
+    );
+}

@@ -457,7 +457,7 @@ impl Pad {
         ))
     }
 
-    /// One line describing the pad: law, temperature, preload.
+    /// One line describing the pad: law, width (when not 0), temperature, preload.
     pub fn describe(&self) -> String {
         let mut s = match &self.law {
             PadLaw::KelvinVoigt {
@@ -483,6 +483,9 @@ impl Pad {
                 t.band_hz().1
             ),
         };
+        if self.width != 0.0 {
+            s += &format!(", {} m wide", self.width);
+        }
         if let Some(t) = &self.temperature {
             s += &format!(
                 ", at {} °C (reference {} °C, a_T = {:.4e})",
@@ -509,8 +512,13 @@ impl Pad {
     /// How the bands see this pad (for the `bands` output).
     pub fn bands_note(&self) -> String {
         if self.has_constant_storage_stiffness() {
+            let wide = if self.width != 0.0 {
+                format!(", spread over {} m", self.width)
+            } else {
+                String::new()
+            };
             format!(
-                "pad: its stiffness {:e} N/m, damping removed",
+                "pad: its stiffness {:e} N/m{wide}, damping removed",
                 self.undamped().static_stiffness()
             )
         } else {
