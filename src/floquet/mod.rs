@@ -22,6 +22,7 @@ pub mod closed_form;
 pub mod decay;
 pub mod moving;
 pub mod receptance;
+pub mod seat;
 pub mod shapes;
 pub mod study;
 pub mod track_receptance;
