@@ -255,6 +255,39 @@ pub fn element_matrices(section: &BeamSection, h: f64) -> ElementMatrices {
     weighted_element_matrices(section, h, 0.0, &|_| 1.0)
 }
 
+/// The shape integrals of a uniform elastic foundation under one rail element of length `h`
+/// [m] (a rail seat: the pad spread over the element): `rail = int N_w^T N_w dx` [m, m^2, m^3]
+/// and `load = int N_w dx` [m, m^2, m, m^2], with the element's own deflection shape functions
+/// (Timoshenko or Euler-Bernoulli, [`shape_values`]), by five-point Gauss-Legendre quadrature
+/// (exact: the integrands are polynomials of degree 6).
+///
+/// A foundation of stiffness `k_f` per length [N/m^2] between the rail and a rigid sleeper of
+/// displacement `z` stores `k_f/2 int (w - z)^2 dx`: its stiffness is `k_f rail` on the rail
+/// DOFs, `-k_f load` coupling them to `z`, and `k_f h` on `z`. For a pad of stiffness `k_p`
+/// [N/m] spread over its width `b = h`, `k_f = k_p / b`; the same with the damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoundationShape {
+    /// `int N_w^T N_w dx` over the element [m, m^2, m^3].
+    pub rail: ElementMatrix,
+    /// `int N_w dx` over the element [m, m^2, m, m^2].
+    pub load: [f64; 4],
+}
+
+/// The foundation shape integrals of an element of length `h` [m] ([`FoundationShape`]).
+pub fn foundation_shape(section: &BeamSection, h: f64) -> FoundationShape {
+    let phi = section.shear_parameter(h);
+    let mut rail = [[0.0; 4]; 4];
+    let mut load = [0.0; 4];
+    for &(xi, w) in GAUSS5.iter() {
+        let s = shape_values(h, phi, xi);
+        outer_add(&mut rail, &s.deflection, w * h);
+        for (l, n) in load.iter_mut().zip(&s.deflection) {
+            *l += w * h * n;
+        }
+    }
+    FoundationShape { rail, load }
+}
+
 /// Closed-form stiffness of the interdependent interpolation element (Reddy 1997, eq. 30;
 /// Przemieniecki's exact Timoshenko stiffness): `EI / ((1 + Phi) h^3)` times
 /// `[[12, 6h, -12, 6h], [6h, (4 + Phi) h^2, -6h, (2 - Phi) h^2], ...]`.
@@ -319,6 +352,66 @@ mod tests {
             for j in 0..4 {
                 assert!((m[i][j] - f * exact[i][j]).abs() < 1e-12 * f * 156.0);
             }
+        }
+    }
+
+    /// A uniform foundation of stiffness `k_f` per length under an Euler-Bernoulli element:
+    /// the consistent "mass-like" matrix `k_f h / 420 [156, 22h, 54, -13h; ...]` and the
+    /// consistent load vector `k_f [h/2, h^2/12, h/2, -h^2/12]` (Przemieniecki, the Hermite
+    /// cubics integrated by hand).
+    #[test]
+    fn euler_foundation_is_the_classic_consistent_foundation() {
+        let section = BeamSection::of_rail(&Track::paper_table1().rail);
+        let h = 0.15;
+        let f = foundation_shape(&section, h);
+        let exact = [
+            [156.0, 22.0 * h, 54.0, -13.0 * h],
+            [22.0 * h, 4.0 * h * h, 13.0 * h, -3.0 * h * h],
+            [54.0, 13.0 * h, 156.0, -22.0 * h],
+            [-13.0 * h, -3.0 * h * h, -22.0 * h, 4.0 * h * h],
+        ];
+        for i in 0..4 {
+            for j in 0..4 {
+                let e = h / 420.0 * exact[i][j];
+                assert!((f.rail[i][j] - e).abs() <= 1e-15 * h, "{i} {j}");
+            }
+        }
+        let load = [h / 2.0, h * h / 12.0, h / 2.0, -h * h / 12.0];
+        for i in 0..4 {
+            assert!((f.load[i] - load[i]).abs() <= 1e-16, "{i}");
+        }
+    }
+
+    /// As the seat shrinks (`b -> 0`) the pad spread over it tends to the point spring: a
+    /// smooth deflection `w(x) = w0 + a x + c x^2` (rotations its slope; Timoshenko: the
+    /// element's own interpolation) stores `(k/b) int w^2 dx -> k w(x_s)^2`, and the load
+    /// vector `(1/b) int N dx` tends to the point's `[1/2, 0, 1/2, 0]` (the centre's shape
+    /// values at `xi = 1/2` weigh the two nodes equally, rotations by `+-b/8`, which vanish).
+    #[test]
+    fn a_shrinking_seat_tends_to_the_point_spring() {
+        for track in [Track::paper_table1(), Track::paper_table1_timoshenko()] {
+            let section = BeamSection::of_rail(&track.rail);
+            let (w0, a, c) = (1e-3, 2e-3, 5e-3);
+            let mut last_error = f64::INFINITY;
+            for b in [0.2, 0.02, 0.002, 0.0002] {
+                let f = foundation_shape(&section, b);
+                let x = |t: f64| t - 0.5 * b;
+                let w = |t: f64| w0 + a * x(t) + c * x(t) * x(t);
+                let slope = |t: f64| a + 2.0 * c * x(t);
+                let q = [w(0.0), slope(0.0), w(b), slope(b)];
+                let mut energy = 0.0;
+                for i in 0..4 {
+                    for j in 0..4 {
+                        energy += q[i] * f.rail[i][j] * q[j] / b;
+                    }
+                }
+                let error = (energy / (w0 * w0) - 1.0).abs();
+                assert!(error < last_error, "b {b}: {error:e}");
+                last_error = error;
+                assert!((f.load[0] / b - 0.5).abs() < 1e-12 && (f.load[2] / b - 0.5).abs() < 1e-12);
+                assert!(f.load[1].abs() / b <= b / 8.0 && f.load[3].abs() / b <= b / 8.0);
+            }
+            assert!(last_error < 1e-6, "{last_error:e}");
         }
     }
 
