@@ -3,6 +3,13 @@
 //! first sleeper to the last, `elements_per_span` equal rail elements in each span between
 //! neighbouring sleepers, so that there is a rail node above every sleeper.
 //!
+//! **Rail seats with a width** ([`Mesh::with_seat_width`], the pad's width `b` [m]): each
+//! sleeper's seat `[x_s - b/2, x_s + b/2]` is one rail element with nodes at its edges (no node
+//! above the sleeper), and the rest of each span, `l - b`, holds `elements_per_span` equal
+//! elements (a span thus has `elements_per_span + 1` elements). The rail then runs from the
+//! first seat's left edge to the last seat's right edge. Seat `s` is element
+//! `s (elements_per_span + 1)`, its left node [`Mesh::sleeper_node`].
+//!
 //! Degrees of freedom (the order used by [`crate::fe::assemble`]): rail node `i` has its
 //! deflection at `2 i` and its rotation at `2 i + 1`; sleeper `s` has its vertical displacement
 //! at `2 n_nodes + s`. The rail part is thus contiguous and ordered along the track, which the
@@ -25,6 +32,8 @@ pub struct Mesh {
     /// Uneven spacing: the position of every sleeper [m] (x = 0 at the middle one); `None`
     /// for one spacing.
     uneven: Option<Arc<[f64]>>,
+    /// Width of each rail seat [m] (0: point supports, a node above each sleeper).
+    seat_width: f64,
 }
 
 impl Mesh {
@@ -52,6 +61,7 @@ impl Mesh {
             elements_per_span,
             sleeper_spacing,
             uneven: None,
+            seat_width: 0.0,
         })
     }
 
@@ -87,6 +97,52 @@ impl Mesh {
         Ok(mesh)
     }
 
+    /// The same sleepers with rail seats of width `width` [m] (module docs): each seat one
+    /// rail element. 0 keeps the point supports (the mesh unchanged). Errors name `pad.width`:
+    /// negative or not finite, or not smaller than every span.
+    pub fn with_seat_width(mut self, width: f64) -> Result<Self> {
+        if !(width.is_finite() && width >= 0.0) {
+            return Err(Error::invalid(
+                "pad.width",
+                width,
+                "must be >= 0 [m] (the pad's length along the rail; 0: a point support)",
+            ));
+        }
+        for span in 0..self.sleepers - 1 {
+            let l = self.span_length(span);
+            if width >= l {
+                return Err(Error::invalid(
+                    "pad.width",
+                    width,
+                    &format!("must be smaller than the sleeper spacing (span {span} is {l} m) [m]"),
+                ));
+            }
+        }
+        self.seat_width = width;
+        Ok(self)
+    }
+
+    /// Width of the rail seats [m] (0: point supports).
+    pub fn seat_width(&self) -> f64 {
+        self.seat_width
+    }
+
+    /// True when the sleepers carry the rail on seats of a width (one element each).
+    pub fn has_seats(&self) -> bool {
+        self.seat_width > 0.0
+    }
+
+    /// Rail elements (and nodes) per sleeper period: `elements_per_span`, plus the seat's.
+    fn period(&self) -> usize {
+        self.elements_per_span + usize::from(self.has_seats())
+    }
+
+    /// The seat element of sleeper `sleeper` (its left node is [`Mesh::sleeper_node`]);
+    /// `None` for point supports.
+    pub fn seat_element(&self, sleeper: usize) -> Option<usize> {
+        self.has_seats().then(|| sleeper * self.period())
+    }
+
     /// True when the spans differ (a mesh built by [`Mesh::with_spans`]).
     pub fn is_uneven(&self) -> bool {
         self.uneven.is_some()
@@ -102,7 +158,7 @@ impl Mesh {
 
     /// Number of rail elements.
     pub fn element_count(&self) -> usize {
-        (self.sleepers - 1) * self.elements_per_span
+        (self.sleepers - 1) * self.period() + usize::from(self.has_seats())
     }
 
     /// Number of rail nodes.
@@ -117,6 +173,14 @@ impl Mesh {
 
     /// Length of rail element `element` [m] (its span's length over `elements_per_span`).
     pub fn element_length(&self, element: usize) -> f64 {
+        if self.has_seats() {
+            let (s, k) = (element / self.period(), element % self.period());
+            return if k == 0 {
+                self.seat_width
+            } else {
+                (self.span_length(s) - self.seat_width) / self.elements_per_span as f64
+            };
+        }
         match &self.uneven {
             None => self.sleeper_spacing / self.elements_per_span as f64,
             Some(_) => {
@@ -127,6 +191,11 @@ impl Mesh {
 
     /// Length of the shortest rail element [m] (every element on one spacing).
     pub fn shortest_element(&self) -> f64 {
+        if self.has_seats() {
+            return (0..self.sleepers - 1)
+                .map(|s| (self.span_length(s) - self.seat_width) / self.elements_per_span as f64)
+                .fold(self.seat_width, f64::min);
+        }
         match &self.uneven {
             None => self.element_length(0),
             Some(_) => {
@@ -140,19 +209,32 @@ impl Mesh {
 
     /// Length of the shortest span [m] (the spacing on one spacing).
     pub fn shortest_span(&self) -> f64 {
+        if self.has_seats() {
+            return (0..self.sleepers - 1)
+                .map(|s| self.span_length(s))
+                .fold(f64::INFINITY, f64::min);
+        }
         self.shortest_element() * self.elements_per_span as f64
     }
 
-    /// Position of the first sleeper and rail node, the left end of the meshed track [m].
+    /// Position of the first rail node, the left end of the meshed track [m]: the first
+    /// sleeper (with seats: its seat's left edge).
     pub fn start(&self) -> f64 {
+        if self.has_seats() {
+            return self.sleeper_x(0) - 0.5 * self.seat_width;
+        }
         match &self.uneven {
             None => -(((self.sleepers - 1) / 2) as f64) * self.sleeper_spacing,
             Some(x) => x[0],
         }
     }
 
-    /// Position of the last sleeper and rail node, the right end of the meshed track [m].
+    /// Position of the last rail node, the right end of the meshed track [m]: the last
+    /// sleeper (with seats: its seat's right edge).
     pub fn end(&self) -> f64 {
+        if self.has_seats() {
+            return self.sleeper_x(self.sleepers - 1) + 0.5 * self.seat_width;
+        }
         match &self.uneven {
             None => -self.start(),
             Some(x) => x[self.sleepers - 1],
@@ -161,6 +243,9 @@ impl Mesh {
 
     /// Length of the meshed rail [m].
     pub fn length(&self) -> f64 {
+        if self.has_seats() {
+            return self.end() - self.start();
+        }
         match &self.uneven {
             None => (self.sleepers - 1) as f64 * self.sleeper_spacing,
             Some(x) => x[self.sleepers - 1] - x[0],
@@ -169,6 +254,18 @@ impl Mesh {
 
     /// Position of rail node `node` [m].
     pub fn node_x(&self, node: usize) -> f64 {
+        if self.has_seats() {
+            let (s, k) = (node / self.period(), node % self.period());
+            let (x, b) = (self.sleeper_x(s), self.seat_width);
+            return match k {
+                0 => x - 0.5 * b,
+                1 => x + 0.5 * b,
+                _ => {
+                    let gap = self.span_length(s) - b;
+                    x + 0.5 * b + gap * (k - 1) as f64 / self.elements_per_span as f64
+                }
+            };
+        }
         match &self.uneven {
             None => {
                 let half = (self.element_count() / 2) as f64;
@@ -204,9 +301,10 @@ impl Mesh {
         (0..self.sleepers).map(|s| self.sleeper_x(s)).collect()
     }
 
-    /// Rail node above sleeper `sleeper`.
+    /// Rail node above sleeper `sleeper`; with seats of a width, the left node of its seat
+    /// element ([`Mesh::seat_element`]), the chain node its sleeper hangs from.
     pub fn sleeper_node(&self, sleeper: usize) -> usize {
-        sleeper * self.elements_per_span
+        sleeper * self.period()
     }
 
     /// DOF of the rail deflection at node `node`.
@@ -238,6 +336,23 @@ impl Mesh {
             return None;
         }
         let n = self.element_count();
+        if self.has_seats() {
+            // The first node at or right of x (a point on a node goes to the element on its
+            // left), by bisection over the nodes (their positions increase).
+            let (mut low, mut high) = (0usize, n);
+            while low < high {
+                let mid = (low + high) / 2;
+                if self.node_x(mid) < x {
+                    low = mid + 1;
+                } else {
+                    high = mid;
+                }
+            }
+            let element = low.saturating_sub(1).min(n - 1);
+            let x0 = self.node_x(element);
+            let xi = ((x - x0) / self.element_length(element)).clamp(0.0, 1.0);
+            return Some((element, xi));
+        }
         let Some(positions) = &self.uneven else {
             let h = self.element_length(0);
             let s = (x - self.start()) / h;
@@ -373,6 +488,69 @@ mod tests {
         for n in 0..plain.node_count() {
             assert!((even.node_x(n) - plain.node_x(n)).abs() < 1e-15);
         }
+    }
+
+    /// Seats of 0.15 m on 5 sleepers at 0.6 m, 4 elements in the rest of each span: nodes at
+    /// the seats' edges (x_s -+ 0.075), the gaps of 0.45 m in elements of 0.1125 m (by hand),
+    /// the rail from -1.275 to 1.275, seat `s` element `5 s`, points located in their element.
+    #[test]
+    fn seats_of_a_width_are_one_element_with_nodes_at_their_edges() {
+        let mesh = Mesh::new(5, 4, 0.6).unwrap().with_seat_width(0.15).unwrap();
+        assert!(mesh.has_seats());
+        assert_eq!(mesh.element_count(), 4 * 5 + 1);
+        assert_eq!(mesh.node_count(), 22);
+        assert!((mesh.start() + 1.275).abs() < 1e-15 && (mesh.end() - 1.275).abs() < 1e-15);
+        for s in 0..5 {
+            let e = mesh.seat_element(s).unwrap();
+            assert_eq!(e, 5 * s);
+            assert_eq!(mesh.sleeper_node(s), e);
+            let x = mesh.sleeper_x(s);
+            assert!((mesh.node_x(e) - (x - 0.075)).abs() < 1e-15);
+            assert!((mesh.node_x(e + 1) - (x + 0.075)).abs() < 1e-15);
+            assert!((mesh.element_length(e) - 0.15).abs() < 1e-15);
+        }
+        assert!((mesh.element_length(1) - 0.1125).abs() < 1e-15);
+        assert!((mesh.node_x(3) - (-1.2 + 0.075 + 0.225)).abs() < 1e-15);
+        for n in 1..mesh.node_count() {
+            let h = mesh.node_x(n) - mesh.node_x(n - 1);
+            assert!((h - mesh.element_length(n - 1)).abs() < 1e-14, "{n}");
+        }
+        assert!((mesh.shortest_element() - 0.1125).abs() < 1e-15);
+        assert!((mesh.shortest_span() - 0.6).abs() < 1e-15);
+        let (e, xi) = mesh.locate(0.0).unwrap();
+        assert_eq!(e, 10, "the middle sleeper's seat");
+        assert!((xi - 0.5).abs() < 1e-12);
+        let (e, xi) = mesh.locate(0.075).unwrap();
+        assert_eq!(e, 10, "a node goes to the element on its left");
+        assert!((xi - 1.0).abs() < 1e-12);
+        assert_eq!(mesh.locate(-1.275).unwrap(), (0, 0.0));
+        assert_eq!(mesh.locate(1.275).unwrap().0, 20);
+        assert!(mesh.locate(1.28).is_none());
+        // uneven spans take seats too
+        let uneven = Mesh::with_spans(5, 2, &[0.5, 0.7, 0.6, 0.8])
+            .unwrap()
+            .with_seat_width(0.2)
+            .unwrap();
+        assert!(
+            (uneven.element_length(4) - 0.25).abs() < 1e-15,
+            "(0.7 - 0.2) / 2"
+        );
+        assert!((uneven.node_x(uneven.sleeper_node(2)) + 0.1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_seat_widths_name_pad_width() {
+        for (mesh, width) in [
+            (Mesh::new(5, 4, 0.6).unwrap(), -0.1),
+            (Mesh::new(5, 4, 0.6).unwrap(), 0.6),
+            (Mesh::new(5, 4, 0.6).unwrap(), f64::NAN),
+            (Mesh::with_spans(5, 2, &[0.5, 0.7, 0.3, 0.8]).unwrap(), 0.35),
+        ] {
+            let e = mesh.with_seat_width(width).unwrap_err().to_string();
+            assert!(e.contains("pad.width"), "{e}");
+        }
+        let plain = Mesh::new(5, 4, 0.6).unwrap();
+        assert_eq!(plain.clone().with_seat_width(0.0).unwrap(), plain);
     }
 
     #[test]

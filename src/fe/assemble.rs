@@ -127,6 +127,9 @@ impl TrackModel {
                 .ok_or_else(not_assemblable)
         };
         let support = elements(track, &pad)?;
+        if mesh.has_seats() {
+            seats_supported(track, line)?;
+        }
         if track.rails == Rails::Two {
             let tracks: Vec<Track> = (0..mesh.sleepers)
                 .map(|s| line.track_of_sleeper(track, s))
@@ -199,8 +202,17 @@ impl TrackModel {
         for (s, support) in sleeper_supports.iter().enumerate() {
             let rail = mesh.deflection_dof(mesh.sleeper_node(s));
             let sleeper = mesh.sleeper_dof(s);
-            add_spring(&mut k, rail, sleeper, support.pad_stiffness);
-            add_spring(&mut c, rail, sleeper, support.pad_damping);
+            match mesh.seat_element(s) {
+                None => {
+                    add_spring(&mut k, rail, sleeper, support.pad_stiffness);
+                    add_spring(&mut c, rail, sleeper, support.pad_damping);
+                }
+                Some(e) => {
+                    let seat = SeatStamp::new(&mesh, &section, e, sleeper);
+                    seat.add(&mut k, support.pad_stiffness);
+                    seat.add(&mut c, support.pad_damping);
+                }
+            }
             m.push(sleeper, sleeper, support.sleeper_mass);
             k.push(sleeper, sleeper, support.ballast_stiffness);
             let zone_damping = absorbing.mass_damping
@@ -221,6 +233,25 @@ impl TrackModel {
             stiffness: AssembledMatrix::from_chain(k.finish()?),
             two_rails: None,
         })
+    }
+
+    /// The pad of each sleeper as a rail seat of a width spread over its seat element: the
+    /// element's DOFs and the seat-average weights `(1/b) int N_w dx` (the compression of
+    /// the pad for its Maxwell branches and preload is `(1/b) int (w - z) dx`); `None` for
+    /// point supports.
+    pub fn seat_averages(&self) -> Option<Vec<([usize; 4], [f64; 4])>> {
+        let mesh = &self.mesh;
+        (0..mesh.sleepers)
+            .map(|s| {
+                let e = mesh.seat_element(s)?;
+                let h = mesh.element_length(e);
+                let shape = crate::fe::element::foundation_shape(&self.section, h);
+                Some((
+                    element_dofs(mesh, e),
+                    std::array::from_fn(|k| shape.load[k] / h),
+                ))
+            })
+            .collect()
     }
 
     /// Number of degrees of freedom.
@@ -284,18 +315,31 @@ impl TrackModel {
                         .flat_map(|s| std::iter::once(self.bounce_dof(s)).chain(self.roll_dof(s)))
                         .collect(),
                     leaf_node: (0..mesh.sleepers).map(|s| mesh.sleeper_node(s)).collect(),
+                    leaf_on_element: false,
                 }
             }
         }
     }
 
     /// Every pad's compression as a combination of DOFs, `d = sum c_j u_j`, as (DOF, `c_j`)
-    /// pairs: on one rail `w - z` of each sleeper (the pairs of [`TrackModel::pad_dofs`]); on
+    /// pairs: on one rail `w - z` of each sleeper (the pairs of [`TrackModel::pad_dofs`]; on
+    /// seats of a width the seat average `(1/b) int w dx - z`, [`TrackModel::seat_averages`]); on
     /// two rails one entry per pad, the left rail's pads of every sleeper, then the right
     /// rail's, `w_rail - (z +- a theta)` (`- z` alone for sleepers that cannot roll).
     pub fn pad_couplings(&self) -> Vec<Vec<(usize, f64)>> {
         let mesh = &self.mesh;
         let Some(two) = &self.two_rails else {
+            if let Some(seats) = self.seat_averages() {
+                return seats
+                    .into_iter()
+                    .enumerate()
+                    .map(|(s, (dofs, weights))| {
+                        let mut g: Vec<(usize, f64)> = dofs.into_iter().zip(weights).collect();
+                        g.push((mesh.sleeper_dof(s), -1.0));
+                        g
+                    })
+                    .collect();
+            }
             return self
                 .pad_dofs()
                 .into_iter()
@@ -331,4 +375,71 @@ impl TrackModel {
             })
             .collect()
     }
+}
+
+/// The DOFs `[w_i, theta_i, w_i+1, theta_i+1]` of rail element `element`.
+fn element_dofs(mesh: &Mesh, element: usize) -> [usize; 4] {
+    [
+        mesh.deflection_dof(element),
+        mesh.rotation_dof(element),
+        mesh.deflection_dof(element + 1),
+        mesh.rotation_dof(element + 1),
+    ]
+}
+
+/// A pad spread uniformly over its seat element (length `b`) between the rail and a rigid
+/// sleeper: for a pad of stiffness `k` [N/m] (or damping [N s/m]) the foundation `k / b` per
+/// length gives `(k / b) int N^T N dx` on the element's DOFs, `-(k / b) int N dx` coupling them
+/// to the sleeper and `k` on the sleeper ([`crate::fe::element::FoundationShape`]).
+struct SeatStamp {
+    dofs: [usize; 4],
+    sleeper: usize,
+    length: f64,
+    shape: crate::fe::element::FoundationShape,
+}
+
+impl SeatStamp {
+    fn new(mesh: &Mesh, section: &BeamSection, element: usize, sleeper: usize) -> Self {
+        let length = mesh.element_length(element);
+        SeatStamp {
+            dofs: element_dofs(mesh, element),
+            sleeper,
+            length,
+            shape: crate::fe::element::foundation_shape(section, length),
+        }
+    }
+
+    /// Adds the seat of a pad of total stiffness (or damping) `value` to `sink`.
+    fn add(&self, sink: &mut impl crate::linalg::MatrixSink, value: f64) {
+        let per_length = value / self.length;
+        crate::fe::stamp::add_element(sink, &self.dofs, &self.shape.rail, per_length);
+        for (&dof, &n) in self.dofs.iter().zip(&self.shape.load) {
+            sink.push(dof, self.sleeper, -per_length * n);
+            sink.push(self.sleeper, dof, -per_length * n);
+        }
+        sink.push(self.sleeper, self.sleeper, value);
+    }
+}
+
+/// Refuses what the time domain does not yet carry on rail seats of a width, naming
+/// `pad.width`: two rails, supports that vary along the track, a pad law with relaxation
+/// (Maxwell branches) or a preloaded pad.
+fn seats_supported(track: &Track, line: &SupportLine) -> Result<()> {
+    let refuse = |what: &str| {
+        Err(Error::invalid(
+            "pad.width",
+            "(a nonzero width)",
+            &format!(
+                "the time-domain model spreads the pad over its width on one rail with a \
+                 uniform support and a kelvin-voigt pad; {what} needs pad.width = 0"
+            ),
+        ))
+    };
+    if track.rails == Rails::Two {
+        return refuse("a two-rail track");
+    }
+    if line.kinds.len() > 1 {
+        return refuse("a support that varies along the track ([[zone]], [variation])");
+    }
+    Ok(())
 }

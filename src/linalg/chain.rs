@@ -22,8 +22,15 @@ pub struct ChainMatrix {
     pub sleeper_node: Vec<usize>,
     /// Diagonal entry of each sleeper DOF.
     pub sleeper_diagonal: Vec<f64>,
-    /// Entry coupling each sleeper to the rail deflection above it.
+    /// Entry coupling each sleeper to the rail deflection above it (with rail seats of a
+    /// width: the deflection of its seat's left node, `2 sleeper_node`).
     pub sleeper_coupling: Vec<f64>,
+    /// Rail seats of a width ([`Mesh::has_seats`]): each sleeper's entries coupling it to the
+    /// other three DOFs of its seat element, `[theta_i, w_{i+1}, theta_{i+1}]` with
+    /// `i = sleeper_node[s]` (the element's deflection `w_i` is in `sleeper_coupling`).
+    /// Empty for point supports: every loop over it is then skipped and the matrix is that of
+    /// the point supports, bit for bit.
+    pub seat_coupling: Vec<[f64; 3]>,
 }
 
 fn csc_get(a: &CscMatrix<f64>, row: usize, col: usize) -> f64 {
@@ -50,12 +57,17 @@ impl ChainMatrix {
             )));
         }
         let sleeper_of_dof = |dof: usize| dof.checked_sub(rail_dofs);
+        // The rail DOFs a sleeper couples to: the deflection above it, or its seat element's.
+        let seat_dofs = |s: usize| {
+            let r = mesh.deflection_dof(mesh.sleeper_node(s));
+            r..r + if mesh.has_seats() { 4 } else { 1 }
+        };
         for (row, col, &value) in a.triplet_iter() {
             let fits = match (sleeper_of_dof(row), sleeper_of_dof(col)) {
                 (None, None) => (row / 2).abs_diff(col / 2) <= 1,
                 (Some(s), Some(t)) => s == t,
-                (Some(s), None) => col == mesh.deflection_dof(mesh.sleeper_node(s)),
-                (None, Some(s)) => row == mesh.deflection_dof(mesh.sleeper_node(s)),
+                (Some(s), None) => seat_dofs(s).contains(&col),
+                (None, Some(s)) => seat_dofs(s).contains(&row),
             };
             if !fits && value != 0.0 {
                 return Err(Error::Numerical(format!(
@@ -86,6 +98,16 @@ impl ChainMatrix {
             sleeper_coupling: (0..mesh.sleepers)
                 .map(|s| csc_get(a, 2 * sleeper_node[s], mesh.sleeper_dof(s)))
                 .collect(),
+            seat_coupling: match mesh.has_seats() {
+                false => Vec::new(),
+                true => (0..mesh.sleepers)
+                    .map(|s| {
+                        std::array::from_fn(|k| {
+                            csc_get(a, 2 * sleeper_node[s] + 1 + k, mesh.sleeper_dof(s))
+                        })
+                    })
+                    .collect(),
+            },
             sleeper_node,
         })
     }
@@ -130,7 +152,21 @@ impl ChainMatrix {
                 &b.sleeper_coupling,
                 &c.sleeper_coupling,
             ),
+            seat_coupling: a
+                .seat_coupling
+                .iter()
+                .zip(&b.seat_coupling)
+                .zip(&c.seat_coupling)
+                .map(|((x, y), z)| {
+                    std::array::from_fn(|k| x[k] + b_factor * y[k] + c_factor * z[k])
+                })
+                .collect(),
         }
+    }
+
+    /// True when the sleepers couple to seat elements (rail seats of a width).
+    pub fn has_seats(&self) -> bool {
+        !self.seat_coupling.is_empty()
     }
 
     /// `y += A x` (DOFs numbered as in [`Mesh`]: rail node `i` at `2 i`, `2 i + 1`, sleeper
@@ -161,11 +197,21 @@ impl ChainMatrix {
             y[rail + s] += self.sleeper_diagonal[s] * x[rail + s] + c * x[2 * node];
             y[2 * node] += c * x[rail + s];
         }
+        for (s, e) in self.seat_coupling.iter().enumerate() {
+            let r = 2 * self.sleeper_node[s] + 1;
+            for k in 0..3 {
+                y[rail + s] += e[k] * x[r + k];
+                y[r + k] += e[k] * x[rail + s];
+            }
+        }
     }
 
     /// The same matrix in compressed sparse columns, both triangles, every entry of the
     /// node blocks and the sleeper entries stored (built directly, without triplets).
     pub fn to_csc(&self) -> CscMatrix<f64> {
+        if self.has_seats() {
+            return self.seats_to_csc();
+        }
         let nodes = self.diagonal.len();
         let rail = 2 * nodes;
         let n = self.dof_count();
@@ -211,6 +257,40 @@ impl ChainMatrix {
         CscMatrix::try_from_csc_data(n, n, offsets, indices, values)
             .expect("the chain pattern is a valid CSC pattern")
     }
+
+    /// [`ChainMatrix::to_csc`] with rail seats of a width: every entry of the node blocks and
+    /// of each sleeper's coupling to its seat element stored.
+    fn seats_to_csc(&self) -> CscMatrix<f64> {
+        let nodes = self.diagonal.len();
+        let rail = 2 * nodes;
+        let n = self.dof_count();
+        let mut coo = nalgebra_sparse::CooMatrix::new(n, n);
+        let mut both = |i: usize, j: usize, v: f64| {
+            coo.push(i, j, v);
+            if i != j {
+                coo.push(j, i, v);
+            }
+        };
+        for i in 0..nodes {
+            let d = &self.diagonal[i];
+            both(2 * i, 2 * i, d[0]);
+            both(2 * i, 2 * i + 1, d[1]);
+            both(2 * i + 1, 2 * i + 1, d[3]);
+            if let Some(u) = self.upper.get(i) {
+                for (k, &v) in u.iter().enumerate() {
+                    both(2 * i + k / 2, 2 * i + 2 + k % 2, v);
+                }
+            }
+        }
+        for (s, &node) in self.sleeper_node.iter().enumerate() {
+            both(rail + s, rail + s, self.sleeper_diagonal[s]);
+            both(2 * node, rail + s, self.sleeper_coupling[s]);
+            for (k, &v) in self.seat_coupling[s].iter().enumerate() {
+                both(2 * node + 1 + k, rail + s, v);
+            }
+        }
+        CscMatrix::from(&coo)
+    }
 }
 
 /// Assembles a matrix of the track's chain structure entry by entry (as a COO matrix would,
@@ -232,6 +312,11 @@ pub struct ChainAssembly {
     rail_sleeper: Vec<f64>,
     /// Entries (sleeper row, rail deflection column).
     sleeper_rail: Vec<f64>,
+    /// Rail seats of a width: entries (seat element's `[theta_i, w_i+1, theta_i+1]` row,
+    /// sleeper column); empty for point supports.
+    rail_seat: Vec<[f64; 3]>,
+    /// Entries (sleeper row, seat element's `[theta_i, w_i+1, theta_i+1]` column).
+    seat_rail: Vec<[f64; 3]>,
     /// The first entry pushed outside the chain structure.
     outside: Option<(usize, usize)>,
 }
@@ -249,6 +334,8 @@ impl ChainAssembly {
             sleeper_diagonal: vec![0.0; sleepers],
             rail_sleeper: vec![0.0; sleepers],
             sleeper_rail: vec![0.0; sleepers],
+            rail_seat: vec![[0.0; 3]; if mesh.has_seats() { sleepers } else { 0 }],
+            seat_rail: vec![[0.0; 3]; if mesh.has_seats() { sleepers } else { 0 }],
             outside: None,
         }
     }
@@ -278,6 +365,18 @@ impl ChainAssembly {
             }
             (None, Some(s)) if s < self.sleeper_node.len() && row == 2 * self.sleeper_node[s] => {
                 Some(&mut self.rail_sleeper[s])
+            }
+            (Some(s), None)
+                if s < self.seat_rail.len()
+                    && (1..4).contains(&col.wrapping_sub(2 * self.sleeper_node[s])) =>
+            {
+                Some(&mut self.seat_rail[s][col - 2 * self.sleeper_node[s] - 1])
+            }
+            (None, Some(s))
+                if s < self.rail_seat.len()
+                    && (1..4).contains(&row.wrapping_sub(2 * self.sleeper_node[s])) =>
+            {
+                Some(&mut self.rail_seat[s][row - 2 * self.sleeper_node[s] - 1])
             }
             _ => None,
         };
@@ -327,12 +426,19 @@ impl ChainAssembly {
             .zip(&self.sleeper_rail)
             .map(|(a, b)| mean(*a, *b))
             .collect();
+        let seat_coupling = self
+            .rail_seat
+            .iter()
+            .zip(&self.seat_rail)
+            .map(|(a, b)| std::array::from_fn(|k| mean(a[k], b[k])))
+            .collect();
         Ok(ChainMatrix {
             diagonal,
             upper,
             sleeper_node: self.sleeper_node,
             sleeper_diagonal: self.sleeper_diagonal,
             sleeper_coupling,
+            seat_coupling,
         })
     }
 }
@@ -352,6 +458,9 @@ pub struct ChainPairProduct {
     sleeper_node: Vec<usize>,
     /// Per sleeper `[M_ss, C_ss, M_rs, C_rs]`.
     sleeper: Vec<[f64; 4]>,
+    /// Rail seats of a width: per sleeper its mass and damping couplings to the other three
+    /// DOFs of its seat element ([`ChainMatrix::seat_coupling`]); empty for point supports.
+    seat: Vec<[[f64; 3]; 2]>,
     /// The run of interior nodes whose blocks are one constant set (AVX2 kernel).
     interior: Option<Interior>,
     fma: bool,
@@ -465,11 +574,18 @@ impl ChainPairProduct {
             })
             .collect();
         let interior = Interior::find(&table, &index);
+        let seat = mass
+            .seat_coupling
+            .iter()
+            .zip(&damping.seat_coupling)
+            .map(|(m, c)| [*m, *c])
+            .collect();
         ChainPairProduct {
             table,
             index,
             sleeper_node: mass.sleeper_node.clone(),
             sleeper,
+            seat,
             interior,
             fma: has_fma(),
         }
@@ -563,6 +679,20 @@ impl ChainPairProduct {
                 ),
             );
             y_rail[r] = A::madd(c_rs, q_sleeper[s], A::madd(m_rs, p_sleeper[s], y_rail[r]));
+        }
+        // Rail seats of a width: the rest of each sleeper's seat element.
+        for (s, [m, c]) in self.seat.iter().enumerate() {
+            let r = 2 * self.sleeper_node[s] + 1;
+            let mut ys = y_sleeper[s];
+            for k in 0..3 {
+                ys = A::madd(c[k], q_rail[r + k], A::madd(m[k], p_rail[r + k], ys));
+                y_rail[r + k] = A::madd(
+                    c[k],
+                    q_sleeper[s],
+                    A::madd(m[k], p_sleeper[s], y_rail[r + k]),
+                );
+            }
+            y_sleeper[s] = ys;
         }
     }
 
@@ -721,6 +851,9 @@ pub struct ChainSolver {
     sleeper_ratio: Vec<f64>,
     /// Per sleeper: 1 / diagonal.
     sleeper_inverse: Vec<f64>,
+    /// Rail seats of a width: per sleeper its couplings to the rest of its seat element over
+    /// its diagonal ([`ChainMatrix::seat_coupling`]); empty for point supports.
+    seat_ratio: Vec<[f64; 3]>,
     fma: bool,
 }
 
@@ -764,6 +897,7 @@ impl ChainSolver {
             ));
         }
         let mut diagonal = a.diagonal.clone();
+        let mut upper = a.upper.clone();
         let mut sleeper_ratio = Vec::with_capacity(a.sleeper_node.len());
         let mut sleeper_inverse = Vec::with_capacity(a.sleeper_node.len());
         for (s, &node) in a.sleeper_node.iter().enumerate() {
@@ -778,6 +912,40 @@ impl ChainSolver {
             sleeper_ratio.push(c / d);
             sleeper_inverse.push(1.0 / d);
         }
+        // Rail seats of a width: the sleeper couples to its seat element's four DOFs
+        // `g = [c, e0, e1, e2]`; condensing it subtracts `g g^T / d` from the blocks (i, i),
+        // (i, i + 1), (i + 1, i + 1) (the `c^2 / d` of `w_i` is taken above), so the rail
+        // system stays block-tridiagonal.
+        let mut seat_ratio = Vec::with_capacity(a.seat_coupling.len());
+        for (s, e) in a.seat_coupling.iter().enumerate() {
+            let (i, d, c) = (
+                a.sleeper_node[s],
+                a.sleeper_diagonal[s],
+                a.sleeper_coupling[s],
+            );
+            if i + 1 >= nodes {
+                return Err(Error::Numerical(format!(
+                    "sleeper {s}: its seat element leaves the rail"
+                )));
+            }
+            let g = [c, e[0], e[1], e[2]];
+            let off = g[0] * g[1] / d;
+            diagonal[i][1] -= off;
+            diagonal[i][2] -= off;
+            diagonal[i][3] -= g[1] * g[1] / d;
+            for r in 0..2 {
+                for col in 0..2 {
+                    upper[i][2 * r + col] -= g[r] * g[2 + col] / d;
+                }
+            }
+            let off = g[2] * g[3] / d;
+            diagonal[i + 1][0] -= g[2] * g[2] / d;
+            diagonal[i + 1][1] -= off;
+            diagonal[i + 1][2] -= off;
+            diagonal[i + 1][3] -= g[3] * g[3] / d;
+            seat_ratio.push([e[0] / d, e[1] / d, e[2] / d]);
+        }
+        let a_upper = &upper;
         let not_pd = |i: usize| {
             Error::Numerical(format!(
                 "effective stiffness is not positive definite (block pivot of rail node {i})"
@@ -788,23 +956,23 @@ impl ChainSolver {
         let mut lower = vec![[0.0; 4]; nodes];
         inverse_pivots[0] = inverse2(&diagonal[0]).ok_or_else(|| not_pd(0))?;
         for i in 1..m {
-            let l = matmul2(&transpose2(&a.upper[i - 1]), &inverse_pivots[i - 1]);
-            let pivot = subtract2(&diagonal[i], &matmul2(&l, &a.upper[i - 1]));
+            let l = matmul2(&transpose2(&a_upper[i - 1]), &inverse_pivots[i - 1]);
+            let pivot = subtract2(&diagonal[i], &matmul2(&l, &a_upper[i - 1]));
             inverse_pivots[i] = inverse2(&pivot).ok_or_else(|| not_pd(i))?;
             lower[i] = l;
         }
         let last = nodes - 1;
         inverse_pivots[last] = inverse2(&diagonal[last]).ok_or_else(|| not_pd(last))?;
         for i in (m + 1..last).rev() {
-            let r = matmul2(&a.upper[i], &inverse_pivots[i + 1]);
-            let pivot = subtract2(&diagonal[i], &matmul2(&r, &transpose2(&a.upper[i])));
+            let r = matmul2(&a_upper[i], &inverse_pivots[i + 1]);
+            let pivot = subtract2(&diagonal[i], &matmul2(&r, &transpose2(&a_upper[i])));
             inverse_pivots[i] = inverse2(&pivot).ok_or_else(|| not_pd(i))?;
             lower[i] = r;
         }
-        let l_m = matmul2(&transpose2(&a.upper[m - 1]), &inverse_pivots[m - 1]);
-        let r_m = matmul2(&a.upper[m], &inverse_pivots[m + 1]);
-        let left = matmul2(&l_m, &a.upper[m - 1]);
-        let right = matmul2(&r_m, &transpose2(&a.upper[m]));
+        let l_m = matmul2(&transpose2(&a_upper[m - 1]), &inverse_pivots[m - 1]);
+        let r_m = matmul2(&a_upper[m], &inverse_pivots[m + 1]);
+        let left = matmul2(&l_m, &a_upper[m - 1]);
+        let right = matmul2(&r_m, &transpose2(&a_upper[m]));
         let pivot = subtract2(&subtract2(&diagonal[m], &left), &right);
         inverse_pivots[m] = inverse2(&pivot).ok_or_else(|| not_pd(m))?;
         lower[m] = l_m;
@@ -816,6 +984,7 @@ impl ChainSolver {
             sleeper_node: a.sleeper_node.clone(),
             sleeper_ratio,
             sleeper_inverse,
+            seat_ratio,
             fma: has_fma(),
         })
     }
@@ -852,6 +1021,12 @@ impl ChainSolver {
         let (rail, sleeper) = rhs.split_at_mut(2 * nodes);
         for (s, &node) in self.sleeper_node.iter().enumerate() {
             rail[2 * node] = A::madd(-self.sleeper_ratio[s], sleeper[s], rail[2 * node]);
+        }
+        for (s, ratio) in self.seat_ratio.iter().enumerate() {
+            let r = 2 * self.sleeper_node[s] + 1;
+            for k in 0..3 {
+                rail[r + k] = A::madd(-ratio[k], sleeper[s], rail[r + k]);
+            }
         }
         let lower = &self.lower;
         let pivots = &self.inverse_pivots;
@@ -940,6 +1115,12 @@ impl ChainSolver {
                 rail[2 * node],
                 self.sleeper_inverse[s] * sleeper[s],
             );
+        }
+        for (s, ratio) in self.seat_ratio.iter().enumerate() {
+            let r = 2 * self.sleeper_node[s] + 1;
+            for k in 0..3 {
+                sleeper[s] = A::madd(-ratio[k], rail[r + k], sleeper[s]);
+            }
         }
     }
 }

@@ -123,6 +123,7 @@ pub(crate) fn random_spd_chain(rng: &mut Rng, nodes: usize, sleeper_node: &[usiz
         sleeper_node: sleeper_node.to_vec(),
         sleeper_diagonal,
         sleeper_coupling,
+        seat_coupling: Vec::new(),
     }
 }
 
@@ -339,6 +340,7 @@ fn periodic_pair(
             sleeper_node: corrected.clone(),
             sleeper_diagonal: corrected.iter().map(|_| rng.uniform(1.0, 2.0)).collect(),
             sleeper_coupling: corrected.iter().map(|_| rng.uniform(-1.0, 1.0)).collect(),
+            seat_coupling: Vec::new(),
         }
     };
     let mass = chain(0, rng);

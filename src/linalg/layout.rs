@@ -15,13 +15,18 @@ pub struct ChainLayout {
     pub leaf_size: usize,
     /// The DOFs of leaf `s` are `leaf_dofs[l s .. l (s + 1)]`.
     pub leaf_dofs: Vec<usize>,
-    /// The chain node each leaf couples to.
+    /// The chain node each leaf couples to (with `leaf_on_element`, the first of two).
     pub leaf_node: Vec<usize>,
+    /// True when each leaf couples to two neighbouring chain nodes, `leaf_node[s]` and
+    /// `leaf_node[s] + 1` (a sleeper on a rail seat of a width: its seat element); false when
+    /// it couples to `leaf_node[s]` alone (a point support).
+    pub leaf_on_element: bool,
 }
 
 impl ChainLayout {
     /// The layout of a one-rail mesh: rail node `i` is chain node `i` (deflection, rotation),
-    /// sleeper `s` a leaf of one DOF on the rail node above it.
+    /// sleeper `s` a leaf of one DOF on the rail node above it (with rail seats of a width: on
+    /// its seat element).
     pub fn of_mesh(mesh: &Mesh) -> Self {
         let nodes = mesh.node_count();
         ChainLayout {
@@ -32,12 +37,18 @@ impl ChainLayout {
             leaf_size: 1,
             leaf_dofs: (0..mesh.sleepers).map(|s| mesh.sleeper_dof(s)).collect(),
             leaf_node: (0..mesh.sleepers).map(|s| mesh.sleeper_node(s)).collect(),
+            leaf_on_element: mesh.has_seats(),
         }
     }
 
     /// Number of chain nodes.
     pub fn node_count(&self) -> usize {
         self.node_dofs.len() / self.block
+    }
+
+    /// Number of chain nodes each leaf couples to: 1, or 2 on an element.
+    pub fn leaf_span(&self) -> usize {
+        1 + usize::from(self.leaf_on_element)
     }
 
     /// Number of leaves.

@@ -9,6 +9,10 @@
 //! neighbours, and leaves of `l` DOFs (a sleeper) coupled only to themselves and to one chain
 //! node. Condensing each leaf into its node (`D'_i = D_i - C S^-1 C^T`) leaves a
 //! block-tridiagonal matrix with diagonal blocks `D'_i` and upper blocks `U_i = A_{i,i+1}`.
+//! A leaf may also couple to two neighbouring nodes `i`, `i + 1` (a sleeper on a rail seat of a
+//! width, [`ChainLayout::leaf_on_element`]): with `C = [C_i; C_i+1]` its condensation changes
+//! `D_i`, `D_{i+1}` and `U_i` (`U'_i = U_i - C_i S^-1 C_{i+1}^T`), and the matrix stays
+//! block-tridiagonal.
 //!
 //! ## Columns of the inverse from one-sided factorisations
 //! With the left and right Schur complements
@@ -247,7 +251,7 @@ pub struct ChainInverse {
     diagonal_inverse: Vec<f64>,
     /// `S^-1` per leaf (`l x l`).
     leaf_inverse: Vec<f64>,
-    /// `S^-1 C^T` per leaf (`l x b`).
+    /// `S^-1 C^T` per leaf (`l x (span b)`, `span` the nodes a leaf couples to).
     leaf_ratio: Vec<f64>,
     /// Leaves of each node: `leaves[leaf_offsets[i]..leaf_offsets[i + 1]]`.
     leaf_offsets: Vec<usize>,
@@ -309,7 +313,7 @@ impl ChainInverse {
                 (Place::Node(i, _), Place::Node(j, _)) => i.abs_diff(j) <= 1,
                 (Place::Leaf(s, _), Place::Leaf(t, _)) => s == t,
                 (Place::Leaf(s, _), Place::Node(i, _)) | (Place::Node(i, _), Place::Leaf(s, _)) => {
-                    layout.leaf_node[s] == i
+                    (layout.leaf_node[s]..layout.leaf_node[s] + layout.leaf_span()).contains(&i)
                 }
                 _ => false,
             };
@@ -336,16 +340,24 @@ impl ChainInverse {
             m
         };
         let mut diagonal: Vec<Vec<f64>> = (0..nodes).map(|i| block(i, i)).collect();
-        let upper: Vec<Vec<f64>> = (0..nodes - 1).map(|i| block(i, i + 1)).collect();
+        let mut upper: Vec<Vec<f64>> = (0..nodes - 1).map(|i| block(i, i + 1)).collect();
         let not_pd = |what: String| {
             Error::Numerical(format!("the matrix is not positive definite ({what})"))
         };
         // Leaves: S^-1, S^-1 C^T, and the condensation D'_i -= C S^-1 C^T.
         let leaf_count = layout.leaf_count();
+        // The node DOFs a leaf couples to: `span` nodes of `b` (`sb`).
+        let span = layout.leaf_span();
+        let sb = span * b;
         let mut leaf_inverse = vec![0.0; leaf_count * l * l];
-        let mut leaf_ratio = vec![0.0; leaf_count * l * b];
+        let mut leaf_ratio = vec![0.0; leaf_count * l * sb];
         for s in 0..leaf_count {
             let node = layout.leaf_node[s];
+            if node + span > nodes {
+                return Err(Error::Numerical(format!(
+                    "leaf {s} couples to chain nodes beyond the last"
+                )));
+            }
             let mut block_s = vec![0.0; l * l];
             for r in 0..l {
                 for c in 0..l {
@@ -354,9 +366,9 @@ impl ChainInverse {
                 }
             }
             let inverse = spd_inverse(&block_s, l).ok_or_else(|| not_pd(format!("leaf {s}")))?;
-            // C: b x l (node DOF r, leaf DOF c).
-            let mut coupling = vec![0.0; b * l];
-            for r in 0..b {
+            // C: sb x l (node DOF r of the span's nodes, leaf DOF c).
+            let mut coupling = vec![0.0; sb * l];
+            for r in 0..sb {
                 for c in 0..l {
                     coupling[r * l + c] = csc_get(
                         a,
@@ -365,23 +377,35 @@ impl ChainInverse {
                     );
                 }
             }
-            // ratio = S^-1 C^T: l x b.
-            let mut ratio = vec![0.0; l * b];
+            // ratio = S^-1 C^T: l x sb.
+            let mut ratio = vec![0.0; l * sb];
             for r in 0..l {
-                for c in 0..b {
-                    ratio[r * b + c] = (0..l)
+                for c in 0..sb {
+                    ratio[r * sb + c] = (0..l)
                         .map(|k| inverse[r * l + k] * coupling[c * l + k])
                         .sum();
                 }
             }
-            for r in 0..b {
-                for c in 0..b {
-                    let v: f64 = (0..l).map(|k| coupling[r * l + k] * ratio[k * b + c]).sum();
-                    diagonal[node][r * b + c] -= v;
+            // C S^-1 C^T into the blocks of the span: (node + j, node + j') for j <= j'.
+            for r in 0..sb {
+                for c in 0..sb {
+                    let (j, jc) = (r / b, c / b);
+                    if jc < j {
+                        continue;
+                    }
+                    let v: f64 = (0..l)
+                        .map(|k| coupling[r * l + k] * ratio[k * sb + c])
+                        .sum();
+                    let entry = (r % b) * b + c % b;
+                    if j == jc {
+                        diagonal[node + j][entry] -= v;
+                    } else {
+                        upper[node][entry] -= v;
+                    }
                 }
             }
             leaf_inverse[s * l * l..(s + 1) * l * l].copy_from_slice(&inverse);
-            leaf_ratio[s * l * b..(s + 1) * l * b].copy_from_slice(&ratio);
+            leaf_ratio[s * l * sb..(s + 1) * l * sb].copy_from_slice(&ratio);
         }
         for d in diagonal.iter_mut() {
             for r in 0..b {
@@ -583,6 +607,7 @@ impl ChainInverse {
     pub fn response(&mut self, coupling: &Coupling, out: &mut Response) {
         let b = self.layout.block;
         let l = self.layout.leaf_size;
+        let sb = self.layout.leaf_span() * b;
         // Condensed node loads: (node, b values), at most 4 distinct nodes.
         let mut loads = [(usize::MAX, [0.0f64; MAX_BLOCK]); 4];
         let mut count = 0;
@@ -606,11 +631,11 @@ impl ChainInverse {
                 Place::Leaf(s, r) => {
                     let node = self.layout.leaf_node[s];
                     // n_node -= C S^-1 e_r w = (S^-1 C^T)^T e_r w.
-                    for c in 0..b {
+                    for c in 0..sb {
                         add(
-                            node,
-                            c,
-                            -self.leaf_ratio[(s * l + r) * b + c] * w,
+                            node + c / b,
+                            c % b,
+                            -self.leaf_ratio[(s * l + r) * sb + c] * w,
                             &mut loads,
                         );
                     }
@@ -674,6 +699,7 @@ impl ChainInverse {
     fn leaf_value(&self, response: &Response, leaf: usize, r: usize) -> f64 {
         let b = self.layout.block;
         let l = self.layout.leaf_size;
+        let sb = self.layout.leaf_span() * b;
         let node = self.layout.leaf_node[leaf];
         let mut v = 0.0;
         for e in 0..response.leaf_load_len {
@@ -682,9 +708,10 @@ impl ChainInverse {
                 v += self.leaf_inverse[(leaf * l + r) * l + c] * w;
             }
         }
-        if node >= response.first && node <= response.last {
-            for c in 0..b {
-                v -= self.leaf_ratio[(leaf * l + r) * b + c] * response.values[node * b + c];
+        for c in 0..sb {
+            let i = node + c / b;
+            if i >= response.first && i <= response.last {
+                v -= self.leaf_ratio[(leaf * l + r) * sb + c] * response.values[i * b + c % b];
             }
         }
         v
@@ -730,7 +757,10 @@ impl ChainInverse {
             }
         }
         // The leaves of the window's nodes, node by node (one slice of `leaves`).
-        let window_leaves = self.leaf_offsets[response.first]..self.leaf_offsets[response.last + 1];
+        // (A leaf on an element also takes a value from its second node: from the node before
+        // the window.)
+        let from = response.first.saturating_sub(self.layout.leaf_span() - 1);
+        let window_leaves = self.leaf_offsets[from]..self.leaf_offsets[response.last + 1];
         for &leaf in &self.leaves[window_leaves] {
             for r in 0..l {
                 u[self.layout.leaf_dofs[leaf * l + r]] +=
