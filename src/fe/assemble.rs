@@ -111,7 +111,7 @@ impl TrackModel {
         run: Option<((f64, f64), f64)>,
     ) -> Result<Self> {
         track.validate()?;
-        track.pad.require_point("the time-domain model")?;
+        let mesh = seated_mesh(mesh, track.pad.width)?;
         absorbing.validate(mesh.start(), mesh.end())?;
         if line.sleepers() != mesh.sleepers {
             return Err(Error::Numerical(format!(
@@ -129,7 +129,7 @@ impl TrackModel {
         };
         let support = elements(track, &pad)?;
         if mesh.has_seats() {
-            seats_supported(track, line)?;
+            seats_supported(track)?;
         }
         if track.rails == Rails::Two {
             let tracks: Vec<Track> = (0..mesh.sleepers)
@@ -253,6 +253,23 @@ impl TrackModel {
                 ))
             })
             .collect()
+    }
+
+    /// The rail side of sleeper `sleeper`'s pad (one-rail DOFs): the rail deflection above
+    /// it, or on a seat of a width the seat average `(1/b) int w dx` of its element.
+    pub fn pad_rail(&self, sleeper: usize) -> PadRail {
+        let mesh = &self.mesh;
+        match mesh.seat_element(sleeper) {
+            None => PadRail::Node(mesh.deflection_dof(mesh.sleeper_node(sleeper))),
+            Some(e) => {
+                let h = mesh.element_length(e);
+                let shape = crate::fe::element::foundation_shape(&self.section, h);
+                PadRail::Seat(
+                    element_dofs(mesh, e),
+                    std::array::from_fn(|k| shape.load[k] / h),
+                )
+            }
+        }
     }
 
     /// Number of degrees of freedom.
@@ -422,10 +439,29 @@ impl SeatStamp {
     }
 }
 
+/// `mesh` with the rail seats of the pad's width `width` [m]: as given when it has them (or
+/// the width is 0), else with [`Mesh::with_seat_width`]; an error naming `pad.width` when the
+/// mesh has seats of another width.
+pub fn seated_mesh(mesh: Mesh, width: f64) -> Result<Mesh> {
+    if mesh.seat_width() == width {
+        return Ok(mesh);
+    }
+    if mesh.has_seats() {
+        return Err(Error::invalid(
+            "pad.width",
+            width,
+            &format!(
+                "the mesh was built with rail seats of {} m; give the pad's width [m]",
+                mesh.seat_width()
+            ),
+        ));
+    }
+    mesh.with_seat_width(width)
+}
+
 /// Refuses what the time domain does not yet carry on rail seats of a width, naming
-/// `pad.width`: two rails, supports that vary along the track, a pad law with relaxation
-/// (Maxwell branches) or a preloaded pad.
-fn seats_supported(track: &Track, line: &SupportLine) -> Result<()> {
+/// `pad.width`: two rails. (Supports that vary along the track keep the track's width.)
+fn seats_supported(track: &Track) -> Result<()> {
     let refuse = |what: &str| {
         Err(Error::invalid(
             "pad.width",
@@ -439,8 +475,27 @@ fn seats_supported(track: &Track, line: &SupportLine) -> Result<()> {
     if track.rails == Rails::Two {
         return refuse("a two-rail track");
     }
-    if line.kinds.len() > 1 {
-        return refuse("a support that varies along the track ([[zone]], [variation])");
-    }
     Ok(())
+}
+
+/// The rail side of a pad ([`TrackModel::pad_rail`]): the deflection DOF above a point
+/// support, or a seat element's DOFs and the seat-average weights `(1/b) int N_w dx` [-, m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PadRail {
+    /// The rail deflection DOF above the sleeper.
+    Node(usize),
+    /// The seat element's DOFs `[w_i, theta_i, w_i+1, theta_i+1]` and weights.
+    Seat([usize; 4], [f64; 4]),
+}
+
+impl PadRail {
+    /// The rail's value under the pad [m] (or its velocity [m/s]) from the values `u` of the
+    /// DOFs, each shifted by `offset` (a rail's offset on two rails).
+    #[inline]
+    pub fn value(&self, offset: usize, u: impl Fn(usize) -> f64) -> f64 {
+        match self {
+            PadRail::Node(d) => u(offset + d),
+            PadRail::Seat(dofs, weights) => (0..4).map(|k| weights[k] * u(offset + dofs[k])).sum(),
+        }
+    }
 }

@@ -44,7 +44,7 @@ pub struct Envelopes {
 /// Where each sleeper's quantities are read from.
 #[derive(Debug, Clone)]
 pub struct EnvelopeTracker {
-    rail_dof: Vec<usize>,
+    rail_dof: Vec<crate::fe::assemble::PadRail>,
     sleeper_dof: Vec<usize>,
     /// Two rails: the right rail's DOF offset, half the seat distance [m] and each sleeper's
     /// roll DOF (if it rolls).
@@ -68,9 +68,7 @@ impl EnvelopeTracker {
         }
         let far = |sign: f64| vec![sign * f64::INFINITY; n];
         EnvelopeTracker {
-            rail_dof: (0..n)
-                .map(|s| mesh.deflection_dof(mesh.sleeper_node(s)))
-                .collect(),
+            rail_dof: (0..n).map(|s| model.pad_rail(s)).collect(),
             sleeper_dof: (0..n).map(|s| model.bounce_dof(s)).collect(),
             two_rails: model.two_rails.as_ref().map(|two| {
                 (
@@ -133,11 +131,12 @@ impl EnvelopeTracker {
         let e = &mut self.envelopes;
         for s in 0..self.sleeper_dof.len() {
             let (r, d) = (self.rail_dof[s], self.sleeper_dof[s]);
+            let (ur, vr) = (r.value(0, u), r.value(0, v));
             let (kp, cp) = self.pad[s];
             let (pad_max, pad_min) = match &self.two_rails {
                 None => {
-                    let pad = kp * (u(r) - u(d))
-                        + cp * (v(r) - v(d))
+                    let pad = kp * (ur - u(d))
+                        + cp * (vr - v(d))
                         + pad_branch_forces.get(s).copied().unwrap_or(0.0);
                     (pad, pad)
                 }
@@ -146,10 +145,10 @@ impl EnvelopeTracker {
                     let n = self.sleeper_dof.len();
                     let branch = |p: usize| pad_branch_forces.get(p).copied().unwrap_or(0.0);
                     let (t, tv) = roll[s].map_or((0.0, 0.0), |t| (u(t), v(t)));
-                    let left = kp * (u(r) - u(d) - a * t) + cp * (v(r) - v(d) - a * tv) + branch(s);
-                    let (rr, rs) = (r + right, d);
-                    let right_pad = kp * (u(rr) - u(rs) + a * t)
-                        + cp * (v(rr) - v(rs) + a * tv)
+                    let left = kp * (ur - u(d) - a * t) + cp * (vr - v(d) - a * tv) + branch(s);
+                    let (urr, vrr, rs) = (r.value(*right, u), r.value(*right, v), d);
+                    let right_pad = kp * (urr - u(rs) + a * t)
+                        + cp * (vrr - v(rs) + a * tv)
                         + branch(n + s);
                     (left.max(right_pad), left.min(right_pad))
                 }

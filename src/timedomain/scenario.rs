@@ -101,14 +101,15 @@ pub(crate) fn mesh_of(
     track: &Track,
     spans: Option<&[f64]>,
 ) -> Result<Mesh> {
-    match spans {
+    let mesh = match spans {
         None => Mesh::new(
             settings.sleepers,
             settings.elements_per_span,
             track.sleeper_spacing(),
         ),
         Some(spans) => Mesh::with_spans(settings.sleepers, settings.elements_per_span, spans),
-    }
+    }?;
+    crate::fe::assemble::seated_mesh(mesh, track.pad.width)
 }
 
 impl RunSpec {

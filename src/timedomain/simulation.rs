@@ -25,7 +25,7 @@ use crate::track::Track;
 struct Probe {
     dofs: [usize; 4],
     weights: [f64; 4],
-    rail_at_sleeper: usize,
+    rail_at_sleeper: crate::fe::assemble::PadRail,
     sleeper_dof: usize,
     /// Roll DOF of the sleeper (two rails with rolling sleepers).
     roll_dof: Option<usize>,
@@ -427,7 +427,6 @@ impl Simulation {
                     w += probe.weights[k] * u(offset + probe.dofs[k]);
                     wv += probe.weights[k] * v(offset + probe.dofs[k]);
                 }
-                let r = offset + probe.rail_at_sleeper;
                 let (seat, seat_v) = (us + sign * a * ut, vs + sign * a * vt);
                 self.rail_displacement[i * rails + rail] = w;
                 self.rail_velocity[i * rails + rail] = wv;
@@ -435,8 +434,12 @@ impl Simulation {
                     Some(b) => b.force(rail, probe.sleeper),
                     None => self.pad_branches.force(probe.sleeper),
                 };
-                self.pad_force[i * rails + rail] = support.pad_stiffness * (u(r) - seat)
-                    + support.pad_damping * (v(r) - seat_v)
+                let (ur, vr) = (
+                    probe.rail_at_sleeper.value(offset, u),
+                    probe.rail_at_sleeper.value(offset, v),
+                );
+                self.pad_force[i * rails + rail] = support.pad_stiffness * (ur - seat)
+                    + support.pad_damping * (vr - seat_v)
                     + branch;
                 if !(w.is_finite() && wv.is_finite()) {
                     return Err(Error::Numerical(format!(
@@ -934,7 +937,7 @@ fn probes(
             Ok(Probe {
                 dofs,
                 weights,
-                rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
+                rail_at_sleeper: model.pad_rail(sleeper),
                 sleeper_dof: model.bounce_dof(sleeper),
                 roll_dof: model.roll_dof(sleeper),
                 sleeper,

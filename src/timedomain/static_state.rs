@@ -228,13 +228,13 @@ pub fn static_state(track: &Track, spec: &RunSpec) -> Result<StaticState> {
         )),
         StaticFailure::Other(e) => e,
     })?;
-    let rail: Vec<usize> = (0..mesh.sleepers)
-        .map(|s| mesh.deflection_dof(mesh.sleeper_node(s)))
+    let rail: Vec<f64> = (0..mesh.sleepers)
+        .map(|s| model.pad_rail(s).value(0, |d| u[d]))
         .collect();
     let sleeper_displacement: Vec<f64> =
         (0..mesh.sleepers).map(|s| u[mesh.sleeper_dof(s)]).collect();
     let pad_force = (0..mesh.sleepers)
-        .map(|s| model.sleeper_supports[s].pad_stiffness * (u[rail[s]] - sleeper_displacement[s]))
+        .map(|s| model.sleeper_supports[s].pad_stiffness * (rail[s] - sleeper_displacement[s]))
         .collect();
     let mut ballast_force: Vec<f64> = (0..mesh.sleepers)
         .map(|s| model.sleeper_supports[s].ballast_stiffness * sleeper_displacement[s])
@@ -324,7 +324,7 @@ pub fn static_state_two_rails(track: &Track, spec: &RunSpec) -> Result<StaticSta
         .clone()
         .map(|s| model.roll_dof(s).map_or(0.0, |d| u[d]))
         .collect();
-    let rail_at = |s: usize, offset: usize| u[offset + mesh.deflection_dof(mesh.sleeper_node(s))];
+    let rail_at = |s: usize, offset: usize| model.pad_rail(s).value(offset, |d| u[d]);
     let pad = |s: usize, offset: usize, seat: f64| {
         model.sleeper_supports[s].pad_stiffness * (rail_at(s, offset) - seat)
     };
