@@ -5,6 +5,8 @@
 //! point support; the chain solver, fused product and selected inverse with sleepers on seat
 //! elements equal faer's sparse Cholesky and sparse products on the same matrices.
 
+mod common;
+
 use nalgebra::{DMatrix, DVector};
 use trackdyn::fe::loads::consistent_load;
 use trackdyn::fe::{AbsorbingZone, Mesh, TrackModel};
@@ -19,17 +21,19 @@ const SLEEPERS: usize = 21;
 const ELEMENTS: usize = 4;
 const WIDTH: f64 = 0.15;
 
-/// The model of `track` on `SLEEPERS` sleepers, `ELEMENTS` elements per span, seats of `width`.
+/// The model of `track` on `SLEEPERS` sleepers, `ELEMENTS` elements per span, its pad of
+/// width `width` (the model puts the seats into the mesh).
 fn model(track: &Track, width: f64) -> TrackModel {
-    let mesh = Mesh::new(SLEEPERS, ELEMENTS, track.sleeper_spacing())
-        .unwrap()
-        .with_seat_width(width)
-        .unwrap();
+    let mut track = track.clone();
+    track.pad = track.pad.with_width(width);
+    let mesh = Mesh::new(SLEEPERS, ELEMENTS, track.sleeper_spacing()).unwrap();
     let zone = AbsorbingZone {
         length: 2.0,
         ..AbsorbingZone::default()
     };
-    TrackModel::new(track, mesh, zone).unwrap()
+    let model = TrackModel::new(&track, mesh, zone).unwrap();
+    assert_eq!(model.mesh.seat_width(), width);
+    model
 }
 
 /// The static deflection of the Euler-Bernoulli Table 1 track on seats of 0.15 m under a
@@ -281,4 +285,92 @@ fn chain_solver_product_and_inverse_on_seats_equal_the_sparse_reference() {
             assert!((value - exact).abs() <= 1e-12 * peak, "{value:e} {exact:e}");
         }
     }
+}
+
+/// The Euler-Bernoulli Table 1 track with `[pad] width = 0.15` and the run tables `run`.
+fn seated_scenario(run: &str) -> trackdyn::scenario::Scenario {
+    let track = common::replace(
+        &common::euler_track_tables(),
+        "[pad]\n",
+        "[pad]\nwidth = 0.15\n",
+    );
+    trackdyn::scenario::Scenario::from_str(
+        &format!("{track}\n{run}"),
+        std::path::Path::new("t.toml"),
+    )
+    .unwrap()
+}
+
+/// On seats of 0.15 m the FFT receptance of a hammer run (101 sleepers, above the middle
+/// sleeper and 1.5 m away) equals the direct frequency solve of the same meshed model at the
+/// trapezoidal rule's warped frequency, 30-2500 Hz, to 1e-6 dB and 1e-5 degrees (the identity
+/// is exact for the semi-discrete model; `tests/nonuniform_spacing.rs` does the same on an
+/// uneven mesh); and the width matters: the point supports' receptance differs by more than
+/// 0.1 dB somewhere in the band. (Against the Floquet receptance with a width: the frequency
+/// domain's own check.)
+#[test]
+fn hammer_fft_on_seats_equals_the_fe_receptance() {
+    let dt = 2.0e-5;
+    let run = common::hammer_101_sleepers(dt);
+    let scenario = seated_scenario(&run);
+    let (simulation, rec) = common::simulate(&scenario);
+    let model = simulation.model();
+    assert!(model.mesh.has_seats());
+    let probes = [(0usize, 0.0), (1, 1.5)];
+    let check = common::fft_against_fe_receptance(model, &rec, dt, &probes);
+    check.assert_exact(&probes, "seats of 0.15 m, ");
+    let point = trackdyn::scenario::Scenario::from_str(
+        &format!("{}\n{run}", common::euler_track_tables()),
+        std::path::Path::new("t.toml"),
+    )
+    .unwrap();
+    let point_model =
+        trackdyn::timedomain::Simulation::new(&point.track, point.run.as_ref().unwrap()).unwrap();
+    let most = common::largest_level_difference(model, point_model.model(), &check.warped_hz, 0.0);
+    println!("seats of 0.15 m vs point supports above the sleeper: up to {most:.2} dB");
+    assert!(most > 0.1, "{most} dB");
+}
+
+/// A moving load on seats of 0.15 m: the chain solver's Newmark history equals faer's
+/// sparse Cholesky's to 1e-10 of the peak (every DOF, every step, from the static start).
+#[test]
+fn a_moving_load_on_seats_runs_the_same_on_the_chain_and_on_faer() {
+    let run = r#"
+[mesh]
+sleepers = 41
+elements_per_span = 3
+absorbing_length = 6.0
+[time]
+step = 5.0e-5
+duration = 0.1
+[[load]]
+kind = "moving"
+force = 1.0e5
+speed = 50.0
+start = -2.0
+"#;
+    let (mut chain, mut faer) = common::chain_and_faer(&seated_scenario(run));
+    assert!(chain.model().mesh.has_seats());
+    let (worst, peak) = common::history_difference(&mut chain, &mut faer, 1500);
+    assert!(peak > 1e-5, "{peak}");
+    assert!(worst <= 1e-10 * peak, "{worst:e} of {peak:e}");
+}
+
+/// What the time domain does not carry on seats of a width yet is refused naming
+/// `pad.width`: two rails, and a pad law with relaxation.
+#[test]
+fn seats_on_two_rails_or_with_maxwell_branches_are_refused_naming_pad_width() {
+    let mut two = Track::paper_table1_two_rails();
+    two.pad = two.pad.with_width(0.15);
+    let mesh = Mesh::new(11, 4, 0.6).unwrap();
+    let e = TrackModel::new(&two, mesh.clone(), AbsorbingZone::none())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pad.width") && e.contains("two-rail"), "{e}");
+    let mut maxwell = Track::paper_table1();
+    maxwell.pad = trackdyn::pad::Pad::maxwell(1.0e8, 0.0, &[(1.6e8, 1e-3)]).with_width(0.15);
+    let e = TrackModel::new(&maxwell, mesh, AbsorbingZone::none())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pad.width") && e.contains("relaxation"), "{e}");
 }

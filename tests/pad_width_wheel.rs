@@ -80,7 +80,10 @@ fn a_wheel_at_1_m_per_s_rings_half_as_much_on_seats_of_a_width() {
         assert!((r[1] - r[2]).abs() < 0.05 * r[2], "{r:?}");
         assert!((r[0] - r[2]).abs() < 0.05 * r[2], "{r:?}");
     }
-    assert!(seats[2] < 0.6 * point[2], "seats {seats:?}, point {point:?}");
+    assert!(
+        seats[2] < 0.6 * point[2],
+        "seats {seats:?}, point {point:?}"
+    );
     assert!(eb[2] < 1.5, "{eb:?}");
 }
 

@@ -147,9 +147,8 @@ impl EnvelopeTracker {
                     let (t, tv) = roll[s].map_or((0.0, 0.0), |t| (u(t), v(t)));
                     let left = kp * (ur - u(d) - a * t) + cp * (vr - v(d) - a * tv) + branch(s);
                     let (urr, vrr, rs) = (r.value(*right, u), r.value(*right, v), d);
-                    let right_pad = kp * (urr - u(rs) + a * t)
-                        + cp * (vrr - v(rs) + a * tv)
-                        + branch(n + s);
+                    let right_pad =
+                        kp * (urr - u(rs) + a * t) + cp * (vrr - v(rs) + a * tv) + branch(n + s);
                     (left.max(right_pad), left.min(right_pad))
                 }
             };
