@@ -1,6 +1,6 @@
 //! `[pad] width` (issue 21: the pad's length along the rail): the scenario key, its bad
 //! inputs (exit code 2, the key named, nothing written), and solvers that do not take a width
-//! refuse it instead of ignoring it.
+//! refuse it instead of ignoring it (the time domain takes it).
 
 mod common;
 
@@ -53,19 +53,16 @@ const RUN: &str = "[mesh]\nsleepers = 41\nelements_per_span = 4\nabsorbing_lengt
                    step = 1.0e-4\nduration = 0.01\n[[load]]\nkind = \"moving\"\nforce = 1.0e5\n\
                    speed = 0.0\nstart = 0.0\n";
 
-/// A solver that does not take a width yet (here the time-domain model) refuses a pad with
-/// one, naming `pad.width`, rather than ignoring it (lift this when the time domain takes it).
+/// The time-domain model takes a width (the pad spread over its seat element): `trackdyn
+/// static` with `width = 0.15` runs (exit 0) and prints another static state than the point
+/// supports'.
 #[test]
-fn a_solver_without_pad_width_refuses_a_width() {
-    assert_rejected(
-        &format!("{}\n{RUN}", with_width("0.15")),
-        &["static"],
-        &[
-            "pad.width",
-            "0.15",
-            "the time-domain model does not support a pad width",
-        ],
-    );
+fn the_time_domain_static_solve_takes_a_width() {
+    let seats = cli::run(&format!("{}\n{RUN}", with_width("0.15")), &["static"]);
+    assert_eq!(seats.code, 0, "{}", seats.stderr);
+    let point = cli::run(&format!("{PAPER}\n{RUN}"), &["static"]);
+    assert_eq!(point.code, 0, "{}", point.stderr);
+    assert_ne!(seats.stdout, point.stdout);
 }
 
 /// A `[sleeper] spacing` list with one span (span 6, 0.3 m) shorter than the width (0.4 m,
