@@ -357,20 +357,76 @@ start = -2.0
 }
 
 /// What the time domain does not carry on seats of a width yet is refused naming
-/// `pad.width`: two rails, and a pad law with relaxation.
+/// `pad.width`: two rails.
 #[test]
-fn seats_on_two_rails_or_with_maxwell_branches_are_refused_naming_pad_width() {
+fn seats_on_two_rails_are_refused_naming_pad_width() {
     let mut two = Track::paper_table1_two_rails();
     two.pad = two.pad.with_width(0.15);
     let mesh = Mesh::new(11, 4, 0.6).unwrap();
-    let e = TrackModel::new(&two, mesh.clone(), AbsorbingZone::none())
+    let e = TrackModel::new(&two, mesh, AbsorbingZone::none())
         .unwrap_err()
         .to_string();
     assert!(e.contains("pad.width") && e.contains("two-rail"), "{e}");
-    let mut maxwell = Track::paper_table1();
-    maxwell.pad = trackdyn::pad::Pad::maxwell(1.0e8, 0.0, &[(1.6e8, 1e-3)]).with_width(0.15);
-    let e = TrackModel::new(&maxwell, mesh, AbsorbingZone::none())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("pad.width") && e.contains("relaxation"), "{e}");
+}
+
+/// The EVA pad (a four-branch Maxwell law, `scenarios/pads/paper_table1_eva_pad.toml`) on
+/// seats of 0.15 m: its branches act on each seat's average compression `(1/b) int (w - z)
+/// dx`, in the run (the branch history on the seat element's DOFs, their instantaneous
+/// stiffness in the chain form) as in the FE frequency response (`k_b(w) g g^T` with the
+/// same weights). A hammer run's FFT receptance equals that frequency response at the warped
+/// frequency to 1e-9 relative (the identity is exact for the semi-discrete model; the branches'
+/// history is in it: a wrong weight breaks it).
+#[test]
+fn a_maxwell_pad_on_seats_runs_as_its_frequency_response() {
+    use trackdyn::signal::{fft_receptance, trapezoidal_warped_frequency, FftOptions};
+    let pad = common::replace(
+        &common::pad_scenario_text("paper_table1_eva_pad.toml"),
+        "model = \"maxwell\"\n",
+        "model = \"maxwell\"\nwidth = 0.15\n",
+    );
+    let run = r#"
+[mesh]
+sleepers = 41
+elements_per_span = 4
+absorbing_length = 6.0
+[time]
+step = 5.0e-5
+duration = 1.0
+[[load]]
+kind = "impulse"
+peak = 1.0e4
+duration = 1.0e-3
+at = 0.0
+[output]
+probes = [0.0]
+"#;
+    let scenario = trackdyn::scenario::Scenario::from_str(
+        &format!("{pad}\n{run}"),
+        std::path::Path::new("t.toml"),
+    )
+    .unwrap();
+    let (simulation, rec) = common::simulate(&scenario);
+    assert!(simulation.model().mesh.has_seats());
+    assert!(!simulation.model().pad.series().branches.is_empty());
+    let dt = 5.0e-5;
+    let fft = fft_receptance(
+        dt,
+        &rec.total_force_history(),
+        &[&rec.rail_history(0)],
+        &FftOptions::default(),
+    )
+    .unwrap();
+    let mut frequency = trackdyn::fe::FrequencyResponse::new(simulation.model());
+    let mut worst = 0.0f64;
+    for (k, &f) in fft.frequency_hz.iter().enumerate().step_by(7) {
+        if f == 0.0 || f > fft.usable_band_hz[1] {
+            continue;
+        }
+        let h = frequency
+            .receptance(trapezoidal_warped_frequency(f, dt), 0.0, 0.0)
+            .unwrap();
+        worst = worst.max((fft.receptance[0][k] - h).norm() / h.norm());
+    }
+    println!("EVA set A on seats of 0.15 m: worst {worst:e}");
+    assert!(worst < 1e-9, "{worst:e}");
 }

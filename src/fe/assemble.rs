@@ -129,7 +129,7 @@ impl TrackModel {
         };
         let support = elements(track, &pad)?;
         if mesh.has_seats() {
-            seats_supported(track, &pad)?;
+            seats_supported(track)?;
         }
         if track.rails == Rails::Two {
             let tracks: Vec<Track> = (0..mesh.sleepers)
@@ -460,25 +460,22 @@ pub fn seated_mesh(mesh: Mesh, width: f64) -> Result<Mesh> {
 }
 
 /// Refuses what the time domain does not yet carry on rail seats of a width, naming
-/// `pad.width`: two rails, a pad law with relaxation (Maxwell branches: maxwell, a fitted
-/// fractional-zener or table law) and a preloaded pad. (Supports that vary along the track keep
-/// the track's width.)
-fn seats_supported(track: &Track, pad: &TimeDomainPad) -> Result<()> {
+/// `pad.width`: two rails and a preloaded pad. (Supports that vary along the track keep the
+/// track's width; a pad law with relaxation acts through its Maxwell branches on the seat
+/// average of the compression, [`TrackModel::pad_couplings`].)
+fn seats_supported(track: &Track) -> Result<()> {
     let refuse = |what: &str| {
         Err(Error::invalid(
             "pad.width",
             "(a nonzero width)",
             &format!(
-                "the time-domain model spreads the pad over its width on one rail with a \
-                 kelvin-voigt pad; {what} needs pad.width = 0 there"
+                "the time-domain model spreads the pad over its width on one rail without \
+                 preload; {what} needs pad.width = 0 there"
             ),
         ))
     };
     if track.rails == Rails::Two {
         return refuse("a two-rail track");
-    }
-    if !pad.series().branches.is_empty() {
-        return refuse("a pad law with relaxation (maxwell, fractional-zener, table)");
     }
     if track.pad.preload.is_some() {
         return refuse("a preloaded pad ([pad.preload])");

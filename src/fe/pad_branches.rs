@@ -38,6 +38,7 @@
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use crate::error::{Error, Result};
+use crate::fe::assemble::PadRail;
 use crate::fe::compact::AssembledMatrix;
 use crate::linalg::LoadSink;
 use crate::pad::{FitOptions, Pad, PadLaw, Prony, PronyFit};
@@ -216,8 +217,8 @@ fn fitted_band(pad: &Pad, band: (f64, f64), warnings: &mut Vec<String>) -> Resul
 pub struct PadBranches {
     /// Branches per pad.
     branches: usize,
-    /// Rail deflection DOF of each pad.
-    rail: Vec<usize>,
+    /// Rail side of each pad: the deflection DOF above it, or a seat of a width's average.
+    rail: Vec<PadRail>,
     /// Sleeper DOF of each pad.
     sleeper: Vec<usize>,
     /// `a_i` of each pad's branches [-] (pad-major).
@@ -246,6 +247,27 @@ impl PadBranches {
         series: impl Fn(usize) -> &'a Prony,
         time_step: f64,
     ) -> Self {
+        let rails: Vec<PadRail> = pads.iter().map(|p| PadRail::Node(p.0)).collect();
+        let sleepers: Vec<usize> = pads.iter().map(|p| p.1).collect();
+        Self::on_rails(&rails, &sleepers, series, time_step)
+    }
+
+    /// As [`PadBranches::new`] for pads whose rail side is `rails[p]` (a point support's
+    /// deflection DOF, or a seat of a width's average `(1/b) int w dx`,
+    /// [`crate::fe::TrackModel::pad_rail`]) and sleeper DOF `sleepers[p]`: the compression is
+    /// then the seat average of `w - z`, and the branch force acts on the seat's DOFs with the
+    /// same weights.
+    pub fn on_rails<'a>(
+        rails: &[PadRail],
+        sleepers: &[usize],
+        series: impl Fn(usize) -> &'a Prony,
+        time_step: f64,
+    ) -> Self {
+        let pads: Vec<(PadRail, usize)> = rails
+            .iter()
+            .copied()
+            .zip(sleepers.iter().copied())
+            .collect();
         let branches = (0..pads.len())
             .map(|p| series(p).branches.len())
             .max()
@@ -264,7 +286,7 @@ impl PadBranches {
         }
         PadBranches {
             branches,
-            rail: pads.iter().map(|p| p.0).collect(),
+            rail: rails.to_vec(),
             sleeper: pads.iter().map(|p| p.1).collect(),
             decay,
             gain,
@@ -292,7 +314,7 @@ impl PadBranches {
     /// (`-F_o` on the rail DOF, `+F_o` on the sleeper DOF); nothing without offsets.
     pub fn add_static<S: LoadSink + ?Sized>(&self, rhs: &mut S) {
         for (p, o) in self.offset.iter().enumerate() {
-            rhs.add(self.rail[p], -o);
+            add_on_rail(rhs, &self.rail[p], -o);
             rhs.add(self.sleeper[p], *o);
         }
     }
@@ -321,7 +343,18 @@ impl PadBranches {
         if self.is_empty() {
             return stiffness.clone();
         }
-        with_pad_springs(stiffness, &self.rail, &self.sleeper, &self.instantaneous)
+        let nodes: Option<Vec<usize>> = self
+            .rail
+            .iter()
+            .map(|r| match r {
+                PadRail::Node(d) => Some(*d),
+                PadRail::Seat(..) => None,
+            })
+            .collect();
+        match nodes {
+            Some(rail) => with_pad_springs(stiffness, &rail, &self.sleeper, &self.instantaneous),
+            None => with_seat_springs(stiffness, &self.rail, &self.sleeper, &self.instantaneous),
+        }
     }
 
     /// Relaxed branches (`f_i = 0`) at the displacement `displacement` [m, rad].
@@ -332,7 +365,8 @@ impl PadBranches {
             *t = *o;
         }
         for p in 0..self.rail.len() {
-            self.compression[p] = displacement[self.rail[p]] - displacement[self.sleeper[p]];
+            self.compression[p] =
+                self.rail[p].value(0, |d| displacement[d]) - displacement[self.sleeper[p]];
         }
     }
 
@@ -356,7 +390,7 @@ impl PadBranches {
             for (a, f) in decay.iter().zip(force) {
                 h += a * f;
             }
-            rhs.add(self.rail[p], -h);
+            add_on_rail(rhs, &self.rail[p], -h);
             rhs.add(self.sleeper[p], h);
         }
     }
@@ -370,7 +404,7 @@ impl PadBranches {
             return;
         }
         for p in 0..self.rail.len() {
-            let d = displacement[self.rail[p]] - displacement[self.sleeper[p]];
+            let d = self.rail[p].value(0, |d| displacement[d]) - displacement[self.sleeper[p]];
             let increment = d - self.compression[p];
             self.compression[p] = d;
             let decay = &self.decay[p * nb..(p + 1) * nb];
@@ -454,6 +488,95 @@ pub fn with_pad_springs(
         coo.push(s, s, k);
         coo.push(r, s, -k);
         coo.push(s, r, -k);
+    }
+    AssembledMatrix::from(crate::linalg::symmetrized(&CscMatrix::from(&coo)))
+}
+
+/// Adds the force `value` [N] on the rail side `rail` of a pad to `rhs` (on a seat: spread
+/// with its weights).
+#[inline(always)]
+fn add_on_rail<S: LoadSink + ?Sized>(rhs: &mut S, rail: &PadRail, value: f64) {
+    match rail {
+        PadRail::Node(d) => rhs.add(*d, value),
+        PadRail::Seat(dofs, weights) => {
+            for k in 0..4 {
+                rhs.add(dofs[k], value * weights[k]);
+            }
+        }
+    }
+}
+
+/// `matrix` plus a spring of `values[p]` [N/m] on the compression `g . u` of every pad `p`
+/// (`g`: the rail side `rails[p]`'s weights, `-1` on the sleeper DOF `sleepers[p]`): `k g g^T`.
+/// A matrix in chain form with seats stays in chain form (a seat's pad couples its element's
+/// four DOFs and its sleeper, as the seat's foundation does).
+pub fn with_seat_springs(
+    matrix: &AssembledMatrix,
+    rails: &[PadRail],
+    sleepers: &[usize],
+    values: &[f64],
+) -> AssembledMatrix {
+    let g_of = |p: usize| -> Vec<(usize, f64)> {
+        let mut g: Vec<(usize, f64)> = match rails[p] {
+            PadRail::Node(d) => vec![(d, 1.0)],
+            PadRail::Seat(dofs, w) => dofs.into_iter().zip(w).collect(),
+        };
+        g.push((sleepers[p], -1.0));
+        g
+    };
+    if let Some(chain) = matrix.chain_form() {
+        let rail_dofs = 2 * chain.diagonal.len();
+        let fits = chain.has_seats()
+            && (0..rails.len()).all(|p| {
+                let s = sleepers[p].wrapping_sub(rail_dofs);
+                matches!(rails[p], PadRail::Seat(d, _)
+                    if s < chain.sleeper_node.len() && d[0] == 2 * chain.sleeper_node[s]
+                        && d == [d[0], d[0] + 1, d[0] + 2, d[0] + 3])
+            });
+        if fits {
+            let mut chain = chain.clone();
+            for p in 0..rails.len() {
+                let PadRail::Seat(dofs, g) = rails[p] else {
+                    unreachable!("checked above")
+                };
+                let (s, k, i) = (sleepers[p] - rail_dofs, values[p], dofs[0] / 2);
+                let off = k * g[0] * g[1];
+                chain.diagonal[i][0] += k * g[0] * g[0];
+                chain.diagonal[i][1] += off;
+                chain.diagonal[i][2] += off;
+                chain.diagonal[i][3] += k * g[1] * g[1];
+                for r in 0..2 {
+                    for c in 0..2 {
+                        chain.upper[i][2 * r + c] += k * g[r] * g[2 + c];
+                    }
+                }
+                let off = k * g[2] * g[3];
+                chain.diagonal[i + 1][0] += k * g[2] * g[2];
+                chain.diagonal[i + 1][1] += off;
+                chain.diagonal[i + 1][2] += off;
+                chain.diagonal[i + 1][3] += k * g[3] * g[3];
+                chain.sleeper_diagonal[s] += k;
+                chain.sleeper_coupling[s] -= k * g[0];
+                for c in 0..3 {
+                    chain.seat_coupling[s][c] -= k * g[1 + c];
+                }
+            }
+            return AssembledMatrix::from_chain(chain);
+        }
+    }
+    let csc: &CscMatrix<f64> = matrix;
+    let n = csc.nrows();
+    let mut coo = CooMatrix::new(n, n);
+    for (i, j, &v) in csc.triplet_iter() {
+        coo.push(i, j, v);
+    }
+    for (p, &k) in values.iter().enumerate() {
+        let g = g_of(p);
+        for &(i, gi) in &g {
+            for &(j, gj) in &g {
+                coo.push(i, j, k * gi * gj);
+            }
+        }
     }
     AssembledMatrix::from(crate::linalg::symmetrized(&CscMatrix::from(&coo)))
 }

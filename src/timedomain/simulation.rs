@@ -825,14 +825,17 @@ fn pad_branch_sets(
         Some(_) => FamilyPadBranches::new(model, &series, dt)?,
         None => None,
     };
-    let one_rail_pads = if model.two_rails.is_some() {
-        Vec::new()
+    // The one-rail pads' rail sides (a seat of a width: its average) and sleepers.
+    let (rails, sleepers): (Vec<_>, Vec<_>) = if model.two_rails.is_some() {
+        (Vec::new(), Vec::new())
     } else {
-        model.pad_dofs()
+        (0..model.mesh.sleepers)
+            .map(|s| (model.pad_rail(s), model.mesh.sleeper_dof(s)))
+            .unzip()
     };
     let per_pad = pad_preload.map_or(Vec::new(), |p| p.series(&series));
     let mut pad_branches =
-        PadBranches::new(&one_rail_pads, |p| per_pad.get(p).unwrap_or(&series), dt);
+        PadBranches::on_rails(&rails, &sleepers, |p| per_pad.get(p).unwrap_or(&series), dt);
     if let Some(p) = pad_preload {
         pad_branches.set_static_offset(&p.offset);
     }
