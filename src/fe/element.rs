@@ -370,15 +370,14 @@ mod tests {
             [54.0, 13.0 * h, 156.0, -22.0 * h],
             [-13.0 * h, -3.0 * h * h, -22.0 * h, 4.0 * h * h],
         ];
-        for i in 0..4 {
-            for j in 0..4 {
-                let e = h / 420.0 * exact[i][j];
-                assert!((f.rail[i][j] - e).abs() <= 1e-15 * h, "{i} {j}");
+        for (i, (row, exact_row)) in f.rail.iter().zip(&exact).enumerate() {
+            for (j, (value, e)) in row.iter().zip(exact_row).enumerate() {
+                assert!((value - h / 420.0 * e).abs() <= 1e-15 * h, "{i} {j}");
             }
         }
         let load = [h / 2.0, h * h / 12.0, h / 2.0, -h * h / 12.0];
-        for i in 0..4 {
-            assert!((f.load[i] - load[i]).abs() <= 1e-16, "{i}");
+        for (i, (value, e)) in f.load.iter().zip(&load).enumerate() {
+            assert!((value - e).abs() <= 1e-16, "{i}");
         }
     }
 
