@@ -27,7 +27,7 @@ use crate::warning::{Absurd, Warning};
 struct Probe {
     dofs: [usize; 4],
     weights: [f64; 4],
-    rail_at_sleeper: usize,
+    rail_at_sleeper: crate::fe::assemble::PadRail,
     sleeper_dof: usize,
     /// Roll DOF of the sleeper (two rails with rolling sleepers).
     roll_dof: Option<usize>,
@@ -432,7 +432,6 @@ impl Simulation {
                     w += probe.weights[k] * u(offset + probe.dofs[k]);
                     wv += probe.weights[k] * v(offset + probe.dofs[k]);
                 }
-                let r = offset + probe.rail_at_sleeper;
                 let (seat, seat_v) = (us + sign * a * ut, vs + sign * a * vt);
                 self.rail_displacement[i * rails + rail] = w;
                 self.rail_velocity[i * rails + rail] = wv;
@@ -440,8 +439,12 @@ impl Simulation {
                     Some(b) => b.force(rail, probe.sleeper),
                     None => self.pad_branches.force(probe.sleeper),
                 };
-                self.pad_force[i * rails + rail] = support.pad_stiffness * (u(r) - seat)
-                    + support.pad_damping * (v(r) - seat_v)
+                let (ur, vr) = (
+                    probe.rail_at_sleeper.value(offset, u),
+                    probe.rail_at_sleeper.value(offset, v),
+                );
+                self.pad_force[i * rails + rail] = support.pad_stiffness * (ur - seat)
+                    + support.pad_damping * (vr - seat_v)
                     + branch;
                 if !(w.is_finite() && wv.is_finite()) {
                     return Err(Error::Numerical(format!(
@@ -887,14 +890,17 @@ fn pad_branch_sets(
         Some(_) => FamilyPadBranches::new(model, &series, dt)?,
         None => None,
     };
-    let one_rail_pads = if model.two_rails.is_some() {
-        Vec::new()
+    // The one-rail pads' rail sides (a seat of a width: its average) and sleepers.
+    let (rails, sleepers): (Vec<_>, Vec<_>) = if model.two_rails.is_some() {
+        (Vec::new(), Vec::new())
     } else {
-        model.pad_dofs()
+        (0..model.mesh.sleepers)
+            .map(|s| (model.pad_rail(s), model.mesh.sleeper_dof(s)))
+            .unzip()
     };
     let per_pad = pad_preload.map_or(Vec::new(), |p| p.series(&series));
     let mut pad_branches =
-        PadBranches::new(&one_rail_pads, |p| per_pad.get(p).unwrap_or(&series), dt);
+        PadBranches::on_rails(&rails, &sleepers, |p| per_pad.get(p).unwrap_or(&series), dt);
     if let Some(p) = pad_preload {
         pad_branches.set_static_offset(&p.offset);
     }
@@ -992,7 +998,7 @@ fn probes(
             Ok(Probe {
                 dofs,
                 weights,
-                rail_at_sleeper: mesh.deflection_dof(mesh.sleeper_node(sleeper)),
+                rail_at_sleeper: model.pad_rail(sleeper),
                 sleeper_dof: model.bounce_dof(sleeper),
                 roll_dof: model.roll_dof(sleeper),
                 sleeper,
