@@ -128,9 +128,14 @@ fn static_with_a_hanging_sleeper_equals_the_rail_on_the_remaining_supports() {
         "sleeper_displacement_m",
         "pad_force_n",
         "ballast_force_n",
+        // Issue 20, item 2: the loads the state is under.
+        "loads",
     ];
     expected.sort();
-    assert_eq!(keys, expected, "the JSON keys of issue 11, no others");
+    assert_eq!(
+        keys, expected,
+        "the JSON keys of issues 11 and 20, no others"
+    );
     let e = max_relative(&at_sleepers(&uniform), &uniform_ref);
     println!("uniform vs slope-deflection: {e:e}");
     assert!(e < 1e-9, "{e}");

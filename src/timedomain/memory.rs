@@ -203,7 +203,7 @@ damping = 1.16e5
     #[test]
     fn the_estimate_counts_the_models_dofs() {
         for (extra, rails) in [("", 1), ("[track]\nrails = 2", 2)] {
-            let s = scenario(41, extra);
+            let s = scenario(101, extra);
             let spec = s.run.as_ref().unwrap();
             let e = estimate(&s.track, spec, Work::Run);
             let mesh = spec.mesh(&s.track).unwrap();
@@ -266,7 +266,7 @@ damping = 1.16e5
     /// Vehicles, hanging sleepers and the static state take their own bytes per DOF.
     #[test]
     fn each_kind_of_work_takes_its_measured_bytes_per_dof() {
-        let s = scenario(41, "");
+        let s = scenario(101, "");
         let spec = s.run.as_ref().unwrap();
         assert_eq!(
             estimate(&s.track, spec, Work::Static).bytes_per_dof,
