@@ -34,7 +34,8 @@ fn run_then_fft_receptance_matches_floquet_within_half_a_decibel() {
     let summary = String::from_utf8_lossy(&o.stdout);
     assert!(summary.contains("25000 steps"), "{summary}");
     assert!(result.exists());
-    assert!(dir.path().join("plots/snapshots_01.png").exists());
+    // Plots are named after the result file (impulse.h5).
+    assert!(dir.path().join("plots/impulse_snapshots_01.png").exists());
     // A second run without --force must not replace the file.
     let again = trackdyn()
         .arg("run")
