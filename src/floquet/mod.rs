@@ -2,6 +2,9 @@
 //!
 //! - [`cell`]: the cell transfer matrix and the propagation constants `lambda` of the two
 //!   Floquet waves (any beam), with the branch choice documented there;
+//! - [`seat`]: the seat of a pad with a width, the rail on the pad's distributed foundation
+//!   with its sleeper eliminated (the cell, receptance, bands, decay and wave shapes take it;
+//!   the moving load, the Brillouin-zone receptance and the closed form refuse a width);
 //! - [`closed_form`]: the paper's dispersion relation (3.11) for Euler-Bernoulli rails;
 //! - [`bands`]: passing and stopping bands, band edges by root finding, Table 3 modes;
 //! - [`shapes`]: Floquet wave shapes of rail and sleepers (Fig. 2);
