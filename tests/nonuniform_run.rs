@@ -152,8 +152,8 @@ fn hanging_sleeper_contact_closes_and_opens_as_a_load_passes_in_a_run() {
     assert_eq!(e.envelope("ballast_force_min")[30], 0.0);
     assert_eq!(e.support("hanging_sleepers"), &[30.0]);
     for ext in ["png", "svg"] {
-        assert!(plots.join(format!("supports.{ext}")).exists());
-        assert!(plots.join(format!("envelopes.{ext}")).exists());
+        assert!(plots.join(format!("run_supports.{ext}")).exists());
+        assert!(plots.join(format!("run_envelopes.{ext}")).exists());
     }
     assert!(o.stdout.contains("run:"), "{}", o.stdout);
 }
