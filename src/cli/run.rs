@@ -338,13 +338,7 @@ pub fn run_prepared(
         })?,
         None => Vec::new(),
     };
-    let line = summary_line(
-        &summary,
-        &facts,
-        &file,
-        args.plot.as_deref(),
-        plots.len(),
-    );
+    let line = summary_line(&summary, &facts, &file, args.plot.as_deref(), plots.len());
     Ok(line + &wheels::wheel_lines(&summary))
 }
 
