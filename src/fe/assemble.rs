@@ -14,6 +14,7 @@ use crate::fe::absorb::AbsorbingZone;
 use crate::fe::compact::AssembledMatrix;
 use crate::fe::element::BeamSection;
 use crate::fe::pad_branches::TimeDomainPad;
+pub use crate::fe::pad_rail::PadRail;
 use crate::fe::stamp::{add_rail_elements, add_spring, not_assemblable};
 use crate::fe::two_rails::TwoRails;
 use crate::linalg::{ChainAssembly, ChainLayout};
@@ -481,26 +482,4 @@ fn seats_supported(track: &Track) -> Result<()> {
         return refuse("a preloaded pad ([pad.preload])");
     }
     Ok(())
-}
-
-/// The rail side of a pad ([`TrackModel::pad_rail`]): the deflection DOF above a point
-/// support, or a seat element's DOFs and the seat-average weights `(1/b) int N_w dx` [-, m].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum PadRail {
-    /// The rail deflection DOF above the sleeper.
-    Node(usize),
-    /// The seat element's DOFs `[w_i, theta_i, w_i+1, theta_i+1]` and weights.
-    Seat([usize; 4], [f64; 4]),
-}
-
-impl PadRail {
-    /// The rail's value under the pad [m] (or its velocity [m/s]) from the values `u` of the
-    /// DOFs, each shifted by `offset` (a rail's offset on two rails).
-    #[inline]
-    pub fn value(&self, offset: usize, u: impl Fn(usize) -> f64) -> f64 {
-        match self {
-            PadRail::Node(d) => u(offset + d),
-            PadRail::Seat(dofs, weights) => (0..4).map(|k| weights[k] * u(offset + dofs[k])).sum(),
-        }
-    }
 }

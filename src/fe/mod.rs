@@ -9,6 +9,7 @@ pub mod element;
 pub mod frequency;
 pub mod loads;
 pub mod pad_branches;
+pub mod pad_rail;
 pub mod stamp;
 pub mod two_rails;
 

@@ -38,8 +38,8 @@
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use crate::error::{Error, Result};
-use crate::fe::assemble::PadRail;
 use crate::fe::compact::AssembledMatrix;
+use crate::fe::pad_rail::PadRail;
 use crate::linalg::LoadSink;
 use crate::pad::{FitOptions, Pad, PadLaw, Prony, PronyFit};
 use crate::warning::Warning;

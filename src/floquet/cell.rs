@@ -29,12 +29,37 @@
 use num_complex::Complex64 as C64;
 
 use super::beam::{BeamField, Mat4, Vec4};
-use super::receptance::CellPosition;
 use super::seat::SeatSegment;
 use crate::track::PeriodicRail;
 
 /// `20 log10(e)`: dB per neper.
 pub const DB_PER_NEPER: f64 = 8.685_889_638_065_037;
+
+/// Where a force or response point lies: cell index and local coordinate from its support.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellPosition {
+    /// Index `n` of the cell `[n l, (n + 1) l)`.
+    pub cell: i64,
+    /// Local coordinate `x - n l` in `[0, l)` [m].
+    pub local: f64,
+}
+
+impl CellPosition {
+    /// The cell position of `x` [m] for sleeper spacing `spacing` [m].
+    pub fn of(x: f64, spacing: f64) -> Self {
+        let cell = (x / spacing).floor();
+        let mut local = x - cell * spacing;
+        let mut cell = cell as i64;
+        if local >= spacing {
+            local -= spacing;
+            cell += 1;
+        }
+        if local < 0.0 || local.abs() < 1e-12 * spacing {
+            local = 0.0;
+        }
+        CellPosition { cell, local }
+    }
+}
 
 /// The periodic cell of a track at one frequency.
 #[derive(Debug, Clone)]

@@ -13,35 +13,10 @@ use rayon::prelude::*;
 
 use super::beam::Vec4;
 use super::cell::Cell;
+pub use super::cell::CellPosition;
 use super::waves::WaveBasis;
 use crate::error::{Error, Result};
 use crate::track::PeriodicRail;
-
-/// Where a force or response point lies: cell index and local coordinate from its support.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CellPosition {
-    /// Index `n` of the cell `[n l, (n + 1) l)`.
-    pub cell: i64,
-    /// Local coordinate `x - n l` in `[0, l)` [m].
-    pub local: f64,
-}
-
-impl CellPosition {
-    /// The cell position of `x` [m] for sleeper spacing `spacing` [m].
-    pub fn of(x: f64, spacing: f64) -> Self {
-        let cell = (x / spacing).floor();
-        let mut local = x - cell * spacing;
-        let mut cell = cell as i64;
-        if local >= spacing {
-            local -= spacing;
-            cell += 1;
-        }
-        if local < 0.0 || local.abs() < 1e-12 * spacing {
-            local = 0.0;
-        }
-        CellPosition { cell, local }
-    }
-}
 
 /// The harmonic field of the infinite track under a unit force at one frequency.
 ///
