@@ -478,11 +478,7 @@ pub fn with_pad_springs(
         }
     }
     let csc: &CscMatrix<f64> = matrix;
-    let n = csc.nrows();
-    let mut coo = CooMatrix::new(n, n);
-    for (i, j, &v) in csc.triplet_iter() {
-        coo.push(i, j, v);
-    }
+    let mut coo = coo_of(csc);
     for p in 0..rail.len() {
         let (r, s, k) = (rail[p], sleeper[p], values[p]);
         coo.push(r, r, k);
@@ -566,11 +562,7 @@ pub fn with_seat_springs(
         }
     }
     let csc: &CscMatrix<f64> = matrix;
-    let n = csc.nrows();
-    let mut coo = CooMatrix::new(n, n);
-    for (i, j, &v) in csc.triplet_iter() {
-        coo.push(i, j, v);
-    }
+    let mut coo = coo_of(csc);
     for (p, &k) in values.iter().enumerate() {
         let g = g_of(p);
         for &(i, gi) in &g {
@@ -591,6 +583,15 @@ pub struct BranchState {
     pub compression: Vec<f64>,
     /// Each pad's sum of branch forces and static offset [N].
     pub total: Vec<f64>,
+}
+
+/// The entries of `csc` as a coordinate matrix, to which springs are then added.
+fn coo_of(csc: &CscMatrix<f64>) -> CooMatrix<f64> {
+    let mut coo = CooMatrix::new(csc.nrows(), csc.ncols());
+    for (i, j, &v) in csc.triplet_iter() {
+        coo.push(i, j, v);
+    }
+    coo
 }
 
 #[cfg(test)]
