@@ -245,3 +245,18 @@ fn the_shipped_scenarios_and_sweeps_have_no_implausible_values() {
     }
     assert!(problems.is_empty(), "{problems:#?}");
 }
+
+/// A contact force over 10 MN is an absurd result and warns on its own (the deflection below
+/// its limit), with the limit and the value; a force of real track (a P1 peak of a few hundred
+/// kN) does not (limits of `timedomain::simulation`).
+#[test]
+fn a_contact_force_over_10_mn_is_an_absurd_result_and_a_real_one_is_not() {
+    use trackdyn::timedomain::simulation::{absurd_results, ABSURD_CONTACT_FORCE};
+    let absurd = absurd_results(0.004, 2.0e7);
+    assert_eq!(absurd.len(), 1, "{absurd:?}");
+    assert_eq!(absurd[0].kind(), "absurd_result");
+    let text = absurd[0].to_string();
+    assert!(text.contains("contact force"), "{text}");
+    assert_eq!(ABSURD_CONTACT_FORCE, 1.0e7);
+    assert!(absurd_results(0.004, 4.0e5).is_empty());
+}

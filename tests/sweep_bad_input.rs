@@ -277,3 +277,24 @@ fn a_folder_with_runs_of_another_sweep_is_refused() {
     );
     assert_says(&r, &["is not a sweep folder"]);
 }
+
+/// A TOML syntax error in a sweep file names its line and column and shows that one line, not
+/// toml's multi-line snippet of the file (the scenario files' rule, `scenario::syntax`).
+#[test]
+fn a_sweep_file_syntax_error_shows_its_line_and_column_and_only_that_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("broken.toml");
+    std::fs::write(
+        &file,
+        "[sweep]\nscenario = \"x.toml\"\nmode = = \"grid\"\n# comment one\n# comment two\n",
+    )
+    .unwrap();
+    let r = refused(dir.path(), &["sweep", file.to_str().unwrap()]);
+    assert!(
+        r.stderr.contains("TOML syntax error at line 3, column"),
+        "{}",
+        r.stderr
+    );
+    assert!(!r.stderr.contains("comment one"), "{}", r.stderr);
+    assert!(!r.stderr.contains("scenario = "), "{}", r.stderr);
+}

@@ -188,7 +188,11 @@ impl SweepSpec {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         };
-        let doc = DeTable::parse(text).map_err(parse_error)?;
+        // A syntax error gives its line, column and that one line, never toml's whole snippet.
+        let doc = DeTable::parse(text).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            message: crate::scenario::syntax::syntax_error(text, &e, ""),
+        })?;
         let lines = Lines(text);
         check_tables(doc.get_ref(), &lines).map_err(in_file)?;
         // The tables are known to hold only declared keys: the typed reading cannot fail on
