@@ -692,7 +692,6 @@ impl Encoder {
         self.usize(r.rows);
         self.usize(r.snapshots);
         self.f64(r.max_rail_displacement);
-        self.f64(r.max_contact_force);
         self.f64(r.wall_time);
     }
 }
@@ -805,7 +804,6 @@ impl Decoder<'_> {
             rows: self.usize()?,
             snapshots: self.usize()?,
             max_rail_displacement: self.f64()?,
-            max_contact_force: self.f64()?,
             wall_time: self.f64()?,
         };
         Some(RunState {
@@ -867,7 +865,6 @@ mod tests {
                 rows: 9,
                 snapshots: 1,
                 max_rail_displacement: 1.5e-3,
-                max_contact_force: 8.5e4,
                 wall_time: 0.25,
             },
         }

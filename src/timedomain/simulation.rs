@@ -83,8 +83,6 @@ pub struct Simulation {
     two_rails: Option<TwoRailProbe>,
     step: usize,
     warnings: Vec<Warning>,
-    /// Largest wheel-rail contact force seen at a probe row of the current run [N].
-    max_contact_force: f64,
     /// The local nonlinearities (vehicles' wheels, sleepers' unilateral supports), solved in
     /// each step; `None` in a linear run.
     interaction: Option<Interaction>,
@@ -170,7 +168,6 @@ impl Simulation {
             ballast_force: vec![0.0; n_probes],
             step: 0,
             warnings,
-            max_contact_force: 0.0,
             interaction,
         };
         if simulation.interaction.is_none() && spec.time.start_from_static {
@@ -514,12 +511,6 @@ impl Simulation {
         for x in &self.rail_displacement {
             *max = max.max(x.abs());
         }
-        if let Some(interaction) = &self.interaction {
-            let wheels = &interaction.forces()[..interaction.wheel_count()];
-            for &f in wheels {
-                self.max_contact_force = self.max_contact_force.max(f);
-            }
-        }
         recorder.probe_row(&ProbeRow {
             time: t,
             load_force: &self.load_force,
@@ -693,7 +684,6 @@ impl Simulation {
                 .map_or(0, Interaction::wheel_count),
         );
         let mut wall_before = 0.0;
-        self.max_contact_force = 0.0;
         match resume {
             None => {
                 self.update_loads(0.0)?;
@@ -727,7 +717,6 @@ impl Simulation {
                     )));
                 }
                 max = position.max_rail_displacement;
-                self.max_contact_force = position.max_contact_force;
                 next_snapshot = position.snapshots;
                 wall_before = position.wall_time;
             }
@@ -767,7 +756,6 @@ impl Simulation {
                     rows: k / every + 1,
                     snapshots: next_snapshot,
                     max_rail_displacement: max,
-                    max_contact_force: self.max_contact_force,
                     wall_time: wall_before + started.elapsed().as_secs_f64(),
                 };
                 recorder.checkpoint(&saved)?;
@@ -780,12 +768,19 @@ impl Simulation {
                 self.time()
             )));
         }
+        // The wheels' extremes are tracked at every step (and kept by checkpoints): the
+        // absurd-force check reads its peak from them.
+        let wheels = wheels.summaries(self.interaction.as_ref(), self.spec.time.step);
+        let peak_contact_force = wheels
+            .iter()
+            .map(|w| w.max_contact_force)
+            .fold(0.0, f64::max);
         let summary = RunSummary {
             steps: total,
             wall_time: wall_before + started.elapsed().as_secs_f64(),
             max_rail_displacement: max,
-            wheels: wheels.summaries(self.interaction.as_ref(), self.spec.time.step),
-            warnings: absurd_results(max, self.max_contact_force),
+            warnings: absurd_results(max, peak_contact_force),
+            wheels,
         };
         recorder.envelopes(envelopes.envelopes())?;
         recorder.finish(&summary)?;

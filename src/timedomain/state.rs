@@ -77,8 +77,6 @@ pub struct RecordPosition {
     pub snapshots: usize,
     /// Largest absolute rail displacement seen so far at a probe row or snapshot [m].
     pub max_rail_displacement: f64,
-    /// Largest wheel-rail contact force seen so far at a probe row [N] (0 without wheels).
-    pub max_contact_force: f64,
     /// Wall-clock time of the stepping so far [s].
     pub wall_time: f64,
 }
